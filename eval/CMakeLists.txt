@@ -1,0 +1,22 @@
+# eval/: metrics, episode runner, scenarios, and the ffdtb tool (the only place that wires every
+# module together). Parts needing packages that are absent are left out, so the renderer benchmark
+# still builds on a bare GPU machine.
+add_library(ffd_eval
+  cli.cc
+  cli_bench.cc
+  machine_info.cc
+)
+target_include_directories(ffd_eval PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ffd_eval PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(ffd_eval PUBLIC ffd_sim CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE ffdtb_warnings)
+if(OpenCV_FOUND)
+  target_sources(ffd_eval PRIVATE cli_render.cc image_io.cc)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_OPENCV)
+  target_include_directories(ffd_eval SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(ffd_eval PUBLIC ${OpenCV_LIBS})
+endif()
+
+add_executable(ffdtb ffdtb_main.cc)
+target_link_libraries(ffdtb PRIVATE ffd_eval ffdtb_warnings)
+set_target_properties(ffdtb PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

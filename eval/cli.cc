@@ -1,0 +1,50 @@
+#include "eval/cli.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace ffd::eval {
+
+std::vector<CommandEntry> Commands() {
+  std::vector<CommandEntry> commands = {
+      {"bench", AddBenchCommand},
+#ifdef FFDTB_HAVE_OPENCV
+      {"render", AddRenderCommand},
+#endif
+  };
+  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return commands;
+}
+
+std::string AssetsDir() {
+  if (const char* env = std::getenv("FFDTB_ASSETS")) return env;
+  return FFDTB_SOURCE_DIR "/assets";
+}
+
+std::string ResolveAssetPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path)) return path;
+  const fs::path from_root = fs::path(AssetsDir()).parent_path() / path;
+  if (fs::exists(from_root)) return from_root.string();
+  return path;  // let the loader report the path the user gave
+}
+
+int RunCli(int argc, char** argv) {
+  CLI::App app{"ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp controller)"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  for (const auto& command : Commands()) command.add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "ffdtb: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,35 @@
+// The ffdtb command-line tool: one list of subcommands (STYLE.md rule 4). Each subcommand adds
+// itself to the CLI11 app and runs from its callback; errors are exceptions that main() turns into
+// one line on stderr and a non-zero exit.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ffd::eval {
+
+struct CommandEntry {
+  std::string name;
+  std::function<void(CLI::App& parent)> add;  // adds the subcommand (with its callback) to `parent`
+};
+
+// Every subcommand of this build, sorted by name.
+std::vector<CommandEntry> Commands();
+
+// Runs the tool; returns the process exit code.
+int RunCli(int argc, char** argv);
+
+// Subcommands, one per file (cli_<name>.cc).
+void AddRenderCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
+
+// The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
+// from any directory without an install step.
+std::string AssetsDir();
+// `path` as given if it exists, else relative to AssetsDir()'s parent (the repository root).
+std::string ResolveAssetPath(const std::string& path);
+
+}  // namespace ffd::eval

@@ -1,0 +1,216 @@
+#include "sim/renderer.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "sim/mujoco_errors.h"
+
+namespace ffd::sim {
+
+Eigen::Matrix3d Intrinsics::K() const {
+  Eigen::Matrix3d k;
+  k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
+  return k;
+}
+
+Eigen::Vector2d Intrinsics::Project(const Eigen::Vector3d& p) const {
+  return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
+}
+
+Intrinsics Intrinsics::FromFovy(double fovy_deg, int width, int height) {
+  Intrinsics in;
+  in.width = width;
+  in.height = height;
+  in.fy = 0.5 * height / std::tan(0.5 * fovy_deg * M_PI / 180.0);
+  in.fx = in.fy;
+  in.cx = 0.5 * width;
+  in.cy = 0.5 * height;
+  return in;
+}
+
+CameraSpec CameraSpec::Named(const std::string& name) {
+  CameraSpec spec;
+  spec.name = name;
+  return spec;
+}
+
+CameraSpec CameraSpec::Free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
+                            double elevation_deg) {
+  CameraSpec spec;
+  spec.lookat = lookat;
+  spec.distance = distance;
+  spec.azimuth_deg = azimuth_deg;
+  spec.elevation_deg = elevation_deg;
+  return spec;
+}
+
+struct Renderer::Impl {
+  WorldModel model;
+  std::unique_ptr<GlContext> gl;
+  std::string backend, gl_renderer, gl_version;
+  mjvScene scene;
+  mjrContext context;
+  mjvOption option;
+  std::vector<std::uint8_t> rgb_raw, seg_raw;  // bottom-up, as GL reads them
+  std::vector<float> depth_raw;
+  std::vector<std::int32_t> segid_to_geom;
+
+  explicit Impl(const WorldModel& m) : model(m) {}
+  ~Impl() {
+    if (gl) {
+      gl->MakeCurrent();
+      mjr_freeContext(&context);
+    }
+    mjv_freeScene(&scene);
+  }
+};
+
+Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>(model)) {
+  if (options.width <= 0 || options.height <= 0 || options.width > 8192 || options.height > 8192) {
+    throw RendererError("renderer size must be within 1..8192 px, got " + std::to_string(options.width) + "x" +
+                        std::to_string(options.height));
+  }
+  InstallMujocoHandlers();
+  mjv_defaultScene(&impl_->scene);
+  mjr_defaultContext(&impl_->context);
+  mjv_defaultOption(&impl_->option);
+  impl_->gl = GlContext::Create(options.backend);
+  impl_->backend = impl_->gl->backend();
+  impl_->gl_renderer = impl_->gl->Renderer();
+  impl_->gl_version = impl_->gl->Version();
+
+  // The off-screen buffer's size and multisampling are render settings, not part of the world:
+  // a shallow copy of the model carries ours into mjr_makeContext.
+  mjModel sized = *model.mj();
+  sized.vis.global.offwidth = options.width;
+  sized.vis.global.offheight = options.height;
+  sized.vis.quality.offsamples = options.multisamples;
+  mjv_makeScene(model.mj(), &impl_->scene, model.mj()->ngeom + options.extra_geoms);
+  mjr_makeContext(&sized, &impl_->context, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
+  if (impl_->context.currentBuffer != mjFB_OFFSCREEN) {
+    throw RendererError("renderer backend '" + impl_->backend + "' (" + impl_->gl_renderer +
+                        ") has no off-screen framebuffer");
+  }
+  impl_->scene.flags[mjRND_SHADOW] = options.shadows;
+  impl_->scene.flags[mjRND_REFLECTION] = options.reflections;
+  const size_t pixels = static_cast<size_t>(options.width) * options.height;
+  impl_->rgb_raw.resize(3 * pixels);
+  impl_->seg_raw.resize(3 * pixels);
+  impl_->depth_raw.resize(pixels);
+}
+
+Renderer::~Renderer() = default;
+
+const std::string& Renderer::backend() const { return impl_->backend; }
+std::string Renderer::platform() const { return impl_->gl->platform(); }
+const std::string& Renderer::gl_renderer() const { return impl_->gl_renderer; }
+const std::string& Renderer::gl_version() const { return impl_->gl_version; }
+
+Frame Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigned channels) {
+  Frame frame;
+  Render(state, camera, channels, &frame);
+  return frame;
+}
+
+void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigned channels, Frame* frame) {
+  Impl& im = *impl_;
+  if (state.model().mj() != im.model.mj()) {
+    throw RendererError("Renderer::Render: the state belongs to another model than " + im.model.source());
+  }
+  const int w = options_.width, h = options_.height;
+  const size_t pixels = static_cast<size_t>(w) * h;
+  im.gl->MakeCurrent();
+
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  if (!camera.name.empty()) {
+    cam.type = mjCAMERA_FIXED;
+    cam.fixedcamid = im.model.CameraId(camera.name);
+  } else {
+    cam.type = mjCAMERA_FREE;
+    for (int i = 0; i < 3; ++i) cam.lookat[i] = camera.lookat[i];
+    cam.distance = camera.distance;
+    cam.azimuth = camera.azimuth_deg;
+    cam.elevation = camera.elevation_deg;
+  }
+  // mjv_updateScene takes mjData* but only reads it here.
+  mjv_updateScene(state.mj_model(), const_cast<mjData*>(state.mj_data()), &im.option, nullptr, &cam,
+                  mjCAT_ALL, &im.scene);
+  const mjrRect viewport = {0, 0, w, h};
+
+  // Camera pose and intrinsics from the GL camera MuJoCo just set up, so model and free cameras
+  // follow one path. OpenCV axes: x = forward x up (right), y = -up (down), z = forward.
+  const mjvGLCamera& gl_cam = im.scene.camera[0];
+  const Eigen::Vector3d forward(gl_cam.forward[0], gl_cam.forward[1], gl_cam.forward[2]);
+  const Eigen::Vector3d up(gl_cam.up[0], gl_cam.up[1], gl_cam.up[2]);
+  Eigen::Matrix3d R;
+  R.col(0) = forward.cross(up).normalized();
+  R.col(1) = -up.normalized();
+  R.col(2) = forward.normalized();
+  frame->T_world_camera = Eigen::Isometry3d::Identity();
+  frame->T_world_camera.linear() = R;
+  frame->T_world_camera.translation() = Eigen::Vector3d(gl_cam.pos[0], gl_cam.pos[1], gl_cam.pos[2]);
+  const double znear = gl_cam.frustum_near, zfar = gl_cam.frustum_far;
+  const double half_height = 0.5 * (gl_cam.frustum_top - gl_cam.frustum_bottom);
+  Intrinsics& in = frame->intrinsics;
+  in.width = w;
+  in.height = h;
+  in.fy = 0.5 * h * znear / half_height;
+  in.fx = in.fy;
+  in.cx = 0.5 * w + gl_cam.frustum_center * in.fx / znear;
+  in.cy = h * gl_cam.frustum_top / (gl_cam.frustum_top - gl_cam.frustum_bottom);
+  frame->time = state.time();
+
+  const bool want_rgb = channels & kRgb, want_depth = channels & kDepth, want_seg = channels & kSegmentation;
+  frame->rgb.resize(want_rgb ? 3 * pixels : 0);
+  frame->depth.resize(want_depth ? pixels : 0);
+  frame->geom_id.resize(want_seg ? pixels : 0);
+  frame->body_id.resize(want_seg ? pixels : 0);
+
+  if (want_rgb || want_depth) {
+    mjr_render(viewport, &im.scene, &im.context);
+    mjr_readPixels(want_rgb ? im.rgb_raw.data() : nullptr, want_depth ? im.depth_raw.data() : nullptr, viewport,
+                   &im.context);
+  }
+  if (want_seg) {
+    im.scene.flags[mjRND_SEGMENT] = 1;
+    im.scene.flags[mjRND_IDCOLOR] = 1;
+    mjr_render(viewport, &im.scene, &im.context);
+    mjr_readPixels(im.seg_raw.data(), nullptr, viewport, &im.context);
+    im.scene.flags[mjRND_SEGMENT] = 0;
+    im.scene.flags[mjRND_IDCOLOR] = 0;
+    // segid + 1 is packed in the colour; map it to the geom it came from.
+    im.segid_to_geom.assign(im.scene.ngeom + 1, -1);
+    for (int i = 0; i < im.scene.ngeom; ++i) {
+      const mjvGeom& g = im.scene.geoms[i];
+      if (g.objtype == mjOBJ_GEOM && g.segid >= 0 && g.segid < im.scene.ngeom) im.segid_to_geom[g.segid] = g.objid;
+    }
+  }
+
+  // GL reads bottom-up: flip once, here (ARCHITECTURE.md).
+  const mjModel* m = state.mj_model();
+  for (int row = 0; row < h; ++row) {
+    const size_t src = static_cast<size_t>(h - 1 - row) * w, dst = static_cast<size_t>(row) * w;
+    if (want_rgb) std::memcpy(&frame->rgb[3 * dst], &im.rgb_raw[3 * src], 3 * static_cast<size_t>(w));
+    if (want_depth) {
+      for (int col = 0; col < w; ++col) {
+        const double d = im.depth_raw[src + col];
+        // Perspective depth buffer in [0, 1] to metres along the optical axis.
+        frame->depth[dst + col] = d >= 1.0 ? 0.0f : static_cast<float>(znear * zfar / (zfar - d * (zfar - znear)));
+      }
+    }
+    if (want_seg) {
+      for (int col = 0; col < w; ++col) {
+        const std::uint8_t* c = &im.seg_raw[3 * (src + col)];
+        const int segid = (c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
+        const int geom = (segid >= 0 && segid < static_cast<int>(im.segid_to_geom.size())) ? im.segid_to_geom[segid] : -1;
+        frame->geom_id[dst + col] = geom;
+        frame->body_id[dst + col] = geom >= 0 ? m->geom_bodyid[geom] : -1;
+      }
+    }
+  }
+}
+
+}  // namespace ffd::sim

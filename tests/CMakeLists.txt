@@ -1,0 +1,6 @@
+include(GoogleTest)
+foreach(module sim scenes detector controller eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET ffd_${module})
+    add_subdirectory(${module})
+  endif()
+endforeach()
