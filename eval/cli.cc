@@ -13,6 +13,13 @@ std::vector<CommandEntry> Commands() {
 #ifdef FFDTB_HAVE_OPENCV
       {"render", AddRenderCommand},
 #endif
+#ifdef FFDTB_HAVE_SCENES
+      {"scene", AddSceneCommand},
+#endif
+#if defined(FFDTB_HAVE_SCENES) && defined(FFDTB_HAVE_OPENCV)
+      {"dataset-stats", AddDatasetStatsCommand},
+      {"render-dataset", AddRenderDatasetCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   return commands;

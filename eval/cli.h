@@ -25,6 +25,9 @@ int RunCli(int argc, char** argv);
 // Subcommands, one per file (cli_<name>.cc).
 void AddRenderCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddSceneCommand(CLI::App& app);           // with scenes/
+void AddRenderDatasetCommand(CLI::App& app);   // with scenes/ and OpenCV
+void AddDatasetStatsCommand(CLI::App& app);    // with scenes/ and OpenCV
 
 // The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
 // from any directory without an install step.

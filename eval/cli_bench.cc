@@ -9,6 +9,7 @@
 
 #include "eval/cli.h"
 #include "eval/machine_info.h"
+#include "eval/scene_arg.h"
 #include "sim/renderer.h"
 #include "sim/vehicle.h"
 
@@ -25,6 +26,7 @@ double Median(std::vector<double> values) {
 
 struct RenderBenchArgs {
   std::string scene = "assets/scenes/demo.xml";
+  std::uint64_t seed = 0;
   std::vector<std::string> backends = {"all"};
   std::string camera = "onboard";
   int width = 320, height = 256;
@@ -35,15 +37,19 @@ struct RenderBenchArgs {
 
 // Puts the vehicle (if the scene has one) in its home pose with hover thrust, so the physics
 // figure includes the vehicle's contacts-free flight and the renders show it.
-void PrepareState(const sim::WorldModel& model, sim::WorldState* state) {
+// A generated scene places the vehicle at its first spawn pose (facing a tree or rack).
+void PrepareState(const LoadedScene& scene, sim::WorldState* state) {
+  const sim::WorldModel& model = scene.model;
   if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") < 0) return;
   const sim::Vehicle vehicle = sim::Vehicle::Find(model);
   vehicle.SetHomePose(state);
+  PlaceAtFirstSpawn(scene, state);
   vehicle.SetRotorThrust(state, vehicle.mass * 9.81 / 4, true);
 }
 
 void RunRenderBench(const RenderBenchArgs& args) {
-  const sim::WorldModel model = sim::WorldModel::FromFile(ResolveAssetPath(args.scene));
+  const LoadedScene scene = LoadScene(args.scene, args.seed);
+  const sim::WorldModel& model = scene.model;
   model.CameraId(args.camera);
   std::vector<std::string> backends = args.backends;
   const bool all = std::find(backends.begin(), backends.end(), "all") != backends.end();
@@ -86,7 +92,7 @@ void RunRenderBench(const RenderBenchArgs& args) {
                             {"platform", renderer->platform()},
                             {"gl_renderer", renderer->gl_renderer()}};
     sim::WorldState state(model);
-    PrepareState(model, &state);
+    PrepareState(scene, &state);
     sim::Frame frame;
     for (const Mode& mode : modes) {
       std::vector<double> seconds;
@@ -104,15 +110,25 @@ void RunRenderBench(const RenderBenchArgs& args) {
     report["backends"][backend] = entry;
   }
 
+  // Physics in 10 batches: the median batch, and the best one (the machine may be shared; the best
+  // batch is the closest to the cost on an idle core).
   sim::WorldState state(model);
-  PrepareState(model, &state);
-  const auto t0 = Clock::now();
-  for (int i = 0; i < args.physics_steps; ++i) sim::Step(model, &state);
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double steps_per_second = args.physics_steps / seconds;
-  std::printf("physics  %.0f steps/s (%.1f us/step, timestep %.4f s, %d steps, health: %d unstable)\n",
-              steps_per_second, 1e6 * seconds / args.physics_steps, model.timestep(), args.physics_steps,
+  PrepareState(scene, &state);
+  const int batches = 10, per_batch = std::max(1, args.physics_steps / batches);
+  std::vector<double> batch_us;
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < per_batch; ++i) sim::Step(model, &state);
+    batch_us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - t0).count() / per_batch);
+  }
+  const double median_us = Median(batch_us), best_us = *std::min_element(batch_us.begin(), batch_us.end());
+  const double steps_per_second = 1e6 / median_us;
+  std::printf("physics  %.0f steps/s (median %.1f us/step, best batch %.1f us/step; timestep %.4f s, %d x %d steps, "
+              "nv %d, health: %d unstable)\n",
+              steps_per_second, median_us, best_us, model.timestep(), batches, per_batch, model.mj()->nv,
               state.health().unstable_steps);
+  report["physics_us_per_step_median"] = median_us;
+  report["physics_us_per_step_best_batch"] = best_us;
   report["physics_steps_per_second"] = steps_per_second;
   if (!args.json_out.empty()) {
     std::ofstream(args.json_out) << report.dump(2) << "\n";
@@ -124,7 +140,8 @@ void AddRenderBench(CLI::App& bench) {
   auto args = std::make_shared<RenderBenchArgs>();
   CLI::App* cmd = bench.add_subcommand(
       "render", "Median frames/s for RGB, RGB+depth, RGB+depth+segmentation per backend, and physics steps/s");
-  cmd->add_option("--scene", args->scene, "MJCF scene file (the reference scene by default)")->capture_default_str();
+  cmd->add_option("--scene", args->scene, SceneArgHelp())->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Scene seed when --scene names a scene type")->capture_default_str();
   cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")->capture_default_str();
   cmd->add_option("--camera", args->camera, "Model camera to render from")->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 8192));

@@ -4,6 +4,7 @@
 
 #include "eval/cli.h"
 #include "eval/image_io.h"
+#include "eval/scene_arg.h"
 #include "sim/renderer.h"
 #include "sim/vehicle.h"
 
@@ -12,6 +13,7 @@ namespace {
 
 struct RenderArgs {
   std::string scene = "assets/scenes/demo.xml";
+  std::uint64_t seed = 0;
   std::vector<std::string> cameras = {"overview", "onboard"};
   std::string backend = "osmesa";
   int width = 640, height = 512;
@@ -19,9 +21,13 @@ struct RenderArgs {
 };
 
 void RunRender(const RenderArgs& args) {
-  const sim::WorldModel model = sim::WorldModel::FromFile(ResolveAssetPath(args.scene));
+  const LoadedScene scene = LoadScene(args.scene, args.seed);
+  const sim::WorldModel& model = scene.model;
   sim::WorldState state(model);
-  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") >= 0) sim::Vehicle::Find(model).SetHomePose(&state);
+  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") >= 0) {
+    sim::Vehicle::Find(model).SetHomePose(&state);
+    PlaceAtFirstSpawn(scene, &state);
+  }
   for (const auto& camera : args.cameras) model.CameraId(camera);  // fail before any file is written
 
   sim::RendererOptions options;
@@ -47,7 +53,8 @@ void RunRender(const RenderArgs& args) {
 void AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scene (RGB, depth, segmentation) to PNG files");
-  cmd->add_option("--scene", args->scene, "MJCF scene file")->capture_default_str();
+  cmd->add_option("--scene", args->scene, SceneArgHelp())->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Scene seed when --scene names a scene type")->capture_default_str();
   cmd->add_option("--camera", args->cameras, "Model camera(s) to render from")->capture_default_str();
   cmd->add_option("--backend", args->backend, "Renderer backend: osmesa (CPU) or egl (GPU or surfaceless)")
       ->capture_default_str();

@@ -103,6 +103,13 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
 
 Renderer::~Renderer() = default;
 
+void Renderer::SetGeomGroupVisible(int group, bool visible) {
+  if (group < 0 || group >= mjNGROUP) {
+    throw RendererError("geom group must be within 0.." + std::to_string(mjNGROUP - 1) + ", got " + std::to_string(group));
+  }
+  impl_->option.geomgroup[group] = visible ? 1 : 0;
+}
+
 const std::string& Renderer::backend() const { return impl_->backend; }
 std::string Renderer::platform() const { return impl_->gl->platform(); }
 const std::string& Renderer::gl_renderer() const { return impl_->gl_renderer; }
@@ -142,7 +149,9 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
 
   // Camera pose and intrinsics from the GL camera MuJoCo just set up, so model and free cameras
   // follow one path. OpenCV axes: x = forward x up (right), y = -up (down), z = forward.
-  const mjvGLCamera& gl_cam = im.scene.camera[0];
+  // scene.camera[0] and [1] are the two stereo eyes, ipd apart; mono rendering draws from their
+  // average (mjr_render), so the pose comes from the average too.
+  const mjvGLCamera gl_cam = mjv_averageCamera(&im.scene.camera[0], &im.scene.camera[1]);
   const Eigen::Vector3d forward(gl_cam.forward[0], gl_cam.forward[1], gl_cam.forward[2]);
   const Eigen::Vector3d up(gl_cam.up[0], gl_cam.up[1], gl_cam.up[2]);
   Eigen::Matrix3d R;

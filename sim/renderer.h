@@ -50,6 +50,10 @@ class Renderer {
   // Same, reusing `frame`'s buffers (no allocation per frame in the episode loop).
   void Render(const WorldState& state, const CameraSpec& camera, unsigned channels, Frame* frame);
 
+  // Shows or hides MJCF geom group `group` (0..5) in later renders (MuJoCo's mjvOption.geomgroup;
+  // groups 0-2 are visible by default). Throws RendererError for a group out of range.
+  void SetGeomGroupVisible(int group, bool visible);
+
   const std::string& backend() const;
   std::string platform() const;
   const std::string& gl_renderer() const;  // GL_RENDERER of the context in use

@@ -1,0 +1,4 @@
+#include "eval/cli.h"
+namespace ffd::eval {
+void AddRenderDatasetCommand(CLI::App&) {}
+}

@@ -1,0 +1,258 @@
+#include "scenes/mjcf_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace ffd::scenes {
+
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.5f", x);
+  std::string s = buf;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  if (s == "-0" || s.empty()) s = "0";
+  return s;
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z());
+}
+std::string Rgb(const std::array<double, 3>& c) {
+  return Num(c[0]) + " " + Num(c[1]) + " " + Num(c[2]);
+}
+
+namespace {
+std::string Quat(const Eigen::Quaterniond& q) {
+  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
+}
+}  // namespace
+
+SceneWriter::SceneWriter(const SceneSpec& spec, std::uint64_t seed, SceneInfo* info)
+    : spec_(spec), info_(info) {
+  info_->type = spec.type;
+  info_->seed = seed;
+  // Apples: two shades per variant, slightly glossy.
+  assets_ << "    <material name=\"apple_red0\" rgba=\"0.72 0.06 0.05 1\" specular=\"0.35\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"apple_red1\" rgba=\"0.58 0.04 0.07 1\" specular=\"0.35\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"apple_yellow0\" rgba=\"0.88 0.72 0.16 1\" specular=\"0.3\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"apple_yellow1\" rgba=\"0.8 0.6 0.1 1\" specular=\"0.3\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"apple_green0\" rgba=\"0.52 0.74 0.18 1\" specular=\"0.3\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"apple_green1\" rgba=\"0.4 0.62 0.12 1\" specular=\"0.3\" "
+             "shininess=\"0.5\"/>\n"
+          << "    <material name=\"stem\" rgba=\"0.3 0.22 0.1 1\"/>\n";
+}
+
+void SceneWriter::AddTextureFile(const std::string& file_name, std::string bytes) {
+  textures_[file_name] = std::move(bytes);
+}
+
+std::string SceneWriter::NextName(const std::string& role) {
+  const int n = counters_[role]++;
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "_%03d", n);
+  return role + buf;
+}
+
+void SceneWriter::AddStatic(const std::string& role, StaticShape::Kind kind,
+                            const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat,
+                            const Eigen::Vector3d& size, const std::string& material,
+                            const std::string& geom_class) {
+  StaticShape shape;
+  shape.geom = NextName(role);
+  shape.role = role;
+  shape.kind = kind;
+  shape.position = pos;
+  shape.orientation = quat.normalized();
+  shape.size = size;
+  const char* type = "box";
+  std::string size_text = Vec(size);
+  switch (kind) {
+    case StaticShape::Kind::kBox:
+      type = "box";
+      break;
+    case StaticShape::Kind::kCapsule:
+      type = "capsule";
+      size_text = Num(size.x()) + " " + Num(size.y());
+      break;
+    case StaticShape::Kind::kCylinder:
+      type = "cylinder";
+      size_text = Num(size.x()) + " " + Num(size.y());
+      break;
+    case StaticShape::Kind::kSphere:
+      type = "sphere";
+      size_text = Num(size.x());
+      break;
+    case StaticShape::Kind::kEllipsoid:
+      type = "ellipsoid";
+      break;
+    case StaticShape::Kind::kPlane:
+      type = "plane";
+      size_text = Num(size.x()) + " " + Num(size.y()) + " 0.1";
+      break;
+  }
+  // Each colliding static shape is its own jointless body, so MuJoCo's body-level broadphase culls
+  // the ones far from the vehicle (one world body with hundreds of geoms made collision detection
+  // the most expensive part of a step). Planes stay in the world body.
+  const bool own_body = kind != StaticShape::Kind::kPlane;
+  if (own_body) world_ << "    <body name=\"" << shape.geom << "\">\n  ";
+  world_ << "    <geom name=\"" << shape.geom << "\" class=\"" << geom_class << "\" type=\"" << type
+         << "\" pos=\"" << Vec(pos) << "\"";
+  if (!quat.isApprox(Eigen::Quaterniond::Identity()))
+    world_ << " quat=\"" << Quat(shape.orientation) << "\"";
+  world_ << " size=\"" << size_text << "\" material=\"" << material << "\"/>\n";
+  if (own_body) world_ << "    </body>\n";
+  info_->structure.push_back(shape);
+}
+
+void SceneWriter::AddStaticSegment(const std::string& role, StaticShape::Kind kind,
+                                   const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   double radius, const std::string& material) {
+  const Eigen::Vector3d d = b - a;
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d.normalized());
+  AddStatic(role, kind, 0.5 * (a + b), q, Eigen::Vector3d(radius, 0.5 * d.norm(), 0), material);
+}
+
+void SceneWriter::AddDecorMesh(const std::string& name, const MeshBuilder& mesh,
+                               const std::string& material) {
+  if (mesh.empty()) return;
+  assets_ << "    <mesh name=\"" << name << "\" vertex=\"" << mesh.VertexText() << "\" face=\""
+          << mesh.FaceText() << "\"/>\n";
+  world_ << "    <geom name=\"" << name << "\" class=\"decor\" type=\"mesh\" mesh=\"" << name
+         << "\" material=\"" << material << "\"/>\n";
+}
+
+double SceneWriter::SampleRadius(Rng& rng) const {
+  const FruitSpec& f = spec_.fruit;
+  return rng.TruncatedNormal(f.radius_mean, f.radius_std, f.radius_min, f.radius_max);
+}
+
+std::string SceneWriter::SampleVariant(Rng& rng) const {
+  const FruitSpec& f = spec_.fruit;
+  const double x = rng.Uniform(0, f.red_weight + f.yellow_weight + f.green_weight);
+  if (x < f.red_weight) return "red";
+  if (x < f.red_weight + f.yellow_weight) return "yellow";
+  return "green";
+}
+
+int SceneWriter::AddFruit(const Eigen::Vector3d& pos, double radius, const std::string& variant,
+                          bool hanging, int plant) {
+  FruitInfo fruit;
+  const int index = static_cast<int>(info_->fruit.size());
+  char name[32];
+  std::snprintf(name, sizeof(name), "fruit_%03d", index);
+  fruit.body = name;
+  fruit.geom = name;
+  fruit.variant = variant;
+  fruit.radius = radius;
+  fruit.mass = spec_.fruit.density * 4.0 / 3.0 * M_PI * radius * radius * radius;
+  fruit.position = pos;
+  fruit.on_ground = !hanging;
+  fruit.plant = plant;
+  info_->fruit.push_back(fruit);
+  return index;
+}
+
+void SceneWriter::AddCamera(const std::string& name, const Eigen::Vector3d& pos,
+                            const Eigen::Vector3d& target, double fovy) {
+  const Eigen::Vector3d forward = (target - pos).normalized();
+  const Eigen::Vector3d x = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = x.cross(forward);
+  world_ << "    <camera name=\"" << name << "\" pos=\"" << Vec(pos) << "\" xyaxes=\"" << Vec(x)
+         << " " << Vec(y) << "\" fovy=\"" << Num(fovy) << "\"/>\n";
+}
+
+void SceneWriter::EmitFruit(const Eigen::Vector3d& reference) {
+  // Hanging fruit ranked by distance to the reference; ties keep generation order.
+  std::vector<int> hanging;
+  for (size_t i = 0; i < info_->fruit.size(); ++i) {
+    if (!info_->fruit[i].on_ground) hanging.push_back(static_cast<int>(i));
+  }
+  std::stable_sort(hanging.begin(), hanging.end(), [&](int a, int b) {
+    return (info_->fruit[a].position - reference).squaredNorm() <
+           (info_->fruit[b].position - reference).squaredNorm();
+  });
+  const int max_pickable = spec_.fruit.max_pickable;
+  std::vector<bool> pickable(info_->fruit.size(), false);
+  for (size_t k = 0; k < hanging.size(); ++k) {
+    if (max_pickable < 0 || static_cast<int>(k) < max_pickable) pickable[hanging[k]] = true;
+  }
+  for (size_t i = 0; i < info_->fruit.size(); ++i) {
+    FruitInfo& fruit = info_->fruit[i];
+    const std::string material = "apple_" + fruit.variant + std::to_string(i % 2);
+    const std::string geom = "<geom name=\"" + fruit.geom + "\" class=\"fruit\" size=\"" +
+                             Num(fruit.radius) + "\" mass=\"" + Num(fruit.mass) + "\" material=\"" +
+                             material + "\"";
+    fruit.pickable = fruit.on_ground || pickable[i];
+    if (!fruit.pickable) {
+      fruit.body.clear();
+      world_ << "    <body name=\"" << fruit.geom << "_static\">" << geom << " pos=\""
+             << Vec(fruit.position) << "\"/></body>\n";
+      continue;
+    }
+    world_ << "    <body name=\"" << fruit.body << "\" pos=\"" << Vec(fruit.position) << "\">\n"
+           << "      <freejoint name=\"" << fruit.body << "_root\"/>\n"
+           << "      " << geom << "/>\n"
+           << "    </body>\n";
+    if (fruit.on_ground) continue;
+    char name[32];
+    std::snprintf(name, sizeof(name), "stem_%03zu", i);
+    fruit.stem_weld = name;
+    // A stiff stem (time constant 5 ms, the stiffest stable at 500 Hz): sags well under 1 mm.
+    equality_ << "    <weld name=\"" << name << "\" body1=\"" << fruit.body
+              << "\" solref=\"0.005 1\"/>\n";
+    custom_ << "    <numeric name=\"breakable:" << name << "\" data=\""
+            << Num(spec_.fruit.stem_break_force);
+    if (spec_.fruit.stem_break_torque > 0) custom_ << " " << Num(spec_.fruit.stem_break_torque);
+    custom_ << "\"/>\n";
+  }
+}
+
+std::string SceneWriter::Finish(const std::string& model_name, const Eigen::Vector3d& reference) {
+  EmitFruit(reference);
+  int n_bodies = 0;
+  for (const auto& f : info_->fruit) n_bodies += f.pickable;
+  const LightingSpec& l = spec_.lighting;
+  std::ostringstream out;
+  out << "<!-- Generated by ffd::scenes::Generate (type " << spec_.type << ", seed " << info_->seed
+      << "). Do not edit: regenerate from the spec. -->\n"
+      << "<mujoco model=\"" << model_name << "\">\n"
+      << "  <include file=\"aerial_manipulator.xml\"/>\n"
+      << "  <size njmax=\"" << 6 * n_bodies + 800 << "\" nconmax=\"" << n_bodies + 200 << "\"/>\n"
+      << "  <visual>\n"
+      << "    <global offwidth=\"1280\" offheight=\"1024\"/>\n"
+      << "    <quality offsamples=\"0\" numslices=\"12\" numstacks=\"6\" shadowsize=\"2048\"/>\n"
+      << "    <headlight ambient=\"" << Num(l.ambient) << " " << Num(l.ambient) << " "
+      << Num(l.ambient) << "\" diffuse=\"0.2 0.2 0.2\" specular=\"0 0 0\"/>\n"
+      << "    <map znear=\"0.02\" zfar=\"80\"/>\n"
+      << "  </visual>\n"
+      << "  <default>\n"
+      << "    <default class=\"static\"><geom contype=\"4\" conaffinity=\"1\" "
+         "group=\"0\"/></default>\n"
+      << "    <default class=\"catcher\"><geom contype=\"1\" conaffinity=\"1\" "
+         "group=\"0\"/></default>\n"
+      << "    <default class=\"decor\"><geom contype=\"0\" conaffinity=\"0\" "
+         "group=\"0\"/></default>\n"
+      << "    <default class=\"fruit\"><geom type=\"sphere\" contype=\"2\" conaffinity=\"1\" "
+         "condim=\"3\" group=\""
+      << info_->fruit_geom_group << "\" friction=\"0.9 0.01 0.001\"/></default>\n"
+      << "  </default>\n"
+      << "  <asset>\n"
+      << assets_.str() << "  </asset>\n"
+      << "  <worldbody>\n"
+      << world_.str() << "  </worldbody>\n";
+  if (!equality_.str().empty()) out << "  <equality>\n" << equality_.str() << "  </equality>\n";
+  if (!custom_.str().empty()) out << "  <custom>\n" << custom_.str() << "  </custom>\n";
+  out << "</mujoco>\n";
+  return out.str();
+}
+
+}  // namespace ffd::scenes

@@ -1,0 +1,269 @@
+// The orchard: rows of apple trees on grass under a sky, the vehicle starting in an aisle.
+// Per tree: a trunk and main branches (capsules, static structure), a dark inner canopy volume
+// (one ellipsoid, so the crown is opaque without thousands of leaves), the leaves in two merged
+// meshes (two shades), flowers and fruit-coloured spots in two more, stems and twigs in one, and
+// one sphere geom per fruit.
+#include <algorithm>
+#include <cmath>
+
+#include "scenes/generators.h"
+#include "scenes/mjcf_writer.h"
+#include "scenes/registry.h"
+#include "scenes/seeds.h"
+#include "scenes/textures.h"
+
+namespace ffd::scenes {
+namespace {
+
+using Eigen::Vector3d;
+
+// Uniform direction on the unit sphere.
+Vector3d RandomDirection(Rng& rng) {
+  const double z = rng.Uniform(-1, 1), phi = rng.Uniform(0, 2 * M_PI);
+  const double s = std::sqrt(std::max(0.0, 1 - z * z));
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+struct Tree {
+  Vector3d base;    // m, trunk foot
+  Vector3d center;  // m, canopy centre
+  Vector3d radii;   // m, canopy semi-axes
+};
+
+// Point on (scale x) the canopy ellipsoid in direction d.
+Vector3d OnCanopy(const Tree& t, const Vector3d& d, double scale) {
+  return t.center + scale * t.radii.cwiseProduct(d);
+}
+
+}  // namespace
+
+SceneSpec OrchardDefaultSpec() {
+  SceneSpec spec;
+  spec.type = "orchard";
+  return spec;
+}
+
+SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
+  SceneBundle bundle;
+  SceneInfo& info = bundle.info;
+  SceneWriter w(spec, seed, &info);
+  const OrchardSpec& o = spec.orchard;
+  const LightingSpec& l = spec.lighting;
+
+  // Materials and textures.
+  w.AddTextureFile("grass.tex", EncodeCustomTexture(GrassTexture(256, DeriveSeed(seed, "grass"))));
+  w.AddTextureFile("bark.tex", EncodeCustomTexture(BarkTexture(128, DeriveSeed(seed, "bark"))));
+  w.assets()
+      << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.42 0.6 0.86\" "
+         "rgb2=\"0.86 0.9 "
+         "0.96\" width=\"128\" height=\"128\"/>\n"
+      << "    <texture name=\"grass\" type=\"2d\" file=\"grass.tex\"/>\n"
+      << "    <texture name=\"bark\" type=\"2d\" file=\"bark.tex\"/>\n"
+      << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" << Num(o.ground_size / 2)
+      << " " << Num(o.ground_size / 2) << "\"/>\n"
+      << "    <material name=\"bark\" texture=\"bark\" texrepeat=\"2 2\" rgba=\"1 1 1 1\"/>\n"
+      << "    <material name=\"canopy_core\" rgba=\"0.09 0.22 0.06 1\" specular=\"0\"/>\n"
+      << "    <material name=\"leaf_dark\" rgba=\"0.16 0.36 0.09 1\" specular=\"0.05\"/>\n"
+      << "    <material name=\"leaf_light\" rgba=\"0.3 0.52 0.14 1\" specular=\"0.05\"/>\n"
+      << "    <material name=\"flower\" rgba=\"0.92 0.32 0.45 1\"/>\n"
+      << "    <material name=\"spot\" rgba=\"0.66 0.1 0.06 1\"/>\n"
+      << "    <material name=\"far_tree\" rgba=\"0.16 0.3 0.12 1\" specular=\"0\"/>\n";
+
+  // Sun: direction from the sun towards the scene.
+  const double el = l.sun_elevation_deg * M_PI / 180, az = l.sun_azimuth_deg * M_PI / 180;
+  const Vector3d to_sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  std::array<double, 3> diffuse{};
+  for (int i = 0; i < 3; ++i) diffuse[i] = l.sun_color[i] * l.sun_intensity;
+  w.world() << "    <light name=\"sun\" directional=\"true\" pos=\"" << Vec(20 * to_sun)
+            << "\" dir=\"" << Vec(-to_sun) << "\" diffuse=\"" << Rgb(diffuse)
+            << "\" specular=\"0.15 0.15 0.15\" castshadow=\"" << (l.shadows ? "true" : "false")
+            << "\"/>\n";
+  w.AddStatic("ground", StaticShape::Kind::kPlane, Vector3d::Zero(), Eigen::Quaterniond::Identity(),
+              Vector3d(o.ground_size, o.ground_size, 0), "grass", "catcher");
+
+  // Tree layout: rows along x; the origin lies in the aisle between the two middle rows.
+  Rng layout(DeriveSeed(seed, "layout"));
+  std::vector<Tree> trees;
+  for (int r = 0; r < o.rows; ++r) {
+    const double y = (r - o.rows / 2 + 0.5) * o.row_spacing;
+    for (int t = 0; t < o.trees_per_row; ++t) {
+      const double x = (t - 0.5 * (o.trees_per_row - 1)) * o.tree_spacing;
+      Tree tree;
+      tree.base = Vector3d(x + layout.Uniform(-1, 1) * o.position_jitter,
+                           y + layout.Uniform(-1, 1) * o.position_jitter, 0);
+      tree.radii = Vector3d(o.canopy_radius * layout.Uniform(0.88, 1.1),
+                            o.canopy_radius * layout.Uniform(0.88, 1.1),
+                            0.5 * o.canopy_height * layout.Uniform(0.9, 1.1));
+      tree.center = tree.base + Vector3d(layout.Uniform(-0.05, 0.05), layout.Uniform(-0.05, 0.05),
+                                         o.trunk_height + tree.radii.z());
+      trees.push_back(tree);
+    }
+  }
+
+  for (size_t ti = 0; ti < trees.size(); ++ti) {
+    const Tree& tree = trees[ti];
+    const int plant = static_cast<int>(ti);
+    Rng rng(DeriveSeed(seed, "tree", ti));
+    // Trunk up into the crown, and main branches (static, collide with the vehicle).
+    const Vector3d trunk_top = tree.center + Vector3d(0, 0, -0.2 * tree.radii.z());
+    w.AddStaticSegment("trunk", StaticShape::Kind::kCapsule, tree.base, trunk_top, o.trunk_radius,
+                       "bark");
+    MeshBuilder twigs, leaves[2], flowers, spots;
+    for (int b = 0; b < o.branches; ++b) {
+      const double phi = 2 * M_PI * (b + rng.Uniform(-0.3, 0.3)) / std::max(1, o.branches);
+      const double rise = rng.Uniform(-0.15, 0.55);
+      const Vector3d dir = Vector3d(std::cos(phi), std::sin(phi), rise).normalized();
+      const Vector3d from = tree.base + Vector3d(0, 0,
+                                                 o.trunk_height * rng.Uniform(0.75, 1.0) +
+                                                     0.3 * tree.radii.z() * rng.Uniform(0, 1));
+      const Vector3d to = OnCanopy(tree, dir, rng.Uniform(0.75, 0.9));
+      w.AddStaticSegment("branch", StaticShape::Kind::kCapsule, from, to,
+                         o.trunk_radius * rng.Uniform(0.35, 0.5), "bark");
+      // Two twigs off each branch end (decor).
+      for (int k = 0; k < 2; ++k) {
+        const Vector3d tip =
+            OnCanopy(tree, (dir + 0.5 * RandomDirection(rng)).normalized(), rng.Uniform(0.85, 1.0));
+        twigs.AddRod(to, tip, 0.012);
+      }
+    }
+    // Opaque inner crown.
+    w.world() << "    <geom name=\"canopy_core_" << ti
+              << "\" class=\"decor\" type=\"ellipsoid\" pos=\"" << Vec(tree.center) << "\" size=\""
+              << Vec(0.78 * tree.radii) << "\" material=\"canopy_core\"/>\n";
+
+    // Fruit first (leaves avoid them), mostly in the outer shell of the lower two thirds.
+    std::vector<std::pair<Vector3d, double>> placed;
+    const int n_fruit =
+        std::max(0, static_cast<int>(std::lround(o.fruit_per_tree * rng.Uniform(0.75, 1.25))));
+    for (int f = 0, tries = 0; f < n_fruit && tries < 50 * n_fruit; ++tries) {
+      Vector3d d = RandomDirection(rng);
+      if (d.z() > 0.55) continue;  // few fruit on top of the crown
+      const double radius = w.SampleRadius(rng);
+      const Vector3d c = OnCanopy(tree, d, rng.Uniform(0.84, 1.0));
+      bool overlaps = false;
+      for (const auto& [p, r] : placed) overlaps = overlaps || (p - c).norm() < r + radius + 0.01;
+      if (overlaps) continue;
+      placed.emplace_back(c, radius);
+      w.AddFruit(c, radius, w.SampleVariant(rng), /*hanging=*/true, plant);
+      // Stem: from the fruit top up to a twig end, then a twig back towards the crown.
+      const Vector3d stem_top = c + Vector3d(0, 0, radius + spec.fruit.stem_length);
+      twigs.AddRod(c + Vector3d(0, 0, 0.7 * radius), stem_top, 0.004);
+      twigs.AddRod(stem_top, tree.center + 0.8 * (stem_top - tree.center), 0.008);
+      ++f;
+    }
+    auto clear_of_fruit = [&](const Vector3d& p, double margin) {
+      for (const auto& [c, r] : placed) {
+        if ((p - c).norm() < r + margin) return false;
+      }
+      return true;
+    };
+    // Leaves in the outer shell, denser outside; oriented roughly outwards and up.
+    const int n_leaves = static_cast<int>(std::lround(550 * o.leaf_density));
+    for (int k = 0; k < n_leaves; ++k) {
+      const Vector3d d = RandomDirection(rng);
+      const double s = 1.08 - 0.3 * std::pow(rng.Uniform01(), 2);
+      const Vector3d p = OnCanopy(tree, d, s);
+      if (!clear_of_fruit(p, 0.035)) continue;
+      const Vector3d normal =
+          (d + 0.6 * Vector3d::UnitZ() + 0.7 * RandomDirection(rng)).normalized();
+      const Vector3d axis = Perpendicular(normal) * std::cos(rng.Uniform(0, M_PI)) +
+                            normal.cross(Perpendicular(normal)) * std::sin(rng.Uniform(0, M_PI));
+      leaves[k % 2].AddLeaf(p, axis, normal, rng.Uniform(0.11, 0.16), rng.Uniform(0.06, 0.085),
+                            0.004);
+    }
+    for (int k = 0; k < spec.distractors.flowers_per_plant; ++k) {
+      const Vector3d d = RandomDirection(rng);
+      const Vector3d p = OnCanopy(tree, d, rng.Uniform(1.0, 1.08));
+      if (!clear_of_fruit(p, 0.03)) continue;
+      flowers.AddDisc(p, (d + 0.3 * RandomDirection(rng)).normalized(), rng.Uniform(0.018, 0.026),
+                      0.01, 5);
+    }
+    for (int k = 0; k < spec.distractors.spots_per_plant; ++k) {
+      const Vector3d d = RandomDirection(rng);
+      const Vector3d p = OnCanopy(tree, d, rng.Uniform(1.0, 1.06));
+      if (!clear_of_fruit(p, 0.03)) continue;
+      spots.AddLeaf(p, Perpendicular(d), d, rng.Uniform(0.08, 0.12), rng.Uniform(0.05, 0.07),
+                    0.004);
+    }
+    const std::string id = std::to_string(ti);
+    w.AddDecorMesh("leaves_dark_" + id, leaves[0], "leaf_dark");
+    w.AddDecorMesh("leaves_light_" + id, leaves[1], "leaf_light");
+    w.AddDecorMesh("twigs_" + id, twigs, "bark");
+    w.AddDecorMesh("flowers_" + id, flowers, "flower");
+    w.AddDecorMesh("spots_" + id, spots, "spot");
+
+    // Fallen fruit on the grass under the crown (free bodies resting on the ground).
+    for (int k = 0; k < spec.distractors.fallen_fruit_per_plant; ++k) {
+      const double radius = w.SampleRadius(rng);
+      const double phi = rng.Uniform(0, 2 * M_PI), rho = rng.Uniform(0.25, 1.2) * tree.radii.x();
+      const Vector3d p = tree.base + Vector3d(rho * std::cos(phi), rho * std::sin(phi), radius);
+      w.AddFruit(p, radius, w.SampleVariant(rng), /*hanging=*/false, plant);
+    }
+
+    // Work faces: the canopy seen from the aisles on both sides of the row.
+    for (const double side : {-1.0, 1.0}) {
+      WorkFace face;
+      face.center = tree.center;
+      face.normal = Vector3d(0, side, 0);
+      face.half_width = tree.radii.x();
+      face.half_height = tree.radii.z();
+      face.min_standoff = tree.radii.y() + 0.45;
+      info.faces.push_back(face);
+    }
+  }
+
+  // Far trees on the horizon (decor, cheap primitives).
+  Rng far(DeriveSeed(seed, "far_trees"));
+  for (int k = 0; k < o.background_trees; ++k) {
+    const double phi = 2 * M_PI * (k + far.Uniform(0, 0.8)) / std::max(1, o.background_trees);
+    const double dist = std::min(o.ground_size * 0.9, far.Uniform(16, 24));
+    const double h = far.Uniform(2.5, 4.5), r = far.Uniform(1.8, 3.2);
+    w.world() << "    <geom name=\"far_tree_" << k << "\" class=\"decor\" type=\"ellipsoid\" pos=\""
+              << Vec(Vector3d(dist * std::cos(phi), dist * std::sin(phi), h)) << "\" size=\""
+              << Num(r) << " " << Num(r) << " " << Num(0.6 * h + 0.5)
+              << "\" material=\"far_tree\"/>\n";
+  }
+
+  // Collection bin at the near end of the first aisle.
+  {
+    const double bx = -0.5 * (o.trees_per_row - 1) * o.tree_spacing - 1.6, by = 0, half = 0.3,
+                 height = 0.4;
+    const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
+    w.AddStatic("bin", StaticShape::Kind::kBox, Vector3d(bx, by, 0.01), id,
+                Vector3d(half, half, 0.01), "bark", "catcher");
+    for (int s = 0; s < 4; ++s) {
+      const double sx = s == 0 ? 1 : s == 1 ? -1 : 0, sy = s == 2 ? 1 : s == 3 ? -1 : 0;
+      const Vector3d pos(bx + sx * half, by + sy * half, 0.5 * height);
+      const Vector3d size =
+          sx != 0 ? Vector3d(0.01, half, 0.5 * height) : Vector3d(half, 0.01, 0.5 * height);
+      w.AddStatic("bin", StaticShape::Kind::kBox, pos, id, size, "bark", "catcher");
+    }
+    info.bins.push_back(
+        {"bin", Vector3d(bx, by, height), Vector3d(half - 0.01, half - 0.01, 0.5 * height)});
+  }
+
+  // Spawn poses: in the aisle at the origin facing the nearest tree of each adjacent row, then
+  // facing every face.
+  for (const WorkFace& face : info.faces) {
+    SpawnPose pose;
+    const double standoff = face.min_standoff + 0.55;
+    pose.position = face.center + standoff * face.normal + Vector3d(0, 0, 0.35);
+    pose.yaw = std::atan2(-face.normal.y(), -face.normal.x());
+    info.spawn.push_back(pose);
+  }
+  // Sort so the first spawn pose is the one nearest the origin (the aisle the vehicle starts in).
+  std::stable_sort(info.spawn.begin(), info.spawn.end(),
+                   [](const SpawnPose& a, const SpawnPose& b) {
+                     return a.position.head<2>().norm() < b.position.head<2>().norm();
+                   });
+
+  const double row_end = 0.5 * (o.trees_per_row - 1) * o.tree_spacing + o.canopy_radius;
+  w.AddCamera("overview", Vector3d(-row_end - 3.0, -2.2, 3.2), Vector3d(0, 0, o.trunk_height + 0.3),
+              55);
+  bundle.mjcf =
+      w.Finish("orchard", info.spawn.empty() ? Vector3d::Zero() : info.spawn.front().position);
+  bundle.assets = w.TakeTextures();
+  return bundle;
+}
+
+}  // namespace ffd::scenes
