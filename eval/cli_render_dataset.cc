@@ -1,4 +1,215 @@
+// ffdtb render-dataset: renders a COCO detection dataset from generated scenes (presets like the
+// paper's D_t and D_h), with fruit-free base images and instance masks for scene synthesis.
+// Layout of DIR: annotations.json (COCO), images/NNNNNN.png, base/NNNNNN.png (the same view with
+// the fruit hidden), masks/NNNNNN.png (16-bit: value k = the image's k-th annotation), spec.yaml,
+// and previews/ (boxes drawn) with --previews. Written under DIR.partial and renamed when complete.
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
 #include "eval/cli.h"
+#include "eval/image_io.h"
+#include "eval/machine_info.h"
+#include "scenes/coco.h"
+#include "scenes/dataset.h"
+#include "scenes/label.h"
+#include "scenes/registry.h"
+#include "sim/renderer.h"
+
 namespace ffd::eval {
-void AddRenderDatasetCommand(CLI::App&) {}
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct RenderDatasetArgs {
+  std::string preset = "tree";
+  std::string split = "train";
+  int images = 100;
+  int views_per_scene = 0;  // 0: the preset's
+  std::uint64_t first_scene = 0;
+  std::vector<std::string> overrides;
+  std::string backend = "osmesa";
+  std::string out;
+  bool overwrite = false;
+  int previews = 0;
+};
+
+// One line on stderr, redrawn: images done, rate, time left.
+void Progress(int done, int total, double seconds) {
+  const int width = 30, filled = total > 0 ? width * done / total : width;
+  const double rate = seconds > 0 ? done / seconds : 0;
+  const double eta = rate > 0 ? (total - done) / rate : 0;
+  std::fprintf(stderr, "\r[%s%s] %d/%d images, %.1f img/s, ETA %.0f s ",
+               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+               total, rate, eta);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
 }
+
+nlohmann::json CameraJson(const sim::Frame& frame, const scenes::Viewpoint& v) {
+  const Eigen::Matrix4d T = frame.T_world_camera.matrix();
+  std::vector<double> t(T.data(), T.data() + 16);
+  Eigen::Matrix4d Tr = T.transpose();  // row-major listing
+  std::vector<double> rows(Tr.data(), Tr.data() + 16);
+  const sim::Intrinsics& in = frame.intrinsics;
+  return {{"fx", in.fx},
+          {"fy", in.fy},
+          {"cx", in.cx},
+          {"cy", in.cy},
+          {"T_world_camera", rows},
+          {"vehicle_position", {v.position.x(), v.position.y(), v.position.z()}},
+          {"vehicle_yaw", v.yaw},
+          {"vehicle_pitch", v.pitch},
+          {"face", v.face}};
+}
+
+cv::Mat InstanceMask(const scenes::GroundTruth& gt) {
+  cv::Mat mask(gt.height, gt.width, CV_16UC1, cv::Scalar(0));
+  int k = 0;
+  for (const auto& l : gt.fruit) {
+    if (l.visible_pixels == 0) continue;
+    ++k;
+    for (const int i : l.pixels)
+      mask.at<std::uint16_t>(i / gt.width, i % gt.width) = static_cast<std::uint16_t>(k);
+  }
+  return mask;
+}
+
+cv::Mat Preview(const cv::Mat& bgr, const scenes::GroundTruth& gt) {
+  cv::Mat big;
+  cv::resize(bgr, big, cv::Size(), 2, 2, cv::INTER_NEAREST);
+  for (const auto& l : gt.fruit) {
+    if (l.visible_pixels == 0) continue;
+    const cv::Scalar colour = l.ignore      ? cv::Scalar(0, 200, 255)
+                              : l.on_ground ? cv::Scalar(255, 160, 0)
+                                            : cv::Scalar(0, 255, 0);
+    cv::rectangle(big, cv::Point(static_cast<int>(2 * l.box[0]), static_cast<int>(2 * l.box[1])),
+                  cv::Point(static_cast<int>(2 * l.box[2]) - 1, static_cast<int>(2 * l.box[3]) - 1),
+                  colour, 1);
+  }
+  return big;
+}
+
+void RunRenderDataset(const RenderDatasetArgs& args) {
+  const scenes::DatasetPreset& preset = scenes::FindDatasetPreset(args.preset);
+  scenes::DatasetSeeds(args.split);  // fail early on a bad split
+  const scenes::SceneSpec spec = scenes::PresetSpec(preset, args.overrides);
+  const int views = args.views_per_scene > 0 ? args.views_per_scene : preset.views_per_scene;
+  if (args.out.empty()) throw std::invalid_argument("render-dataset: --out DIR is required");
+  const fs::path out(args.out), partial(args.out + ".partial");
+  if (fs::exists(out) && !args.overwrite) {
+    throw std::invalid_argument("render-dataset: " + out.string() +
+                                " exists (pass --overwrite to replace it)");
+  }
+  fs::remove_all(partial);
+  for (const char* sub : {"images", "base", "masks"}) fs::create_directories(partial / sub);
+  if (args.previews > 0) fs::create_directories(partial / "previews");
+  std::ofstream(partial / "spec.yaml") << scenes::SceneSpecToYaml(spec);
+
+  scenes::CocoBuilder coco;
+  coco.SetInfo({{"description",
+                 "ffdtb render-dataset, preset " + preset.name + " (" + preset.description + ")"},
+                {"preset", preset.name},
+                {"split", args.split},
+                {"first_scene", args.first_scene},
+                {"views_per_scene", views},
+                {"spec", nlohmann::json::parse(scenes::SceneSpecToJson(spec))},
+                {"machine", Describe(CurrentMachine())},
+                {"segmentation", "uncompressed RLE, column-major (COCO)"},
+                {"bbox", "x y w h in pixel edges: the extent of the visible pixels"}});
+  sim::RendererOptions options;
+  options.backend = args.backend;
+  options.width = preset.width;
+  options.height = preset.height;
+
+  const auto t0 = Clock::now();
+  int done = 0;
+  Progress(0, args.images, 0);
+  for (std::uint64_t scene = args.first_scene; done < args.images; ++scene) {
+    const std::uint64_t seed = scenes::DatasetSceneSeed(args.split, scene);
+    const scenes::SceneBundle bundle = scenes::Generate(spec, seed);
+    const sim::WorldModel model = scenes::Compile(bundle);
+    sim::WorldState state(model);
+    sim::Renderer renderer(model, options);
+    const scenes::Labeler labeler(model, bundle.info);
+    sim::Frame frame, base;
+    for (int view = 0; view < views && done < args.images; ++view) {
+      const scenes::Viewpoint v = scenes::DatasetViewpoint(bundle.info, preset, seed, view);
+      scenes::SetVehiclePose(model, &state, v.position, v.yaw, v.pitch);
+      renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb | sim::kSegmentation,
+                      &frame);
+      const scenes::GroundTruth gt = labeler.Label(frame, state);
+      renderer.SetGeomGroupVisible(bundle.info.fruit_geom_group, false);
+      renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb, &base);
+      renderer.SetGeomGroupVisible(bundle.info.fruit_geom_group, true);
+
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06d.png", done + 1);
+      scenes::CocoImageInfo image;
+      image.file_name = std::string("images/") + name;
+      image.base_file_name = std::string("base/") + name;
+      image.mask_file_name = std::string("masks/") + name;
+      image.scene_type = spec.type;
+      image.scene_seed = seed;
+      image.view = view;
+      image.camera = CameraJson(frame, v);
+      const cv::Mat bgr = RgbToBgrMat(frame);
+      WriteImageAtomic((partial / image.file_name).string(), bgr);
+      WriteImageAtomic((partial / image.base_file_name).string(), RgbToBgrMat(base));
+      WriteImageAtomic((partial / image.mask_file_name).string(), InstanceMask(gt));
+      if (done < args.previews)
+        WriteImageAtomic((partial / "previews" / name).string(), Preview(bgr, gt));
+      coco.AddImage(image, gt);
+      ++done;
+      Progress(done, args.images, std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+  }
+  coco.Write((partial / "annotations.json").string());
+  if (fs::exists(out)) fs::remove_all(out);
+  fs::rename(partial, out);
+  std::printf("wrote    %s: %d images, %d annotations (preset %s, split %s, scenes from #%llu)\n",
+              out.c_str(), coco.num_images(), coco.num_annotations(), preset.name.c_str(),
+              args.split.c_str(), static_cast<unsigned long long>(args.first_scene));
+  std::printf("%s", scenes::ComputeStats(coco.json()).ToText().c_str());
+}
+
+}  // namespace
+
+void AddRenderDatasetCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderDatasetArgs>();
+  std::string presets;
+  for (const auto& p : scenes::DatasetPresets()) presets += (presets.empty() ? "" : ", ") + p.name;
+  CLI::App* cmd = app.add_subcommand("render-dataset",
+                                     "Render a COCO dataset (images, fruit-free base images, "
+                                     "instance masks) from generated scenes");
+  cmd->add_option("--preset", args->preset, "Dataset preset: " + presets)->capture_default_str();
+  cmd->add_option("--split", args->split, "train, val or test (disjoint scene seed ranges)")
+      ->capture_default_str();
+  cmd->add_option("--images", args->images, "Number of images")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--views-per-scene", args->views_per_scene,
+                  "Views per generated scene (0: the preset's)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--first-scene", args->first_scene,
+                  "Index of the first scene within the split's seed range")
+      ->capture_default_str();
+  cmd->add_option("--set", args->overrides, "Scene spec override key.sub=value (repeatable)");
+  cmd->add_option("--backend", args->backend, "Renderer backend: osmesa or egl")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out,
+                  "Output folder (written as OUT.partial, renamed when complete)")
+      ->required();
+  cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
+  cmd->add_option("--previews", args->previews,
+                  "Also write this many previews with boxes drawn (2x size)")
+      ->check(CLI::Range(0, 1000000));
+  cmd->callback([args] { RunRenderDataset(*args); });
+}
+
+}  // namespace ffd::eval

@@ -1,1 +1,73 @@
+#include "scenes/dataset.h"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include "scenes/registry.h"
+
+namespace ffd::scenes {
+
+const std::vector<DatasetPreset>& DatasetPresets() {
+  static const std::vector<DatasetPreset> presets = [] {
+    std::vector<DatasetPreset> p(2);
+    p[0].name = "harvest";
+    p[0].description =
+        "vertical-farm racks seen from the aisle: small fruit (~13x13 px), ~13 per image (D_h)";
+    p[0].scene_type = "farm";
+    p[0].overrides = {"farm.fruit_per_section=9"};
+    p[0].viewpoints.standoff_min =
+        0.4;  // m beyond face.min_standoff: camera 0.85-1.2 m from the face
+    p[0].viewpoints.standoff_max = 0.6;
+    p[0].viewpoints.height_jitter = 0.2;
+    p[0].viewpoints.lateral_jitter = 1.0;
+    p[0].views_per_scene = 10;
+    p[1].name = "tree";
+    p[1].description = "one orchard tree seen from around it: fruit ~20x20 px, ~6 per image (D_t)";
+    p[1].scene_type = "orchard";
+    // Like the paper's D_t: one tree (with the orchard's grass, sky and far trees behind it).
+    p[1].overrides = {"orchard.rows=1", "orchard.trees_per_row=1", "orchard.fruit_per_tree=30"};
+    p[1].viewpoints.standoff_min = -0.15;  // camera 0.3-0.55 m beyond the crown's extent
+    p[1].viewpoints.standoff_max = 0.1;
+    p[1].viewpoints.height_jitter = 0.35;
+    p[1].viewpoints.lateral_jitter = 0.6;
+    p[1].views_per_scene = 8;
+    std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    return p;
+  }();
+  return presets;
+}
+
+const DatasetPreset& FindDatasetPreset(const std::string& name) {
+  for (const auto& p : DatasetPresets()) {
+    if (p.name == name) return p;
+  }
+  std::string names;
+  for (const auto& p : DatasetPresets()) names += (names.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument("Unknown dataset preset '" + name + "'; registered: " + names);
+}
+
+SceneSpec PresetSpec(const DatasetPreset& preset, const std::vector<std::string>& extra) {
+  SceneSpec spec = DefaultSpec(preset.scene_type);
+  for (const auto& o : preset.overrides) ApplyOverride(&spec, o);
+  for (const auto& o : extra) ApplyOverride(&spec, o);
+  spec.fruit.max_pickable = 0;
+  return spec;
+}
+
+std::uint64_t DatasetSceneSeed(const std::string& split, std::uint64_t scene_index) {
+  const SeedRange range = DatasetSeeds(split);
+  if (scene_index >= range.size()) {
+    throw std::invalid_argument("scene index " + std::to_string(scene_index) + " is past the " +
+                                split + " seed range (" + std::to_string(range.size()) +
+                                " scenes)");
+  }
+  return range.begin + scene_index;
+}
+
+Viewpoint DatasetViewpoint(const SceneInfo& info, const DatasetPreset& preset,
+                           std::uint64_t scene_seed, int view) {
+  Rng rng(DeriveSeed(scene_seed, "viewpoint", static_cast<std::uint64_t>(view)));
+  return SampleViewpoint(info, preset.viewpoints, rng);
+}
+
+}  // namespace ffd::scenes

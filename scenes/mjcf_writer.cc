@@ -227,12 +227,16 @@ std::string SceneWriter::Finish(const std::string& model_name, const Eigen::Vect
       << "<mujoco model=\"" << model_name << "\">\n"
       << "  <include file=\"aerial_manipulator.xml\"/>\n"
       << "  <size njmax=\"" << 6 * n_bodies + 800 << "\" nconmax=\"" << n_bodies + 200 << "\"/>\n"
+      << "  <statistic extent=\"2\" center=\"0 0 1\"/>\n"
       << "  <visual>\n"
       << "    <global offwidth=\"1280\" offheight=\"1024\"/>\n"
       << "    <quality offsamples=\"0\" numslices=\"12\" numstacks=\"6\" shadowsize=\"2048\"/>\n"
       << "    <headlight ambient=\"" << Num(l.ambient) << " " << Num(l.ambient) << " "
-      << Num(l.ambient) << "\" diffuse=\"0.2 0.2 0.2\" specular=\"0 0 0\"/>\n"
-      << "    <map znear=\"0.02\" zfar=\"80\"/>\n"
+      << Num(l.ambient)
+      << "\" diffuse=\"0.2 0.2 0.2\" specular=\"0 0 0\"/>\n"
+      // znear / zfar are relative to the model extent: fixing the extent at 2 m gives 2 cm / 100 m
+      // (MuJoCo's own extent, from the ground plane, put the near plane 0.6 m out).
+      << "    <map znear=\"0.01\" zfar=\"50\"/>\n"
       << "  </visual>\n"
       << "  <default>\n"
       << "    <default class=\"static\"><geom contype=\"4\" conaffinity=\"1\" "

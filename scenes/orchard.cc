@@ -24,15 +24,43 @@ Vector3d RandomDirection(Rng& rng) {
   return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
+// One ellipsoid of a crown; a crown is a main lobe and smaller side lobes (irregular outline).
+struct Lobe {
+  Vector3d center;  // m
+  Vector3d radii;   // m, semi-axes
+  double Scaled(const Vector3d& p) const { return (p - center).cwiseQuotient(radii).norm(); }
+};
+
 struct Tree {
-  Vector3d base;    // m, trunk foot
-  Vector3d center;  // m, canopy centre
-  Vector3d radii;   // m, canopy semi-axes
+  Vector3d base;            // m, trunk foot
+  Vector3d center;          // m, centre of the main lobe
+  Vector3d radii;           // m, semi-axes of the main lobe
+  std::vector<Lobe> lobes;  // main lobe first
 };
 
 // Point on (scale x) the canopy ellipsoid in direction d.
 Vector3d OnCanopy(const Tree& t, const Vector3d& d, double scale) {
   return t.center + scale * t.radii.cwiseProduct(d);
+}
+
+// A point on the crown surface: a lobe picked by area, a direction on it, `scale` x its radii;
+// rejected (returns false) if it lies deep inside another lobe.
+bool OnCrown(const Tree& t, Rng& rng, double scale, Vector3d* p, Vector3d* d) {
+  double total = 0;
+  for (const Lobe& l : t.lobes) total += l.radii.x() * l.radii.y() + l.radii.y() * l.radii.z();
+  double pick = rng.Uniform(0, total);
+  size_t i = 0;
+  for (; i + 1 < t.lobes.size(); ++i) {
+    pick -=
+        t.lobes[i].radii.x() * t.lobes[i].radii.y() + t.lobes[i].radii.y() * t.lobes[i].radii.z();
+    if (pick < 0) break;
+  }
+  *d = RandomDirection(rng);
+  *p = t.lobes[i].center + scale * t.lobes[i].radii.cwiseProduct(*d);
+  for (size_t j = 0; j < t.lobes.size(); ++j) {
+    if (j != i && t.lobes[j].Scaled(*p) < 0.92) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -62,12 +90,17 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" << Num(o.ground_size / 2)
       << " " << Num(o.ground_size / 2) << "\"/>\n"
       << "    <material name=\"bark\" texture=\"bark\" texrepeat=\"2 2\" rgba=\"1 1 1 1\"/>\n"
-      << "    <material name=\"canopy_core\" rgba=\"0.09 0.22 0.06 1\" specular=\"0\"/>\n"
+      << "    <texture name=\"foliage\" type=\"cube\" builtin=\"flat\" rgb1=\"0.1 0.24 0.06\" "
+         "rgb2=\"0.1 0.24 "
+         "0.06\" mark=\"random\" random=\"0.3\" markrgb=\"0.24 0.44 0.12\" width=\"64\" "
+         "height=\"64\"/>\n"
+      << "    <material name=\"canopy_core\" texture=\"foliage\" specular=\"0\"/>\n"
       << "    <material name=\"leaf_dark\" rgba=\"0.16 0.36 0.09 1\" specular=\"0.05\"/>\n"
       << "    <material name=\"leaf_light\" rgba=\"0.3 0.52 0.14 1\" specular=\"0.05\"/>\n"
       << "    <material name=\"flower\" rgba=\"0.92 0.32 0.45 1\"/>\n"
       << "    <material name=\"spot\" rgba=\"0.66 0.1 0.06 1\"/>\n"
-      << "    <material name=\"far_tree\" rgba=\"0.16 0.3 0.12 1\" specular=\"0\"/>\n";
+      << "    <material name=\"far_tree\" texture=\"foliage\" rgba=\"0.75 0.85 0.8 1\" "
+         "specular=\"0\"/>\n";
 
   // Sun: direction from the sun towards the scene.
   const double el = l.sun_elevation_deg * M_PI / 180, az = l.sun_azimuth_deg * M_PI / 180;
@@ -96,6 +129,16 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
                             0.5 * o.canopy_height * layout.Uniform(0.9, 1.1));
       tree.center = tree.base + Vector3d(layout.Uniform(-0.05, 0.05), layout.Uniform(-0.05, 0.05),
                                          o.trunk_height + tree.radii.z());
+      tree.lobes.push_back({tree.center, tree.radii});
+      for (int k = 0; k < 3; ++k) {
+        const double phi = layout.Uniform(0, 2 * M_PI);
+        Lobe lobe;
+        lobe.radii = tree.radii * layout.Uniform(0.5, 0.65);
+        lobe.center = tree.center + Vector3d(0.5 * tree.radii.x() * std::cos(phi),
+                                             0.5 * tree.radii.y() * std::sin(phi),
+                                             tree.radii.z() * layout.Uniform(-0.35, 0.45));
+        tree.lobes.push_back(lobe);
+      }
       trees.push_back(tree);
     }
   }
@@ -127,19 +170,22 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       }
     }
     // Opaque inner crown.
-    w.world() << "    <geom name=\"canopy_core_" << ti
-              << "\" class=\"decor\" type=\"ellipsoid\" pos=\"" << Vec(tree.center) << "\" size=\""
-              << Vec(0.78 * tree.radii) << "\" material=\"canopy_core\"/>\n";
+    for (size_t k = 0; k < tree.lobes.size(); ++k) {
+      w.world() << "    <geom name=\"canopy_core_" << ti << "_" << k
+                << "\" class=\"decor\" type=\"ellipsoid\" pos=\"" << Vec(tree.lobes[k].center)
+                << "\" size=\"" << Vec(0.84 * tree.lobes[k].radii)
+                << "\" material=\"canopy_core\"/>\n";
+    }
 
     // Fruit first (leaves avoid them), mostly in the outer shell of the lower two thirds.
     std::vector<std::pair<Vector3d, double>> placed;
     const int n_fruit =
         std::max(0, static_cast<int>(std::lround(o.fruit_per_tree * rng.Uniform(0.75, 1.25))));
     for (int f = 0, tries = 0; f < n_fruit && tries < 50 * n_fruit; ++tries) {
-      Vector3d d = RandomDirection(rng);
+      Vector3d c, d;
+      if (!OnCrown(tree, rng, rng.Uniform(0.9, 1.02), &c, &d)) continue;
       if (d.z() > 0.55) continue;  // few fruit on top of the crown
       const double radius = w.SampleRadius(rng);
-      const Vector3d c = OnCanopy(tree, d, rng.Uniform(0.84, 1.0));
       bool overlaps = false;
       for (const auto& [p, r] : placed) overlaps = overlaps || (p - c).norm() < r + radius + 0.01;
       if (overlaps) continue;
@@ -158,11 +204,10 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       return true;
     };
     // Leaves in the outer shell, denser outside; oriented roughly outwards and up.
-    const int n_leaves = static_cast<int>(std::lround(550 * o.leaf_density));
+    const int n_leaves = static_cast<int>(std::lround(1100 * o.leaf_density));
     for (int k = 0; k < n_leaves; ++k) {
-      const Vector3d d = RandomDirection(rng);
-      const double s = 1.08 - 0.3 * std::pow(rng.Uniform01(), 2);
-      const Vector3d p = OnCanopy(tree, d, s);
+      Vector3d p, d;
+      if (!OnCrown(tree, rng, 1.1 - 0.24 * std::pow(rng.Uniform01(), 2), &p, &d)) continue;
       if (!clear_of_fruit(p, 0.035)) continue;
       const Vector3d normal =
           (d + 0.6 * Vector3d::UnitZ() + 0.7 * RandomDirection(rng)).normalized();
@@ -172,16 +217,15 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
                             0.004);
     }
     for (int k = 0; k < spec.distractors.flowers_per_plant; ++k) {
-      const Vector3d d = RandomDirection(rng);
-      const Vector3d p = OnCanopy(tree, d, rng.Uniform(1.0, 1.08));
-      if (!clear_of_fruit(p, 0.03)) continue;
+      Vector3d p, d;
+      if (!OnCrown(tree, rng, rng.Uniform(1.02, 1.1), &p, &d) || !clear_of_fruit(p, 0.03)) continue;
       flowers.AddDisc(p, (d + 0.3 * RandomDirection(rng)).normalized(), rng.Uniform(0.018, 0.026),
                       0.01, 5);
     }
     for (int k = 0; k < spec.distractors.spots_per_plant; ++k) {
-      const Vector3d d = RandomDirection(rng);
-      const Vector3d p = OnCanopy(tree, d, rng.Uniform(1.0, 1.06));
-      if (!clear_of_fruit(p, 0.03)) continue;
+      Vector3d p, d;
+      if (!OnCrown(tree, rng, rng.Uniform(1.02, 1.08), &p, &d) || !clear_of_fruit(p, 0.03))
+        continue;
       spots.AddLeaf(p, Perpendicular(d), d, rng.Uniform(0.08, 0.12), rng.Uniform(0.05, 0.07),
                     0.004);
     }
@@ -207,7 +251,12 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       face.normal = Vector3d(0, side, 0);
       face.half_width = tree.radii.x();
       face.half_height = tree.radii.z();
-      face.min_standoff = tree.radii.y() + 0.45;
+      double extent = 0;  // m, how far the crown reaches towards this aisle
+      for (const Lobe& lobe : tree.lobes) {
+        extent =
+            std::max(extent, (lobe.center - tree.center).dot(face.normal) + lobe.radii.y() * 1.1);
+      }
+      face.min_standoff = extent + 0.45;
       info.faces.push_back(face);
     }
   }
@@ -217,10 +266,10 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
   for (int k = 0; k < o.background_trees; ++k) {
     const double phi = 2 * M_PI * (k + far.Uniform(0, 0.8)) / std::max(1, o.background_trees);
     const double dist = std::min(o.ground_size * 0.9, far.Uniform(16, 24));
-    const double h = far.Uniform(2.5, 4.5), r = far.Uniform(1.8, 3.2);
+    const double h = far.Uniform(1.2, 2.0), r = far.Uniform(1.2, 2.2);
     w.world() << "    <geom name=\"far_tree_" << k << "\" class=\"decor\" type=\"ellipsoid\" pos=\""
-              << Vec(Vector3d(dist * std::cos(phi), dist * std::sin(phi), h)) << "\" size=\""
-              << Num(r) << " " << Num(r) << " " << Num(0.6 * h + 0.5)
+              << Vec(Vector3d(dist * std::cos(phi), dist * std::sin(phi), 0.8 * h + 0.4))
+              << "\" size=\"" << Num(r) << " " << Num(r) << " " << Num(h)
               << "\" material=\"far_tree\"/>\n";
   }
 
