@@ -104,8 +104,13 @@ void RunRenderBench(const RenderBenchArgs& args) {
         if (i >= args.warmup) seconds.push_back(dt);
       }
       const double median = Median(seconds);
-      std::printf("         %-14s %8.1f frames/s  (median %.3f ms)\n", mode.name, 1.0 / median, 1e3 * median);
+      // 10th percentile: on a shared machine, closer to the cost on idle cores than the median.
+      std::sort(seconds.begin(), seconds.end());
+      const double p10 = seconds[seconds.size() / 10];
+      std::printf("         %-14s %8.1f frames/s  (median %.3f ms; p10 %.3f ms = %.1f frames/s)\n", mode.name,
+                  1.0 / median, 1e3 * median, 1e3 * p10, 1.0 / p10);
       entry["fps"][mode.name] = 1.0 / median;
+      entry["fps_p10"][mode.name] = 1.0 / p10;
     }
     report["backends"][backend] = entry;
   }

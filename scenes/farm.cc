@@ -217,7 +217,7 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
             }
             return true;
           };
-          const int n_leaves = static_cast<int>(std::lround(70 * f.leaf_density * section));
+          const int n_leaves = static_cast<int>(std::lround(150 * f.leaf_density * section));
           for (int k2 = 0; k2 < n_leaves; ++k2) {
             const Vector3d p(prng.Uniform(x0, x0 + section),
                              yc + s * (hd + prng.Uniform(-0.3, 0.06)),

@@ -94,7 +94,7 @@ void Visit(FarmSpec& s, FieldVisitor& v) {
   v.Number("first_tier_height", s.first_tier_height, 0.1, 2, "m", "lowest shelf height");
   v.Number("section_length", s.section_length, 0.3, 4, "m", "length of one trellis section");
   v.Integer("fruit_per_section", s.fruit_per_section, 0, 100, "fruit per section and tier (mean)");
-  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per section = 70 x this");
+  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per metre of canopy = 150 x this");
   v.Number("white_light", s.white_light, 0, 2, "", "intensity of the white LED bars");
   v.Number("pink_light", s.pink_light, 0, 2, "", "intensity of the pink/purple LED bars");
   v.Integer("clutter", s.clutter, 0, 50, "trays and boxes on the floor");

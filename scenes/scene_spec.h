@@ -81,7 +81,7 @@ struct FarmSpec {
   double first_tier_height = 0.35;  // m, lowest shelf above the floor
   double section_length = 1.0;      // m, one trellis section ("plant") along the rack
   int fruit_per_section = 7;        // hanging fruit per section and tier (mean; +-30 %)
-  double leaf_density = 1.0;        // leaves per section = 70 * leaf_density
+  double leaf_density = 1.0;        // leaves per metre of canopy = 150 * leaf_density
   double white_light = 0.55;        // diffuse intensity of the white LED bars
   double pink_light = 0.45;         // diffuse intensity of the pink/purple (red + blue) LED bars
   int clutter = 6;                  // trays and boxes on the floor

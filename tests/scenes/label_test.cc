@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <algorithm>
+
+#include "scenes/coco.h"
+#include "scenes/dataset.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"
 #include "scenes/viewpoints.h"
@@ -131,6 +135,49 @@ TEST(LabelTest, FruitOnTheGroundIsFlagged) {
   EXPECT_GT(gt.fruit[1].visible_pixels, 0);
   // mjvGLCamera holds floats: micrometres of rounding.
   EXPECT_NEAR(gt.fruit[0].distance, std::hypot(1.0, 0.5), 1e-5);
+}
+
+}  // namespace
+}  // namespace ffd::scenes
+
+namespace ffd::scenes {
+namespace {
+
+// Two views of a harvest-preset scene through Labeler and CocoBuilder: the file is consistent.
+TEST(DatasetTest, RenderedCocoIsConsistentWithItsMasks) {
+  const DatasetPreset& preset = FindDatasetPreset("harvest");
+  const SceneSpec spec = PresetSpec(preset);
+  const std::uint64_t seed = DatasetSceneSeed("val", 0);
+  EXPECT_TRUE(kValSeeds.Contains(seed));
+  const SceneBundle bundle = Generate(spec, seed);
+  const sim::WorldModel model = Compile(bundle);
+  sim::WorldState state(model);
+  sim::RendererOptions options = Small();
+  sim::Renderer renderer(model, options);
+  const Labeler labeler(model, bundle.info);
+  CocoBuilder coco;
+  int annotated = 0;
+  for (int view = 0; view < 2; ++view) {
+    const Viewpoint v = DatasetViewpoint(bundle.info, preset, seed, view);
+    SetVehiclePose(model, &state, v.position, v.yaw, v.pitch);
+    const sim::Frame frame =
+        renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kSegmentation);
+    const GroundTruth gt = labeler.Label(frame, state);
+    annotated += static_cast<int>(std::count_if(
+        gt.fruit.begin(), gt.fruit.end(), [](const auto& l) { return l.visible_pixels > 0; }));
+    coco.AddImage({}, gt);
+  }
+  EXPECT_GT(annotated, 0);
+  EXPECT_EQ(coco.num_annotations(), annotated);
+  const auto problems = CheckCoco(coco.json());
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  // Hiding the fruit group leaves no fruit pixel (the base image of scene synthesis).
+  renderer.SetGeomGroupVisible(bundle.info.fruit_geom_group, false);
+  const sim::Frame base =
+      renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kSegmentation);
+  EXPECT_EQ(labeler.Label(base, state).CountUsable(), 0);
+  for (const int g : base.geom_id)
+    EXPECT_TRUE(g < 0 || model.mj()->geom_group[g] != bundle.info.fruit_geom_group);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "scenes/registry.h"
 #include "scenes/scene_spec.h"
 
@@ -94,6 +97,21 @@ TEST(SceneSpecTest, ValidateRejectsOutOfRangeSpecBuiltInCode) {
               std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace ffd::scenes
+
+namespace ffd::scenes {
+namespace {
+
+// docs/scenes.md carries the key table generated from the code (`ffdtb scene keys`): one source.
+TEST(SceneSpecTest, DocsTableMatchesTheCode) {
+  std::ifstream in(FFDTB_SOURCE_DIR "/docs/scenes.md");
+  ASSERT_TRUE(in) << "docs/scenes.md missing";
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(docs.find(SceneSpecMarkdownTable()), std::string::npos)
+      << "regenerate the table in docs/scenes.md with `ffdtb scene keys`";
 }
 
 }  // namespace
