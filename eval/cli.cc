@@ -14,7 +14,8 @@ std::vector<CommandEntry> Commands() {
       {"render", AddRenderCommand},
 #endif
   };
-  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
   return commands;
 }
 
@@ -32,7 +33,9 @@ std::string ResolveAssetPath(const std::string& path) {
 }
 
 int RunCli(int argc, char** argv) {
-  CLI::App app{"ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp controller)"};
+  CLI::App app{
+      "ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp "
+      "controller)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   for (const auto& command : Commands()) command.add(app);

@@ -54,9 +54,11 @@ void RunRenderBench(const RenderBenchArgs& args) {
                            {"scene", model.source()}, {"ngeom", model.mj()->ngeom},
                            {"camera", args.camera},   {"width", args.width},
                            {"height", args.height},   {"frames", args.frames}};
-  std::printf("machine  %s\nscene    %s (%d geoms), camera %s, %dx%d, median of %d frames after %d warm-up\n",
-              Describe(machine).c_str(), model.source().c_str(), model.mj()->ngeom, args.camera.c_str(), args.width,
-              args.height, args.frames, args.warmup);
+  std::printf(
+      "machine  %s\nscene    %s (%d geoms), camera %s, %dx%d, median of %d frames after %d "
+      "warm-up\n",
+      Describe(machine).c_str(), model.source().c_str(), model.mj()->ngeom, args.camera.c_str(),
+      args.width, args.height, args.frames, args.warmup);
 
   struct Mode {
     const char* name;
@@ -65,7 +67,8 @@ void RunRenderBench(const RenderBenchArgs& args) {
   const Mode modes[] = {{"rgb", sim::kRgb},
                         {"rgb+depth", sim::kRgb | sim::kDepth},
                         {"rgb+depth+seg", sim::kRgb | sim::kDepth | sim::kSegmentation}};
-  const int steps_per_frame = std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * model.timestep()))));
+  const int steps_per_frame =
+      std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * model.timestep()))));
   for (const auto& backend : backends) {
     sim::RendererOptions options;
     options.backend = backend;
@@ -91,14 +94,16 @@ void RunRenderBench(const RenderBenchArgs& args) {
     for (const Mode& mode : modes) {
       std::vector<double> seconds;
       for (int i = 0; i < args.warmup + args.frames; ++i) {
-        for (int s = 0; s < steps_per_frame; ++s) sim::Step(model, &state);  // the world moves between frames
+        for (int s = 0; s < steps_per_frame; ++s)
+          sim::Step(model, &state);  // the world moves between frames
         const auto t0 = Clock::now();
         renderer->Render(state, sim::CameraSpec::Named(args.camera), mode.channels, &frame);
         const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
         if (i >= args.warmup) seconds.push_back(dt);
       }
       const double median = Median(seconds);
-      std::printf("         %-14s %8.1f frames/s  (median %.3f ms)\n", mode.name, 1.0 / median, 1e3 * median);
+      std::printf("         %-14s %8.1f frames/s  (median %.3f ms)\n", mode.name, 1.0 / median,
+                  1e3 * median);
       entry["fps"][mode.name] = 1.0 / median;
     }
     report["backends"][backend] = entry;
@@ -110,9 +115,10 @@ void RunRenderBench(const RenderBenchArgs& args) {
   for (int i = 0; i < args.physics_steps; ++i) sim::Step(model, &state);
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double steps_per_second = args.physics_steps / seconds;
-  std::printf("physics  %.0f steps/s (%.1f us/step, timestep %.4f s, %d steps, health: %d unstable)\n",
-              steps_per_second, 1e6 * seconds / args.physics_steps, model.timestep(), args.physics_steps,
-              state.health().unstable_steps);
+  std::printf(
+      "physics  %.0f steps/s (%.1f us/step, timestep %.4f s, %d steps, health: %d unstable)\n",
+      steps_per_second, 1e6 * seconds / args.physics_steps, model.timestep(), args.physics_steps,
+      state.health().unstable_steps);
   report["physics_steps_per_second"] = steps_per_second;
   if (!args.json_out.empty()) {
     std::ofstream(args.json_out) << report.dump(2) << "\n";
@@ -122,15 +128,26 @@ void RunRenderBench(const RenderBenchArgs& args) {
 
 void AddRenderBench(CLI::App& bench) {
   auto args = std::make_shared<RenderBenchArgs>();
-  CLI::App* cmd = bench.add_subcommand(
-      "render", "Median frames/s for RGB, RGB+depth, RGB+depth+segmentation per backend, and physics steps/s");
-  cmd->add_option("--scene", args->scene, "MJCF scene file (the reference scene by default)")->capture_default_str();
-  cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")->capture_default_str();
+  CLI::App* cmd = bench.add_subcommand("render",
+                                       "Median frames/s for RGB, RGB+depth, RGB+depth+segmentation "
+                                       "per backend, and physics steps/s");
+  cmd->add_option("--scene", args->scene, "MJCF scene file (the reference scene by default)")
+      ->capture_default_str();
+  cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")
+      ->capture_default_str();
   cmd->add_option("--camera", args->camera, "Model camera to render from")->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--height", args->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--frames", args->frames, "Timed frames per mode")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--warmup", args->warmup, "Untimed frames first")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--width", args->width, "Image width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--frames", args->frames, "Timed frames per mode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--warmup", args->warmup, "Untimed frames first")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--physics-steps", args->physics_steps, "Timed physics steps")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000000));
@@ -141,7 +158,8 @@ void AddRenderBench(CLI::App& bench) {
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures with machine and build details");
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Benchmarks that print their figures with machine and build details");
   bench->require_subcommand(1);
   AddRenderBench(*bench);
 }

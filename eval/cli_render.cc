@@ -1,4 +1,5 @@
-// ffdtb render: one frame of a scene from each requested camera, as RGB, depth and segmentation PNGs.
+// ffdtb render: one frame of a scene from each requested camera, as RGB, depth and segmentation
+// PNGs.
 #include <filesystem>
 #include <iostream>
 
@@ -21,16 +22,18 @@ struct RenderArgs {
 void RunRender(const RenderArgs& args) {
   const sim::WorldModel model = sim::WorldModel::FromFile(ResolveAssetPath(args.scene));
   sim::WorldState state(model);
-  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") >= 0) sim::Vehicle::Find(model).SetHomePose(&state);
-  for (const auto& camera : args.cameras) model.CameraId(camera);  // fail before any file is written
+  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") >= 0)
+    sim::Vehicle::Find(model).SetHomePose(&state);
+  for (const auto& camera : args.cameras)
+    model.CameraId(camera);  // fail before any file is written
 
   sim::RendererOptions options;
   options.backend = args.backend;
   options.width = args.width;
   options.height = args.height;
   sim::Renderer renderer(model, options);
-  std::cout << "scene    " << model.source() << "\nbackend  " << renderer.backend() << " (" << renderer.platform()
-            << "), GL_RENDERER " << renderer.gl_renderer() << "\n";
+  std::cout << "scene    " << model.source() << "\nbackend  " << renderer.backend() << " ("
+            << renderer.platform() << "), GL_RENDERER " << renderer.gl_renderer() << "\n";
   for (const auto& camera : args.cameras) {
     const sim::Frame frame = renderer.Render(state, sim::CameraSpec::Named(camera),
                                              sim::kRgb | sim::kDepth | sim::kSegmentation);
@@ -38,7 +41,8 @@ void RunRender(const RenderArgs& args) {
     WriteImageAtomic(base + "_rgb.png", RgbToBgrMat(frame));
     WriteImageAtomic(base + "_depth.png", DepthToColorMat(frame));
     WriteImageAtomic(base + "_seg.png", SegmentationToColorMat(frame));
-    std::cout << "wrote    " << base << "_{rgb,depth,seg}.png (" << frame.width() << "x" << frame.height() << ")\n";
+    std::cout << "wrote    " << base << "_{rgb,depth,seg}.png (" << frame.width() << "x"
+              << frame.height() << ")\n";
   }
 }
 
@@ -46,14 +50,22 @@ void RunRender(const RenderArgs& args) {
 
 void AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render one frame of a scene (RGB, depth, segmentation) to PNG files");
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render one frame of a scene (RGB, depth, segmentation) to PNG files");
   cmd->add_option("--scene", args->scene, "MJCF scene file")->capture_default_str();
-  cmd->add_option("--camera", args->cameras, "Model camera(s) to render from")->capture_default_str();
-  cmd->add_option("--backend", args->backend, "Renderer backend: osmesa (CPU) or egl (GPU or surfaceless)")
+  cmd->add_option("--camera", args->cameras, "Model camera(s) to render from")
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--height", args->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--out", args->out, "Output folder; writes CAMERA_rgb.png, CAMERA_depth.png, CAMERA_seg.png")
+  cmd->add_option("--backend", args->backend,
+                  "Renderer backend: osmesa (CPU) or egl (GPU or surfaceless)")
+      ->capture_default_str();
+  cmd->add_option("--width", args->width, "Image width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--out", args->out,
+                  "Output folder; writes CAMERA_rgb.png, CAMERA_depth.png, CAMERA_seg.png")
       ->capture_default_str();
   cmd->callback([args] { RunRender(*args); });
 }

@@ -22,7 +22,8 @@ cv::Mat DepthToColorMat(const sim::Frame& frame) {
   cv::Mat grey(frame.height(), frame.width(), CV_8UC1);
   for (int i = 0; i < frame.height() * frame.width(); ++i) {
     const float d = frame.depth[i];
-    grey.data[i] = d > 0 ? static_cast<std::uint8_t>(255.0f * (1.0f - d / std::max(max_depth, 1e-6f))) : 0;
+    grey.data[i] =
+        d > 0 ? static_cast<std::uint8_t>(255.0f * (1.0f - d / std::max(max_depth, 1e-6f))) : 0;
   }
   cv::Mat color;
   cv::applyColorMap(grey, color, cv::COLORMAP_TURBO);
@@ -37,7 +38,8 @@ cv::Mat SegmentationToColorMat(const sim::Frame& frame) {
     const int id = frame.geom_id[i];
     const unsigned h = id < 0 ? 0u : (static_cast<unsigned>(id) + 1u) * 2654435761u;
     cv::Vec3b& px = color.at<cv::Vec3b>(i / frame.width(), i % frame.width());
-    px = id < 0 ? cv::Vec3b(0, 0, 0) : cv::Vec3b(64 + (h >> 8) % 192, 64 + (h >> 16) % 192, 64 + (h >> 24) % 192);
+    px = id < 0 ? cv::Vec3b(0, 0, 0)
+                : cv::Vec3b(64 + (h >> 8) % 192, 64 + (h >> 16) % 192, 64 + (h >> 24) % 192);
   }
   return color;
 }
@@ -46,7 +48,8 @@ void WriteImageAtomic(const std::string& path, const cv::Mat& image) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + target.extension().string());
+  const fs::path temp = target.parent_path() /
+                        ("." + target.filename().string() + ".tmp" + target.extension().string());
   bool ok = false;
   try {
     ok = cv::imwrite(temp.string(), image);
@@ -55,7 +58,8 @@ void WriteImageAtomic(const std::string& path, const cv::Mat& image) {
   }
   if (!ok) {
     fs::remove(temp);
-    throw std::runtime_error(path + ": cannot write image (unsupported extension or unwritable folder)");
+    throw std::runtime_error(path +
+                             ": cannot write image (unsupported extension or unwritable folder)");
   }
   fs::rename(temp, target);
 }

@@ -21,7 +21,8 @@ MachineInfo CurrentMachine() {
   info.build_type = FFDTB_BUILD_TYPE;
   info.compiler = "gcc " __VERSION__;
   const int v = mj_version();
-  info.mujoco_version = std::to_string(v / 100) + "." + std::to_string(v / 10 % 10) + "." + std::to_string(v % 10);
+  info.mujoco_version =
+      std::to_string(v / 100) + "." + std::to_string(v / 10 % 10) + "." + std::to_string(v % 10);
   char host[256] = "";
   gethostname(host, sizeof(host) - 1);
   info.hostname = host;
@@ -29,8 +30,8 @@ MachineInfo CurrentMachine() {
 }
 
 std::string Describe(const MachineInfo& info) {
-  return info.cpu + " (" + std::to_string(info.logical_cores) + " logical cores), " + info.build_type + " build, " +
-         info.compiler + ", MuJoCo " + info.mujoco_version;
+  return info.cpu + " (" + std::to_string(info.logical_cores) + " logical cores), " +
+         info.build_type + " build, " + info.compiler + ", MuJoCo " + info.mujoco_version;
 }
 
 }  // namespace ffd::eval

@@ -6,9 +6,9 @@
 namespace ffd::eval {
 
 struct MachineInfo {
-  std::string cpu;          // model name from /proc/cpuinfo
+  std::string cpu;  // model name from /proc/cpuinfo
   int logical_cores = 0;
-  std::string build_type;   // CMAKE_BUILD_TYPE of this binary
+  std::string build_type;  // CMAKE_BUILD_TYPE of this binary
   std::string compiler;
   std::string mujoco_version;
   std::string hostname;

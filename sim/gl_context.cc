@@ -27,7 +27,8 @@ std::unique_ptr<GlContext> GlContext::Create(const std::string& backend) {
   std::string valid;
   for (const auto& name : CompiledBackends()) valid += (valid.empty() ? "" : ", ") + name;
   if (backend == "osmesa" || backend == "egl") {
-    throw RendererError("renderer backend '" + backend + "' was not compiled into this build; available: " + valid);
+    throw RendererError("renderer backend '" + backend +
+                        "' was not compiled into this build; available: " + valid);
   }
   throw RendererError("unknown renderer backend '" + backend + "'; valid backends: " + valid);
 }

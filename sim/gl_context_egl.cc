@@ -2,6 +2,8 @@
 // platform (llvmpipe on machines without a GPU). Which one ran is reported in platform().
 //
 // libEGL is loaded at run time (RTLD_GLOBAL), not linked; see gl_context_osmesa.cc for why.
+// No X11: this backend never opens a window, and the GPU box has no X headers.
+#define EGL_NO_X11
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <dlfcn.h>
@@ -38,7 +40,9 @@ class EglContext : public GlContext {
  public:
   EglContext() {
     void* library = dlopen("libEGL.so.1", RTLD_NOW | RTLD_GLOBAL);
-    if (!library) throw RendererError("renderer backend 'egl' failed: cannot load libEGL.so.1 (Debian package libegl1)");
+    if (!library)
+      throw RendererError(
+          "renderer backend 'egl' failed: cannot load libEGL.so.1 (Debian package libegl1)");
     Load(library, "eglGetProcAddress", &api_.GetProcAddress);
     Load(library, "eglInitialize", &api_.Initialize);
     Load(library, "eglTerminate", &api_.Terminate);
@@ -48,9 +52,10 @@ class EglContext : public GlContext {
     Load(library, "eglDestroyContext", &api_.DestroyContext);
     Load(library, "eglMakeCurrent", &api_.MakeCurrent);
     Load(library, "eglGetError", &api_.GetError);
-    api_.GetPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(api_.GetProcAddress("eglGetPlatformDisplayEXT"));
-    api_.QueryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(api_.GetProcAddress("eglQueryDevicesEXT"));
+    api_.GetPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        api_.GetProcAddress("eglGetPlatformDisplayEXT"));
+    api_.QueryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(api_.GetProcAddress("eglQueryDevicesEXT"));
     if (!api_.GetPlatformDisplay) Fail("eglGetPlatformDisplayEXT is not available");
 
     std::string tried;
@@ -58,13 +63,14 @@ class EglContext : public GlContext {
     EGLint count = 0;
     if (api_.QueryDevices && api_.QueryDevices(16, devices, &count)) {
       for (EGLint i = 0; i < count && context_ == EGL_NO_CONTEXT; ++i) {
-        TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr), "device " + std::to_string(i),
-                   &tried);
+        TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                   "device " + std::to_string(i), &tried);
       }
     }
     if (context_ == EGL_NO_CONTEXT) {
-      TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), "surfaceless",
-                 &tried);
+      TryDisplay(
+          api_.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+          "surfaceless", &tried);
     }
     if (context_ == EGL_NO_CONTEXT) Fail("no EGL display gave an OpenGL context (" + tried + ")");
   }
@@ -87,7 +93,9 @@ class EglContext : public GlContext {
   }
 
  private:
-  [[noreturn]] void Fail(const std::string& why) const { throw RendererError("renderer backend 'egl' failed: " + why); }
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw RendererError("renderer backend 'egl' failed: " + why);
+  }
 
   std::string ErrorCode() const {
     char code[16];
@@ -102,12 +110,26 @@ class EglContext : public GlContext {
       *tried += (tried->empty() ? "" : "; ") + name + ": " + why;
       if (display != EGL_NO_DISPLAY) api_.Terminate(display);
     };
-    if (display == EGL_NO_DISPLAY || !api_.Initialize(display, nullptr, nullptr)) return fail("cannot initialise");
+    if (display == EGL_NO_DISPLAY || !api_.Initialize(display, nullptr, nullptr))
+      return fail("cannot initialise");
     if (!api_.BindAPI(EGL_OPENGL_API)) return fail("no desktop OpenGL");
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE,   8, EGL_GREEN_SIZE,
-                                     8,                EGL_BLUE_SIZE,   8,              EGL_ALPHA_SIZE, 8,
-                                     EGL_DEPTH_SIZE,   24,              EGL_STENCIL_SIZE, 8,
-                                     EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_ALPHA_SIZE,
+                                     8,
+                                     EGL_DEPTH_SIZE,
+                                     24,
+                                     EGL_STENCIL_SIZE,
+                                     8,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_NONE};
     EGLConfig config;
     EGLint num_configs = 0;
     if (!api_.ChooseConfig(display, config_attribs, &config, 1, &num_configs) || num_configs < 1) {

@@ -31,19 +31,27 @@ class OsmesaContext : public GlContext {
     library_ = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_GLOBAL);
     if (!library_) library_ = dlopen("libOSMesa.so", RTLD_NOW | RTLD_GLOBAL);
     if (!library_) {
-      throw RendererError("renderer backend 'osmesa' failed: cannot load libOSMesa.so.8 (Debian package libosmesa6)");
+      throw RendererError(
+          "renderer backend 'osmesa' failed: cannot load libOSMesa.so.8 (Debian package "
+          "libosmesa6)");
     }
-    auto create = reinterpret_cast<CreateContextAttribsFn>(dlsym(library_, "OSMesaCreateContextAttribs"));
+    auto create =
+        reinterpret_cast<CreateContextAttribsFn>(dlsym(library_, "OSMesaCreateContextAttribs"));
     destroy_ = reinterpret_cast<DestroyContextFn>(dlsym(library_, "OSMesaDestroyContext"));
     make_current_ = reinterpret_cast<MakeCurrentFn>(dlsym(library_, "OSMesaMakeCurrent"));
     get_proc_address_ = reinterpret_cast<GetProcAddressFn>(dlsym(library_, "OSMesaGetProcAddress"));
     if (!create || !destroy_ || !make_current_ || !get_proc_address_) {
-      throw RendererError("renderer backend 'osmesa' failed: libOSMesa lacks OSMesaCreateContextAttribs (Mesa >= 12 needed)");
+      throw RendererError(
+          "renderer backend 'osmesa' failed: libOSMesa lacks OSMesaCreateContextAttribs (Mesa >= "
+          "12 needed)");
     }
-    const int attribs[] = {kOsmesaFormat,      kGlRgba, kOsmesaDepthBits, 24, kOsmesaStencilBits,
-                           8,                  kOsmesaProfile, kOsmesaCompatProfile, 0};
+    const int attribs[] = {
+        kOsmesaFormat,        kGlRgba, kOsmesaDepthBits, 24, kOsmesaStencilBits, 8, kOsmesaProfile,
+        kOsmesaCompatProfile, 0};
     context_ = create(attribs, nullptr);
-    if (!context_) throw RendererError("renderer backend 'osmesa' failed: OSMesaCreateContextAttribs returned null");
+    if (!context_)
+      throw RendererError(
+          "renderer backend 'osmesa' failed: OSMesaCreateContextAttribs returned null");
     MakeCurrent();
   }
   ~OsmesaContext() override {
@@ -53,7 +61,8 @@ class OsmesaContext : public GlContext {
   std::string backend() const override { return "osmesa"; }
   std::string platform() const override { return "offscreen"; }
   void MakeCurrent() override {
-    if (!make_current_(context_, buffer_.data(), kGlUnsignedByte, kDefaultBufferSize, kDefaultBufferSize)) {
+    if (!make_current_(context_, buffer_.data(), kGlUnsignedByte, kDefaultBufferSize,
+                       kDefaultBufferSize)) {
       throw RendererError("renderer backend 'osmesa' failed: OSMesaMakeCurrent");
     }
   }

@@ -10,7 +10,9 @@ namespace ffd::sim {
 void InstallMujocoHandlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mju_user_error = [](const char* message) { throw MujocoError(std::string("MuJoCo error: ") + message); };
+    mju_user_error = [](const char* message) {
+      throw MujocoError(std::string("MuJoCo error: ") + message);
+    };
     mju_user_warning = [](const char*) {};
   });
 }

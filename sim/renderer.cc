@@ -68,8 +68,8 @@ struct Renderer::Impl {
 Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
     : options_(options), impl_(std::make_unique<Impl>(model)) {
   if (options.width <= 0 || options.height <= 0 || options.width > 8192 || options.height > 8192) {
-    throw RendererError("renderer size must be within 1..8192 px, got " + std::to_string(options.width) + "x" +
-                        std::to_string(options.height));
+    throw RendererError("renderer size must be within 1..8192 px, got " +
+                        std::to_string(options.width) + "x" + std::to_string(options.height));
   }
   InstallMujocoHandlers();
   mjv_defaultScene(&impl_->scene);
@@ -114,10 +114,12 @@ Frame Renderer::Render(const WorldState& state, const CameraSpec& camera, unsign
   return frame;
 }
 
-void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigned channels, Frame* frame) {
+void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigned channels,
+                      Frame* frame) {
   Impl& im = *impl_;
   if (state.model().mj() != im.model.mj()) {
-    throw RendererError("Renderer::Render: the state belongs to another model than " + im.model.source());
+    throw RendererError("Renderer::Render: the state belongs to another model than " +
+                        im.model.source());
   }
   const int w = options_.width, h = options_.height;
   const size_t pixels = static_cast<size_t>(w) * h;
@@ -141,8 +143,9 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   const mjrRect viewport = {0, 0, w, h};
 
   // Camera pose and intrinsics from the GL camera MuJoCo just set up, so model and free cameras
-  // follow one path. OpenCV axes: x = forward x up (right), y = -up (down), z = forward.
-  const mjvGLCamera& gl_cam = im.scene.camera[0];
+  // follow one path. MuJoCo keeps two stereo eyes ipd apart and renders mono from their average.
+  // OpenCV axes: x = forward x up (right), y = -up (down), z = forward.
+  const mjvGLCamera gl_cam = mjv_averageCamera(&im.scene.camera[0], &im.scene.camera[1]);
   const Eigen::Vector3d forward(gl_cam.forward[0], gl_cam.forward[1], gl_cam.forward[2]);
   const Eigen::Vector3d up(gl_cam.up[0], gl_cam.up[1], gl_cam.up[2]);
   Eigen::Matrix3d R;
@@ -151,7 +154,8 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   R.col(2) = forward.normalized();
   frame->T_world_camera = Eigen::Isometry3d::Identity();
   frame->T_world_camera.linear() = R;
-  frame->T_world_camera.translation() = Eigen::Vector3d(gl_cam.pos[0], gl_cam.pos[1], gl_cam.pos[2]);
+  frame->T_world_camera.translation() =
+      Eigen::Vector3d(gl_cam.pos[0], gl_cam.pos[1], gl_cam.pos[2]);
   const double znear = gl_cam.frustum_near, zfar = gl_cam.frustum_far;
   const double half_height = 0.5 * (gl_cam.frustum_top - gl_cam.frustum_bottom);
   Intrinsics& in = frame->intrinsics;
@@ -163,7 +167,8 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   in.cy = h * gl_cam.frustum_top / (gl_cam.frustum_top - gl_cam.frustum_bottom);
   frame->time = state.time();
 
-  const bool want_rgb = channels & kRgb, want_depth = channels & kDepth, want_seg = channels & kSegmentation;
+  const bool want_rgb = channels & kRgb, want_depth = channels & kDepth,
+             want_seg = channels & kSegmentation;
   frame->rgb.resize(want_rgb ? 3 * pixels : 0);
   frame->depth.resize(want_depth ? pixels : 0);
   frame->geom_id.resize(want_seg ? pixels : 0);
@@ -171,8 +176,8 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
 
   if (want_rgb || want_depth) {
     mjr_render(viewport, &im.scene, &im.context);
-    mjr_readPixels(want_rgb ? im.rgb_raw.data() : nullptr, want_depth ? im.depth_raw.data() : nullptr, viewport,
-                   &im.context);
+    mjr_readPixels(want_rgb ? im.rgb_raw.data() : nullptr,
+                   want_depth ? im.depth_raw.data() : nullptr, viewport, &im.context);
   }
   if (want_seg) {
     im.scene.flags[mjRND_SEGMENT] = 1;
@@ -185,7 +190,8 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
     im.segid_to_geom.assign(im.scene.ngeom + 1, -1);
     for (int i = 0; i < im.scene.ngeom; ++i) {
       const mjvGeom& g = im.scene.geoms[i];
-      if (g.objtype == mjOBJ_GEOM && g.segid >= 0 && g.segid < im.scene.ngeom) im.segid_to_geom[g.segid] = g.objid;
+      if (g.objtype == mjOBJ_GEOM && g.segid >= 0 && g.segid < im.scene.ngeom)
+        im.segid_to_geom[g.segid] = g.objid;
     }
   }
 
@@ -193,19 +199,23 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   const mjModel* m = state.mj_model();
   for (int row = 0; row < h; ++row) {
     const size_t src = static_cast<size_t>(h - 1 - row) * w, dst = static_cast<size_t>(row) * w;
-    if (want_rgb) std::memcpy(&frame->rgb[3 * dst], &im.rgb_raw[3 * src], 3 * static_cast<size_t>(w));
+    if (want_rgb)
+      std::memcpy(&frame->rgb[3 * dst], &im.rgb_raw[3 * src], 3 * static_cast<size_t>(w));
     if (want_depth) {
       for (int col = 0; col < w; ++col) {
         const double d = im.depth_raw[src + col];
         // Perspective depth buffer in [0, 1] to metres along the optical axis.
-        frame->depth[dst + col] = d >= 1.0 ? 0.0f : static_cast<float>(znear * zfar / (zfar - d * (zfar - znear)));
+        frame->depth[dst + col] =
+            d >= 1.0 ? 0.0f : static_cast<float>(znear * zfar / (zfar - d * (zfar - znear)));
       }
     }
     if (want_seg) {
       for (int col = 0; col < w; ++col) {
         const std::uint8_t* c = &im.seg_raw[3 * (src + col)];
         const int segid = (c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
-        const int geom = (segid >= 0 && segid < static_cast<int>(im.segid_to_geom.size())) ? im.segid_to_geom[segid] : -1;
+        const int geom = (segid >= 0 && segid < static_cast<int>(im.segid_to_geom.size()))
+                             ? im.segid_to_geom[segid]
+                             : -1;
         frame->geom_id[dst + col] = geom;
         frame->body_id[dst + col] = geom >= 0 ? m->geom_bodyid[geom] : -1;
       }

@@ -28,11 +28,11 @@ struct RendererOptions {
 
 // Where to look from: a camera of the model, or a free camera orbiting a point.
 struct CameraSpec {
-  std::string name;                          // model camera name; empty for a free camera
+  std::string name;                                  // model camera name; empty for a free camera
   Eigen::Vector3d lookat = Eigen::Vector3d::Zero();  // free camera: m
-  double distance = 2;                       // free camera: m
-  double azimuth_deg = 90;                   // free camera
-  double elevation_deg = -20;                // free camera
+  double distance = 2;                               // free camera: m
+  double azimuth_deg = 90;                           // free camera
+  double elevation_deg = -20;                        // free camera
   static CameraSpec Named(const std::string& name);
   static CameraSpec Free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
                          double elevation_deg);
@@ -46,7 +46,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the requested channels (a mask of Channel values) of `state` as seen by `camera`.
-  Frame Render(const WorldState& state, const CameraSpec& camera, unsigned channels = kRgb | kDepth);
+  Frame Render(const WorldState& state, const CameraSpec& camera,
+               unsigned channels = kRgb | kDepth);
   // Same, reusing `frame`'s buffers (no allocation per frame in the episode loop).
   void Render(const WorldState& state, const CameraSpec& camera, unsigned channels, Frame* frame);
 

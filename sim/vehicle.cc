@@ -34,7 +34,8 @@ Vehicle Vehicle::Find(const WorldModel& model) {
   v.grasp_site = model.SiteId("grasp_center");
   const int home = mj_name2id(m, mjOBJ_NUMERIC, "vehicle_home_arm");
   if (home < 0 || m->numeric_size[home] != kNumArmJoints) {
-    throw ModelError(model.source() + ": custom numeric 'vehicle_home_arm' with 3 values is missing");
+    throw ModelError(model.source() +
+                     ": custom numeric 'vehicle_home_arm' with 3 values is missing");
   }
   for (int i = 0; i < kNumArmJoints; ++i) v.home_arm[i] = m->numeric_data[m->numeric_adr[home] + i];
   v.mass = model.SubtreeMass(v.root_body);
@@ -53,7 +54,8 @@ void Vehicle::SetHomePose(WorldState* state) const {
   mj_forward(m, d);
 }
 
-void Vehicle::SetRotorThrust(WorldState* state, double thrust_per_rotor, bool settle_motor_lag) const {
+void Vehicle::SetRotorThrust(WorldState* state, double thrust_per_rotor,
+                             bool settle_motor_lag) const {
   const mjModel* m = state->mj_model();
   mjData* d = state->mj_data();
   for (int a : rotor_actuators) {

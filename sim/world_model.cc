@@ -20,7 +20,8 @@ struct VfsDeleter {
 
 void AddToVfs(mjVFS* vfs, const std::string& file_name, const std::string& bytes) {
   if (mj_makeEmptyFileVFS(vfs, file_name.c_str(), static_cast<int>(bytes.size())) != 0) {
-    throw ModelError("cannot add '" + file_name + "' to MuJoCo's virtual file system (full or duplicate)");
+    throw ModelError("cannot add '" + file_name +
+                     "' to MuJoCo's virtual file system (full or duplicate)");
   }
   int index = mj_findFileVFS(vfs, file_name.c_str());
   std::memcpy(vfs->filedata[index], bytes.data(), bytes.size());
@@ -36,10 +37,12 @@ std::shared_ptr<const mjModel> Compile(const char* file_name, const mjVFS* vfs,
   }
   if (!(options.physics_hz > 0)) {
     mj_deleteModel(raw);
-    throw ModelError(source + ": physics_hz must be > 0, got " + std::to_string(options.physics_hz));
+    throw ModelError(source + ": physics_hz must be > 0, got " +
+                     std::to_string(options.physics_hz));
   }
   raw->opt.timestep = 1.0 / options.physics_hz;
-  return std::shared_ptr<const mjModel>(raw, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
+  return std::shared_ptr<const mjModel>(
+      raw, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
 }
 
 }  // namespace
@@ -72,8 +75,8 @@ WorldModel::WorldModel(std::shared_ptr<const mjModel> model, std::string source)
     weld.name = numeric_name + prefix_len;
     weld.equality_id = mj_name2id(m, mjOBJ_EQUALITY, weld.name.c_str());
     if (weld.equality_id < 0) {
-      throw ModelError(source_ + ": custom numeric '" + numeric_name + "' names no equality constraint '" +
-                       weld.name + "'");
+      throw ModelError(source_ + ": custom numeric '" + numeric_name +
+                       "' names no equality constraint '" + weld.name + "'");
     }
     if (m->eq_type[weld.equality_id] != mjEQ_WELD) {
       throw ModelError(source_ + ": breakable constraint '" + weld.name + "' must be a weld");
@@ -81,7 +84,8 @@ WorldModel::WorldModel(std::shared_ptr<const mjModel> model, std::string source)
     const int size = m->numeric_size[i];
     const mjtNum* data = m->numeric_data + m->numeric_adr[i];
     if (size < 1 || !(data[0] > 0)) {
-      throw ModelError(source_ + ": '" + numeric_name + "' needs data=\"MAX_FORCE [MAX_TORQUE]\" with MAX_FORCE > 0");
+      throw ModelError(source_ + ": '" + numeric_name +
+                       "' needs data=\"MAX_FORCE [MAX_TORQUE]\" with MAX_FORCE > 0");
     }
     weld.max_force = data[0];
     weld.max_torque = size >= 2 ? data[1] : 0.0;
@@ -95,15 +99,27 @@ int WorldModel::IdOrThrow(int type, const std::string& name, const char* what) c
   return id;
 }
 
-int WorldModel::BodyId(const std::string& name) const { return IdOrThrow(mjOBJ_BODY, name, "body"); }
-int WorldModel::GeomId(const std::string& name) const { return IdOrThrow(mjOBJ_GEOM, name, "geom"); }
-int WorldModel::CameraId(const std::string& name) const { return IdOrThrow(mjOBJ_CAMERA, name, "camera"); }
+int WorldModel::BodyId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_BODY, name, "body");
+}
+int WorldModel::GeomId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_GEOM, name, "geom");
+}
+int WorldModel::CameraId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_CAMERA, name, "camera");
+}
 int WorldModel::ActuatorId(const std::string& name) const {
   return IdOrThrow(mjOBJ_ACTUATOR, name, "actuator");
 }
-int WorldModel::SensorId(const std::string& name) const { return IdOrThrow(mjOBJ_SENSOR, name, "sensor"); }
-int WorldModel::SiteId(const std::string& name) const { return IdOrThrow(mjOBJ_SITE, name, "site"); }
-int WorldModel::JointId(const std::string& name) const { return IdOrThrow(mjOBJ_JOINT, name, "joint"); }
+int WorldModel::SensorId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_SENSOR, name, "sensor");
+}
+int WorldModel::SiteId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_SITE, name, "site");
+}
+int WorldModel::JointId(const std::string& name) const {
+  return IdOrThrow(mjOBJ_JOINT, name, "joint");
+}
 
 double WorldModel::SubtreeMass(int body_id) const {
   if (body_id < 0 || body_id >= model_->nbody) throw ModelError(source_ + ": body id out of range");

@@ -1,12 +1,13 @@
 // The immutable description of a simulated world, compiled once from MJCF and shared read-only by
-// every episode and thread (MuJoCo's mjModel / mjData split; see ../shared/design/STYLE.md, rule 1).
+// every episode and thread (MuJoCo's mjModel / mjData split; see ../shared/design/STYLE.md, rule
+// 1).
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <map>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,10 @@ class ModelError : public std::runtime_error {
 // Declared in MJCF as <custom><numeric name="breakable:EQ_NAME" data="MAX_FORCE [MAX_TORQUE]"/>,
 // so the file alone says which constraints can break and how hard.
 struct BreakableWeld {
-  int equality_id = -1;      // index into mjModel::eq_*
-  std::string name;          // the equality constraint's name
-  double max_force = 0;      // N, norm of the linear constraint force
-  double max_torque = 0;     // N m, norm of the angular constraint force; 0 = not checked
+  int equality_id = -1;   // index into mjModel::eq_*
+  std::string name;       // the equality constraint's name
+  double max_force = 0;   // N, norm of the linear constraint force
+  double max_torque = 0;  // N m, norm of the angular constraint force; 0 = not checked
 };
 
 struct LoadOptions {

@@ -21,7 +21,8 @@ bool AllFinite(const mjtNum* values, int n) {
 WorldState::WorldState(const WorldModel& model) : shared_(model) {
   model_ = mj_copyModel(nullptr, model.mj());
   data_ = mj_makeData(model_);
-  if (!model_ || !data_) throw std::runtime_error(model.source() + ": out of memory creating state");
+  if (!model_ || !data_)
+    throw std::runtime_error(model.source() + ": out of memory creating state");
   welds_.resize(model.breakable_welds().size());
   Reset();
 }
@@ -31,7 +32,9 @@ WorldState::~WorldState() {
   if (model_) mj_deleteModel(model_);
 }
 
-WorldState::WorldState(WorldState&& other) noexcept : shared_(other.shared_) { *this = std::move(other); }
+WorldState::WorldState(WorldState&& other) noexcept : shared_(other.shared_) {
+  *this = std::move(other);
+}
 
 WorldState& WorldState::operator=(WorldState&& other) noexcept {
   if (this == &other) return *this;
@@ -110,8 +113,9 @@ void WorldState::AfterStep() {
 
 void Step(const WorldModel& model, WorldState* state, const std::vector<double>& ctrl) {
   if (static_cast<int>(ctrl.size()) != state->model_->nu) {
-    throw std::invalid_argument(model.source() + ": Step got " + std::to_string(ctrl.size()) +
-                                " actuator commands, the model has nu = " + std::to_string(state->model_->nu));
+    throw std::invalid_argument(
+        model.source() + ": Step got " + std::to_string(ctrl.size()) +
+        " actuator commands, the model has nu = " + std::to_string(state->model_->nu));
   }
   std::copy(ctrl.begin(), ctrl.end(), state->data_->ctrl);
   Step(model, state);
@@ -119,7 +123,8 @@ void Step(const WorldModel& model, WorldState* state, const std::vector<double>&
 
 void Step(const WorldModel& model, WorldState* state) {
   if (model.mj() != state->shared_.mj()) {
-    throw std::invalid_argument("Step: the state was made from another WorldModel than " + model.source());
+    throw std::invalid_argument("Step: the state was made from another WorldModel than " +
+                                model.source());
   }
   mj_step(state->model_, state->data_);
   state->AfterStep();

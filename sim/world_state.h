@@ -14,10 +14,10 @@ namespace ffd::sim {
 // Simulator anomalies counted while stepping, never thrown: an episode that diverges ends with a
 // status and the run goes on (ARCHITECTURE.md, error tiers).
 struct SimHealth {
-  int unstable_steps = 0;     // MuJoCo's bad-qacc warning: the solver diverged and reset mjData
-  int bad_state_steps = 0;    // NaN or huge values in qpos / qvel, ours or MuJoCo's checks
-  int contact_overflow = 0;   // contact or constraint buffers full (contacts were dropped)
-  int bad_ctrl_steps = 0;     // NaN commands rejected by MuJoCo
+  int unstable_steps = 0;    // MuJoCo's bad-qacc warning: the solver diverged and reset mjData
+  int bad_state_steps = 0;   // NaN or huge values in qpos / qvel, ours or MuJoCo's checks
+  int contact_overflow = 0;  // contact or constraint buffers full (contacts were dropped)
+  int bad_ctrl_steps = 0;    // NaN commands rejected by MuJoCo
   bool Diverged() const { return unstable_steps > 0 || bad_state_steps > 0; }
 };
 

@@ -21,7 +21,7 @@
         <geom type="capsule" size="0.014" rgba="0.55 0.57 0.6 1"/>
       </default>
       <default class="am_servo">
-        <joint type="hinge" axis="0 1 0" damping="0.6" armature="0.01"/>
+        <joint type="hinge" axis="0 1 0" damping="3" armature="0.02"/>
       </default>
       <default class="am_finger">
         <joint type="slide" axis="0 1 0" range="0 0.048" damping="2" armature="0.002"/>
@@ -121,9 +121,9 @@
   <actuator>
     <!-- MuJoCo wants stateless actuators first: the servos, then the rotors with their motor lag. -->
     <!-- Arm servos: position control (rad), torque limits of hobby-grade smart servos (N m). -->
-    <position name="shoulder" joint="shoulder" kp="40" ctrlrange="-0.6 1.9" forcerange="-6 6"/>
-    <position name="elbow" joint="elbow" kp="30" ctrlrange="-2.2 2.2" forcerange="-4 4"/>
-    <position name="wrist" joint="wrist" kp="12" ctrlrange="-1.6 1.6" forcerange="-2 2"/>
+    <position name="shoulder" joint="shoulder" kp="200" ctrlrange="-0.6 1.9" forcerange="-6 6"/>
+    <position name="elbow" joint="elbow" kp="150" ctrlrange="-2.2 2.2" forcerange="-4 4"/>
+    <position name="wrist" joint="wrist" kp="60" ctrlrange="-1.6 1.6" forcerange="-2 2"/>
     <!-- Gripper: finger travel in m (0 open, 100 mm apart; 0.048 closed), grip force limit 10 N. -->
     <position name="gripper" joint="finger_left" kp="400" ctrlrange="0 0.048" forcerange="-10 10"/>
     <!-- Rotors: ctrl is the commanded thrust (N) of each rotor, 0 to 14 N (thrust-to-weight 2.4).
