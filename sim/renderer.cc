@@ -71,6 +71,10 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
     throw RendererError("renderer size must be within 1..8192 px, got " +
                         std::to_string(options.width) + "x" + std::to_string(options.height));
   }
+  if (!(options.max_depth > 0)) {
+    throw RendererError("renderer max_depth must be > 0 m, got " +
+                        std::to_string(options.max_depth));
+  }
   InstallMujocoHandlers();
   mjv_defaultScene(&impl_->scene);
   mjr_defaultContext(&impl_->context);
@@ -199,14 +203,14 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   const mjModel* m = state.mj_model();
   for (int row = 0; row < h; ++row) {
     const size_t src = static_cast<size_t>(h - 1 - row) * w, dst = static_cast<size_t>(row) * w;
-    if (want_rgb)
+    if (want_rgb) {
       std::memcpy(&frame->rgb[3 * dst], &im.rgb_raw[3 * src], 3 * static_cast<size_t>(w));
+    }
     if (want_depth) {
       for (int col = 0; col < w; ++col) {
-        const double d = im.depth_raw[src + col];
         // Perspective depth buffer in [0, 1] to metres along the optical axis.
-        frame->depth[dst + col] =
-            d >= 1.0 ? 0.0f : static_cast<float>(znear * zfar / (zfar - d * (zfar - znear)));
+        const double z = znear * zfar / (zfar - im.depth_raw[src + col] * (zfar - znear));
+        frame->depth[dst + col] = z > options_.max_depth ? 0.0f : static_cast<float>(z);
       }
     }
     if (want_seg) {

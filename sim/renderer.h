@@ -24,6 +24,9 @@ struct RendererOptions {
   bool shadows = true;             // lights with castshadow cast them; a priced option on llvmpipe
   bool reflections = false;        // reflective materials
   int extra_geoms = 500;           // room in the visual scene beyond the model's geoms (decor)
+  // Depth sensor range (m along the optical axis): farther pixels read 0, as a RealSense does.
+  // It also keeps the skybox, which MuJoCo draws as a finite surface, out of the depth image.
+  double max_depth = 20;
 };
 
 // Where to look from: a camera of the model, or a free camera orbiting a point.

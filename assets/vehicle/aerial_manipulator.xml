@@ -54,17 +54,17 @@
       <geom name="rotor_disc_fr" type="cylinder" pos=" 0.18 -0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
       <geom name="rotor_disc_bl" type="cylinder" pos="-0.18  0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
       <geom name="rotor_disc_br" type="cylinder" pos="-0.18 -0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
-      <site name="rotor_fl" pos=" 0.18  0.18 0.047" size="0.01"/>
-      <site name="rotor_fr" pos=" 0.18 -0.18 0.047" size="0.01"/>
-      <site name="rotor_bl" pos="-0.18  0.18 0.047" size="0.01"/>
-      <site name="rotor_br" pos="-0.18 -0.18 0.047" size="0.01"/>
+      <site name="rotor_fl" pos=" 0.18  0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_fr" pos=" 0.18 -0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_bl" pos="-0.18  0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_br" pos="-0.18 -0.18 0.047" size="0.01" group="3"/>
       <!-- Landing skids, tall enough to clear the arm in its home pose. -->
       <geom name="leg_l" type="capsule" fromto="0 0.09 -0.02 0 0.13 -0.25" size="0.008" mass="0.04"/>
       <geom name="leg_r" type="capsule" fromto="0 -0.09 -0.02 0 -0.13 -0.25" size="0.008" mass="0.04"/>
       <geom name="skid_l" type="capsule" fromto="-0.12 0.13 -0.25 0.12 0.13 -0.25" size="0.01" mass="0.03"/>
       <geom name="skid_r" type="capsule" fromto="-0.12 -0.13 -0.25 0.12 -0.13 -0.25" size="0.01" mass="0.03"/>
       <!-- IMU at the centre plate. -->
-      <site name="imu" pos="0 0 0" size="0.01"/>
+      <site name="imu" pos="0 0 0" size="0.01" group="3"/>
       <!-- RGB-D camera (RealSense D435 colour stream: 69 deg horizontal field of view; at
            320x256 that is fovy = 2 atan(tan(34.5 deg) / 1.25) = 57.6 deg), on the front of the
            plate above the arm, pitched down 20 deg so the gripper's workspace is in view. -->

@@ -140,13 +140,25 @@ TEST_P(RendererTest, FreeCameraSeesBackgroundAsMinusOneAndNoDepth) {
   options.width = kWidth;
   options.height = kHeight;
   Renderer renderer(model_, options);
-  // Looking up into the empty sky from below the scene's top.
+  // Looking up into the empty sky (no skybox in this model) from below the scene's top.
   const Frame frame =
       renderer.Render(state_, CameraSpec::Free({0, 0, 4}, 1.0, 0, 60), kDepth | kSegmentation);
   const size_t center = static_cast<size_t>(kHeight / 2) * kWidth + kWidth / 2;
   EXPECT_EQ(frame.geom_id[center], -1);
   EXPECT_EQ(frame.body_id[center], -1);
   EXPECT_EQ(frame.depth[center], 0.0f);
+}
+
+TEST_P(RendererTest, DepthBeyondSensorRangeReadsZero) {
+  RendererOptions options;
+  options.backend = GetParam();
+  options.width = kWidth;
+  options.height = kHeight;
+  options.max_depth = 2.0;  // the floor (3 m) is out of range, the top of the ball (1.5 m) is not
+  Renderer renderer(model_, options);
+  const Frame frame = renderer.Render(state_, CameraSpec::Named("top"), kDepth);
+  EXPECT_EQ(frame.depth[Index(frame, {2.5, 125.5})], 0.0f);
+  EXPECT_NEAR(frame.depth[Index(frame, ProjectWorld(frame, {0.4, -0.3, 1.5}))], 1.5, 0.015);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::Values("osmesa", "egl"),
