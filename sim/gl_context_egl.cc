@@ -1,4 +1,5 @@
-// EGL without a window: each GPU device (EGL_EXT_platform_device) in turn, then Mesa's surfaceless
+// EGL without a window: each GPU device (EGL_EXT_platform_device; Mesa's software device skipped)
+// in turn, then Mesa's surfaceless
 // platform (llvmpipe on machines without a GPU). Which one ran is reported in platform().
 //
 // libEGL is loaded at run time (RTLD_GLOBAL), not linked; see gl_context_osmesa.cc for why.
@@ -28,6 +29,7 @@ struct EglApi {
   decltype(&eglGetError) GetError = nullptr;
   PFNEGLGETPLATFORMDISPLAYEXTPROC GetPlatformDisplay = nullptr;
   PFNEGLQUERYDEVICESEXTPROC QueryDevices = nullptr;
+  PFNEGLQUERYDEVICESTRINGEXTPROC QueryDeviceString = nullptr;
 };
 
 template <typename Fn>
@@ -56,6 +58,8 @@ class EglContext : public GlContext {
         api_.GetProcAddress("eglGetPlatformDisplayEXT"));
     api_.QueryDevices =
         reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(api_.GetProcAddress("eglQueryDevicesEXT"));
+    api_.QueryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+        api_.GetProcAddress("eglQueryDeviceStringEXT"));
     if (!api_.GetPlatformDisplay) Fail("eglGetPlatformDisplayEXT is not available");
 
     std::string tried;
@@ -63,6 +67,7 @@ class EglContext : public GlContext {
     EGLint count = 0;
     if (api_.QueryDevices && api_.QueryDevices(16, devices, &count)) {
       for (EGLint i = 0; i < count && context_ == EGL_NO_CONTEXT; ++i) {
+        if (IsSoftwareDevice(devices[i])) continue;  // Mesa's llvmpipe: use surfaceless below
         TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
                    "device " + std::to_string(i), &tried);
       }
@@ -101,6 +106,13 @@ class EglContext : public GlContext {
     char code[16];
     std::snprintf(code, sizeof(code), "0x%04X", api_.GetError());
     return code;
+  }
+
+  bool IsSoftwareDevice(EGLDeviceEXT device) const {
+    if (!api_.QueryDeviceString) return false;
+    const char* extensions = api_.QueryDeviceString(device, EGL_EXTENSIONS);
+    return extensions &&
+           std::string(extensions).find("EGL_MESA_device_software") != std::string::npos;
   }
 
   // Initialises `display` and makes an OpenGL context current on it; on failure records why in
