@@ -1,6 +1,6 @@
 // EGL without a window: each GPU device (EGL_EXT_platform_device; Mesa's software device skipped)
-// in turn, then Mesa's surfaceless
-// platform (llvmpipe on machines without a GPU). Which one ran is reported in platform().
+// in turn, then Mesa's surfaceless platform (llvmpipe on machines without a GPU). Which one ran
+// is reported in platform().
 //
 // libEGL is loaded at run time (RTLD_GLOBAL), not linked; see gl_context_osmesa.cc for why.
 // No X11: this backend never opens a window, and the GPU box has no X headers.
