@@ -1,0 +1,49 @@
+// Boxes, ground truth and detections as the detection metrics see them. Boxes are x0 y0 x1 y1 in
+// pixels (ARCHITECTURE.md); COCO's x y w h appears only in eval/coco_io.h.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace ffd::eval {
+
+struct Box {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels, x1 >= x0, y1 >= y0
+
+  double Width() const { return x1 - x0; }
+  double Height() const { return y1 - y0; }
+  double Area() const { return Width() * Height(); }  // pixels^2
+  static Box FromXywh(double x, double y, double w, double h) { return {x, y, x + w, y + h}; }
+};
+
+// One ground-truth object of one image.
+struct GroundTruthBox {
+  int64_t id = 0;  // unique per dataset; only reported, never used for matching
+  int64_t image_id = 0;
+  int64_t category_id = 1;
+  Box bbox;
+  std::optional<double> area;  // pixels^2 for the size buckets (COCO: the annotation's "area",
+                               // which is the mask area); absent: the box area
+  bool iscrowd = false;        // a crowd region: matched by any number of detections, never counted
+  bool ignore = false;  // neither rewarded nor penalised (see EvalParams::honour_ignore_flag)
+  std::optional<double> visible_fraction;  // [0, 1], visible pixels / full silhouette
+  std::optional<double> distance_m;        // camera to object, m
+
+  double BucketArea() const { return area ? *area : bbox.Area(); }
+};
+
+// One scored detection of one image.
+struct Detection {
+  int64_t image_id = 0;
+  int64_t category_id = 1;
+  Box bbox;
+  double score = 0;  // higher is more confident; >= 0
+};
+
+// Throw std::invalid_argument naming `where` and the bad value when a box is not finite or has a
+// negative width or height, a score is NaN/infinite/negative, or an area is NaN/negative.
+void ValidateGroundTruth(const GroundTruthBox& gt, const std::string& where);
+void ValidateDetection(const Detection& dt, const std::string& where);
+
+}  // namespace ffd::eval
