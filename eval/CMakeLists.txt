@@ -2,9 +2,17 @@
 # module together). Parts needing packages that are absent are left out, so the renderer benchmark
 # still builds on a bare GPU machine.
 add_library(ffd_eval
+  bench_metrics.cc
   cli.cc
   cli_bench.cc
+  cli_eval_detections.cc
+  coco_evaluator.cc
+  coco_io.cc
+  coco_params.cc
+  coco_summary.cc
+  detection_types.cc
   machine_info.cc
+  pr_curves.cc
 )
 target_include_directories(ffd_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ffd_eval PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -10,6 +10,7 @@ namespace ffd::eval {
 std::vector<CommandEntry> Commands() {
   std::vector<CommandEntry> commands = {
       {"bench", AddBenchCommand},
+      {"eval-detections", AddEvalDetectionsCommand},
 #ifdef FFDTB_HAVE_OPENCV
       {"render", AddRenderCommand},
 #endif

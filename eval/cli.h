@@ -25,6 +25,9 @@ int RunCli(int argc, char** argv);
 // Subcommands, one per file (cli_<name>.cc).
 void AddRenderCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddEvalDetectionsCommand(CLI::App& app);
+// Benchmarks under `ffdtb bench`, one per file (bench_<name>.cc).
+void AddMetricsBench(CLI::App& bench);
 
 // The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
 // from any directory without an install step.

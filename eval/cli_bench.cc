@@ -144,6 +144,7 @@ void AddBenchCommand(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures with machine and build details");
   bench->require_subcommand(1);
   AddRenderBench(*bench);
+  AddMetricsBench(*bench);
 }
 
 }  // namespace ffd::eval

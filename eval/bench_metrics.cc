@@ -1,0 +1,142 @@
+// ffdtb bench metrics: the COCO-style evaluator on synthetic, seeded dense scenes (many fruit per
+// image), timing per-image evaluation (AddFrame) and accumulation (Evaluate) separately.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+
+#include "eval/cli.h"
+#include "eval/coco_evaluator.h"
+#include "eval/coco_summary.h"
+#include "eval/machine_info.h"
+
+namespace ffd::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct MetricsBenchArgs {
+  int images = 10000;
+  int gt_per_image = 50;
+  int dets_per_image = 300;
+  int categories = 1;
+  int max_dets = 100;
+  std::string sizes = "paper";
+  unsigned seed = 1;
+};
+
+// One synthetic image: fruit of log-uniform size (4 to 120 px) in a 1280 x 960 frame with random
+// visibility and distance, one crowd region, and detections that are jittered copies of most fruit
+// plus random clutter, scores higher for the copies.
+void MakeImage(const MetricsBenchArgs& args, int64_t image_id, std::mt19937& rng,
+               std::vector<GroundTruthBox>* gt, std::vector<Detection>* dt) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> category(1, args.categories);
+  auto random_box = [&](double side) {
+    const double aspect = 0.8 + 0.45 * unit(rng);
+    const double w = side * aspect, h = side / aspect;
+    const double x = unit(rng) * (1280 - w), y = unit(rng) * (960 - h);
+    return Box{x, y, x + w, y + h};
+  };
+  gt->clear();
+  dt->clear();
+  for (int i = 0; i < args.gt_per_image; ++i) {
+    GroundTruthBox g;
+    g.id = image_id * args.gt_per_image + i + 1;
+    g.image_id = image_id;
+    g.category_id = category(rng);
+    g.bbox = random_box(4.0 * std::pow(30.0, unit(rng)));
+    g.iscrowd = i == 0;
+    g.visible_fraction = unit(rng);
+    g.distance_m = 0.3 + 5.7 * unit(rng);
+    gt->push_back(g);
+  }
+  std::normal_distribution<double> jitter(0.0, 0.08);
+  for (const auto& g : *gt) {
+    const int copies = unit(rng) < 0.85 ? 1 + static_cast<int>(unit(rng) * 3) : 0;
+    for (int c = 0; c < copies && static_cast<int>(dt->size()) < args.dets_per_image; ++c) {
+      const double w = g.bbox.Width(), h = g.bbox.Height();
+      const double x0 = g.bbox.x0 + w * jitter(rng), y0 = g.bbox.y0 + h * jitter(rng);
+      const double x1 = std::max(x0, g.bbox.x1 + w * jitter(rng)),
+                   y1 = std::max(y0, g.bbox.y1 + h * jitter(rng));
+      dt->push_back({image_id,
+                     unit(rng) < 0.9 ? g.category_id : category(rng),
+                     {x0, y0, x1, y1},
+                     0.3 + 0.7 * unit(rng)});
+    }
+  }
+  while (static_cast<int>(dt->size()) < args.dets_per_image) {
+    dt->push_back(
+        {image_id, category(rng), random_box(4.0 * std::pow(30.0, unit(rng))), 0.6 * unit(rng)});
+  }
+}
+
+void RunMetricsBench(const MetricsBenchArgs& args) {
+  EvalParams params;
+  params.area_buckets = AreaBuckets(ParseSizePreset(args.sizes));
+  params.max_dets = {1, 10, args.max_dets};
+  Evaluator evaluator(params);
+  std::printf("machine  %s\n", Describe(CurrentMachine()).c_str());
+  std::printf(
+      "data     %d images x %d ground truth x %d detections, %d categories, seed %u "
+      "(std::mt19937)\n",
+      args.images, args.gt_per_image, args.dets_per_image, args.categories, args.seed);
+  std::printf(
+      "params   %zu IoU thresholds, %zu recall points, maxDets {1, 10, %d}, %zu buckets (%s sizes, "
+      "visible fraction, distance)\n",
+      params.iou_thresholds.size(), params.recall_thresholds.size(), args.max_dets,
+      params.AllBuckets().size(), args.sizes.c_str());
+
+  std::mt19937 rng(args.seed);
+  std::vector<GroundTruthBox> gt;
+  std::vector<Detection> dt;
+  double add_seconds = 0;
+  for (int i = 0; i < args.images; ++i) {
+    MakeImage(args, i + 1, rng, &gt, &dt);
+    const auto t0 = Clock::now();
+    evaluator.AddFrame(i + 1, gt, dt);
+    add_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  const auto t0 = Clock::now();
+  const EvalResult result = evaluator.Evaluate();
+  const double evaluate_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto summary = Summarize(result);
+
+  std::printf("AddFrame %8.3f s  (per-image matching, all images)\n", add_seconds);
+  std::printf("Evaluate %8.3f s  (accumulate: sort, precision/recall)\n", evaluate_seconds);
+  std::printf("total    %8.3f s  accumulate+evaluate (data generation excluded)\n",
+              add_seconds + evaluate_seconds);
+  std::printf("summary  AP %.3f  AP50 %.3f  AP75 %.3f  AR%d %.3f\n", summary[0].value,
+              summary[1].value, summary[2].value, args.max_dets, summary[8].value);
+}
+
+}  // namespace
+
+void AddMetricsBench(CLI::App& bench) {
+  auto args = std::make_shared<MetricsBenchArgs>();
+  CLI::App* cmd = bench.add_subcommand(
+      "metrics", "Seconds to evaluate COCO-style AP on synthetic dense images");
+  cmd->add_option("--images", args->images, "Images")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--gt-per-image", args->gt_per_image, "Ground-truth boxes per image")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--dets-per-image", args->dets_per_image, "Detections per image")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--categories", args->categories, "Categories")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--max-dets", args->max_dets, "Largest maxDets ({1, 10, N})")
+      ->capture_default_str()
+      ->check(CLI::Range(11, 1000000));
+  cmd->add_option("--sizes", args->sizes, "Size buckets: paper or coco")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "coco"}));
+  cmd->add_option("--seed", args->seed, "Seed of the synthetic data")->capture_default_str();
+  cmd->callback([args] { RunMetricsBench(*args); });
+}
+
+}  // namespace ffd::eval
