@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <random>
 
@@ -15,6 +16,12 @@ namespace ffd::eval {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct MetricsBenchArgs {
   int images = 10000;
@@ -91,22 +98,31 @@ void RunMetricsBench(const MetricsBenchArgs& args) {
   std::mt19937 rng(args.seed);
   std::vector<GroundTruthBox> gt;
   std::vector<Detection> dt;
-  double add_seconds = 0;
+  // Wall time and this process's CPU time: on a shared machine the CPU time is the stable figure.
+  double add_seconds = 0, add_cpu = 0;
   for (int i = 0; i < args.images; ++i) {
     MakeImage(args, i + 1, rng, &gt, &dt);
     const auto t0 = Clock::now();
+    const double c0 = CpuSeconds();
     evaluator.AddFrame(i + 1, gt, dt);
+    add_cpu += CpuSeconds() - c0;
     add_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   }
   const auto t0 = Clock::now();
+  const double c0 = CpuSeconds();
   const EvalResult result = evaluator.Evaluate();
+  const double evaluate_cpu = CpuSeconds() - c0;
   const double evaluate_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto summary = Summarize(result);
 
-  std::printf("AddFrame %8.3f s  (per-image matching, all images)\n", add_seconds);
-  std::printf("Evaluate %8.3f s  (accumulate: sort, precision/recall)\n", evaluate_seconds);
-  std::printf("total    %8.3f s  accumulate+evaluate (data generation excluded)\n",
-              add_seconds + evaluate_seconds);
+  std::printf("AddFrame %7.3f s wall %7.3f s CPU  (per-image matching, all images)\n", add_seconds,
+              add_cpu);
+  std::printf("Evaluate %7.3f s wall %7.3f s CPU  (accumulate: sort, precision/recall)\n",
+              evaluate_seconds, evaluate_cpu);
+  std::printf(
+      "total    %7.3f s wall %7.3f s CPU  accumulate+evaluate, one thread (data generation "
+      "excluded)\n",
+      add_seconds + evaluate_seconds, add_cpu + evaluate_cpu);
   std::printf("summary  AP %.3f  AP50 %.3f  AP75 %.3f  AR%d %.3f\n", summary[0].value,
               summary[1].value, summary[2].value, args.max_dets, summary[8].value);
 }

@@ -153,6 +153,7 @@ void Evaluator::AddImageCategory(int64_t image_id, int64_t category_id,
   state.segments.push_back({image_id, static_cast<uint32_t>(begin), static_cast<uint32_t>(nd)});
 
   std::vector<uint8_t> gt_ignored(ng);
+  const uint32_t all_thresholds = (1u << num_thresholds) - 1;
   std::vector<uint16_t> gt_taken(ng);  // bit t: taken at threshold t
   for (int a = 0; a < num_buckets; ++a) {
     const Bucket& bucket = buckets_[a];
@@ -162,9 +163,13 @@ void Evaluator::AddImageCategory(int64_t image_id, int64_t category_id,
     }
     std::fill(gt_taken.begin(), gt_taken.end(), 0);
     for (size_t d = 0; d < nd; ++d) {
-      uint32_t mark = 0;
       const bool outside =
           bucket.attribute == BucketAttribute::kArea && !bucket.Contains(dt_area[d]);
+      if (cand_begin[d] == cand_begin[d + 1]) {  // overlaps nothing: FP or, outside, ignored
+        state.marks[(begin + d) * num_buckets + a] = outside ? all_thresholds << kIgnoreShift : 0;
+        continue;
+      }
+      uint32_t mark = 0;
       for (int t = 0; t < num_thresholds; ++t) {
         const uint16_t bit = static_cast<uint16_t>(1u << t);
         double best = std::min(params_.iou_thresholds[t], 1 - 1e-10);
@@ -251,40 +256,48 @@ EvalResult Evaluator::Evaluate() const {
         if (e.rank < max_det) kept.push_back(e.detection);
       }
       const size_t nd = kept.size();
-      marks.resize(nd);
-      rc.resize(nd);
-      pr.resize(nd);
+      // Marks of the kept detections in score order, [i, A] (one gather, then strided scans).
+      marks.resize(nd * A);
+      for (size_t i = 0; i < nd; ++i) {
+        std::copy_n(&state.marks[static_cast<size_t>(kept[i]) * A], A, &marks[i * A]);
+      }
       for (int a = 0; a < A; ++a) {
         const int64_t npig = state.num_gt[a];
         if (npig == 0) continue;  // absent: stays -1
-        for (size_t i = 0; i < nd; ++i)
-          marks[i] = state.marks[static_cast<size_t>(kept[i]) * A + a];
         for (int t = 0; t < T; ++t) {
           const uint32_t tp_bit = 1u << t, ig_bit = tp_bit << kIgnoreShift;
+          // COCOeval computes rc = tp/npig and pr = tp/(tp+fp+eps) at every detection, makes pr
+          // monotone from the right and reads it at searchsorted(rc, r, 'left'). Recall only
+          // rises and precision only falls between true positives, so the first index with
+          // rc >= r (r > 0) is a true positive and the suffix maximum is attained at a true
+          // positive (or is pr[0] = 0 when the first detection is not one): evaluating the same
+          // expressions at true positives alone gives the same numbers.
           double tp = 0, fp = 0;
+          rc.clear();
+          pr.clear();
           for (size_t i = 0; i < nd; ++i) {
-            const uint32_t mark = marks[i];
-            if (!(mark & ig_bit)) {
-              if (mark & tp_bit) {
-                tp += 1;
-              } else {
-                fp += 1;
-              }
+            const uint32_t mark = marks[i * A + a];
+            if (mark & ig_bit) continue;
+            if (mark & tp_bit) {
+              tp += 1;
+              rc.push_back(tp / static_cast<double>(npig));
+              pr.push_back(tp / (fp + tp + DBL_EPSILON));  // np.spacing(1)
+            } else {
+              fp += 1;
             }
-            rc[i] = tp / static_cast<double>(npig);
-            pr[i] = tp / (fp + tp + DBL_EPSILON);  // np.spacing(1)
           }
-          result.recall[((static_cast<size_t>(t) * K + k) * A + a) * M + m] = nd ? rc[nd - 1] : 0.0;
-          for (size_t i = nd; i-- > 1;) {
+          result.recall[((static_cast<size_t>(t) * K + k) * A + a) * M + m] =
+              tp / static_cast<double>(npig);
+          const size_t n = rc.size();
+          for (size_t i = n; i-- > 1;) {
             if (pr[i] > pr[i - 1]) pr[i - 1] = pr[i];
           }
           size_t index = 0;
           for (int r = 0; r < R; ++r) {
             // np.searchsorted(rc, thr, side='left'); past the end, COCOeval leaves 0.
-            index = std::lower_bound(rc.begin() + index, rc.begin() + nd,
-                                     params_.recall_thresholds[r]) -
+            index = std::lower_bound(rc.begin() + index, rc.end(), params_.recall_thresholds[r]) -
                     rc.begin();
-            const double q = index < nd ? pr[index] : 0.0;
+            const double q = index < n ? pr[index] : 0.0;
             result.precision[(((static_cast<size_t>(t) * R + r) * K + k) * A + a) * M + m] = q;
           }
         }
