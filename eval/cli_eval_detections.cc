@@ -22,9 +22,15 @@ struct EvalDetectionsArgs {
   std::string out, pr_dir;
 };
 
-void PrintBreakdown(const char* title, const std::vector<BinScore>& bins) {
+void PrintBreakdown(const std::string& title, const std::vector<BinScore>& bins) {
   if (bins.empty()) return;
-  std::printf("%s\n", title);
+  int64_t total = 0;
+  for (const auto& bin : bins) total += bin.num_gt;
+  if (total == 0) {
+    std::printf("%s: no ground truth carries the attribute\n", title.c_str());
+    return;
+  }
+  std::printf("%s:\n", title.c_str());
   for (const auto& bin : bins) {
     std::printf("  %-22s gt %8lld   AP %6.3f   AP50 %6.3f   AR %6.3f\n", bin.interval.c_str(),
                 static_cast<long long>(bin.num_gt), bin.ap, bin.ap50, bin.ar);
@@ -67,9 +73,10 @@ void RunEvalDetections(const EvalDetectionsArgs& args) {
               params.area_buckets[3].IntervalString().c_str(), args.max_dets,
               args.pycocotools_headline ? ", headline AP at maxDets=100 (pycocotools)" : "");
   std::fputs(FormatSummary(result, summary).c_str(), stdout);
-  PrintBreakdown("AP by visible fraction (maxDets at the configured max):",
+  const std::string at = " (maxDets=" + std::to_string(args.max_dets) + ")";
+  PrintBreakdown("AP by visible fraction" + at,
                  Breakdown(result, BucketAttribute::kVisibleFraction));
-  PrintBreakdown("AP by distance, m:", Breakdown(result, BucketAttribute::kDistance));
+  PrintBreakdown("AP by distance in m" + at, Breakdown(result, BucketAttribute::kDistance));
 
   if (!args.pr_dir.empty()) {
     std::error_code error;

@@ -73,7 +73,7 @@ std::string PrCurveCsv(const EvalResult& result, const PrCurveSet& curves) {
 bool CanDrawPrCurves() { return true; }
 
 std::string PrCurvePng(const EvalResult& result, const PrCurveSet& curves) {
-  const int width = 640, height = 480, left = 60, right = 150, top = 40, bottom = 50;
+  const int width = 720, height = 480, left = 60, right = 190, top = 40, bottom = 50;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const int pw = width - left - right, ph = height - top - bottom;
   auto to_pixel = [&](double recall, double precision) {
@@ -111,8 +111,14 @@ std::string PrCurvePng(const EvalResult& result, const PrCurveSet& curves) {
       cv::line(image, to_pixel(result.params.recall_thresholds[r - 1], p0),
                to_pixel(result.params.recall_thresholds[r], p1), color, 2, cv::LINE_AA);
     }
-    char label[32];
-    std::snprintf(label, sizeof(label), "IoU %.2f", result.params.iou_thresholds[t]);
+    double sum = 0;
+    int count = 0;
+    for (double p : curves.precision[t]) {
+      if (p > -1) sum += p, ++count;
+    }
+    char label[48];
+    std::snprintf(label, sizeof(label), "IoU %.2f AP %.3f", result.params.iou_thresholds[t],
+                  count ? sum / count : -1.0);
     const cv::Point at(left + pw + 15, top + 10 + 20 * t);
     cv::line(image, at, at + cv::Point(20, 0), color, 2, cv::LINE_AA);
     cv::putText(image, label, at + cv::Point(26, 5), font, 0.45, cv::Scalar(0, 0, 0), 1,

@@ -27,7 +27,7 @@ std::string PrCurveCsv(const EvalResult& result, const PrCurveSet& curves);
 
 // True when PNG drawing is compiled in (OpenCV found).
 bool CanDrawPrCurves();
-// PNG bytes of the curves (640 x 480); throws std::runtime_error when !CanDrawPrCurves().
+// PNG bytes of the curves (720 x 480); throws std::runtime_error when !CanDrawPrCurves().
 std::string PrCurvePng(const EvalResult& result, const PrCurveSet& curves);
 
 // The files WritePrCurves writes, rendered in memory: (path in `dir`, bytes).
