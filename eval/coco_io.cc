@@ -14,15 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-json ParseJson(const std::string& text, const std::string& source) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                             e.what());
-  }
-}
-
 const json& Field(const json& entry, const char* key, const std::string& where) {
   const auto it = entry.find(key);
   if (it == entry.end()) throw std::invalid_argument(where + ": missing \"" + key + "\"");
@@ -124,10 +115,62 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   }
 }
 
-CocoGroundTruth ParseCocoGroundTruth(const std::string& text, const std::string& source) {
-  const json root = ParseJson(text, source);
+namespace {
+
+// Both readers parse with a callback that converts each annotation / detection as soon as its
+// object is complete and drops it from the DOM, so a results list of millions of detections never
+// exists as a JSON tree.
+template <typename Input>
+json ParseWithCallback(Input&& input, const std::string& source,
+                       const json::parser_callback_t& callback) {
+  try {
+    return json::parse(std::forward<Input>(input), callback);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
+                             e.what());
+  }
+}
+
+GroundTruthBox AnnotationFromJson(const json& a, const std::string& where) {
+  if (!a.is_object()) throw std::invalid_argument(where + ": must be an object, got " + a.dump());
+  GroundTruthBox box;
+  box.id = IntField(a, "id", where);
+  box.image_id = IntField(a, "image_id", where);
+  box.category_id = IntField(a, "category_id", where);
+  box.bbox = BboxField(a, where);
+  box.area = OptionalNumber(a, "area", where);
+  box.iscrowd = FlagField(a, "iscrowd", where);
+  box.ignore = FlagField(a, "ignore", where);
+  box.visible_fraction = OptionalNumber(a, "visible_fraction", where);
+  box.distance_m = OptionalNumber(a, "distance_m", where);
+  ValidateGroundTruth(box, where);
+  return box;
+}
+
+template <typename Input>
+CocoGroundTruth ParseGroundTruth(Input&& input, const std::string& source) {
   CocoGroundTruth gt;
   gt.source = source;
+  std::string section;  // the top-level key being parsed
+  auto where = [&] {
+    return source + ": annotations[" + std::to_string(gt.annotations.size()) + "]";
+  };
+  const json root = ParseWithCallback(
+      std::forward<Input>(input), source, [&](int depth, json::parse_event_t event, json& parsed) {
+        if (depth == 0 && event == json::parse_event_t::array_start) {
+          throw std::invalid_argument(source + ": COCO ground truth must be a JSON object");
+        }
+        if (depth == 1 && event == json::parse_event_t::key) section = parsed.get<std::string>();
+        if (depth != 2 || section != "annotations") return true;
+        if (event == json::parse_event_t::object_end) {
+          gt.annotations.push_back(AnnotationFromJson(parsed, where()));
+          return false;
+        }
+        if (event == json::parse_event_t::value || event == json::parse_event_t::array_end) {
+          throw std::invalid_argument(where() + ": must be an object, got " + parsed.dump());
+        }
+        return true;
+      });
   const json& images = ArrayField(root, "images", source);
   for (size_t i = 0; i < images.size(); ++i) {
     gt.image_ids.push_back(
@@ -142,71 +185,47 @@ CocoGroundTruth ParseCocoGroundTruth(const std::string& text, const std::string&
   }
   const json& categories = ArrayField(root, "categories", source);
   for (size_t i = 0; i < categories.size(); ++i) {
-    const std::string where = source + ": categories[" + std::to_string(i) + "]";
-    CocoCategory category{IntField(categories[i], "id", where), ""};
+    const std::string at = source + ": categories[" + std::to_string(i) + "]";
+    CocoCategory category{IntField(categories[i], "id", at), ""};
     if (const auto it = categories[i].find("name"); it != categories[i].end() && it->is_string()) {
       category.name = it->get<std::string>();
     }
     gt.categories.push_back(category);
   }
   std::sort(gt.categories.begin(), gt.categories.end(),
-            [](const auto& a, const auto& b) { return a.id < b.id; });
+            [](const auto& x, const auto& y) { return x.id < y.id; });
   for (size_t i = 1; i < gt.categories.size(); ++i) {
     if (gt.categories[i].id == gt.categories[i - 1].id) {
       throw std::invalid_argument(source + ": category id " + std::to_string(gt.categories[i].id) +
                                   " appears twice");
     }
   }
-  const json& annotations = ArrayField(root, "annotations", source);
-  gt.annotations.reserve(annotations.size());
-  for (size_t i = 0; i < annotations.size(); ++i) {
-    const json& a = annotations[i];
-    const std::string where = source + ": annotations[" + std::to_string(i) + "]";
-    if (!a.is_object()) throw std::invalid_argument(where + ": must be an object, got " + a.dump());
-    GroundTruthBox box;
-    box.id = IntField(a, "id", where);
-    box.image_id = IntField(a, "image_id", where);
-    box.category_id = IntField(a, "category_id", where);
-    box.bbox = BboxField(a, where);
-    box.area = OptionalNumber(a, "area", where);
-    box.iscrowd = FlagField(a, "iscrowd", where);
-    box.ignore = FlagField(a, "ignore", where);
-    box.visible_fraction = OptionalNumber(a, "visible_fraction", where);
-    box.distance_m = OptionalNumber(a, "distance_m", where);
+  ArrayField(root, "annotations", source);  // present and an array (its entries were taken out)
+  for (size_t i = 0; i < gt.annotations.size(); ++i) {
+    const GroundTruthBox& box = gt.annotations[i];
+    const std::string at = source + ": annotations[" + std::to_string(i) + "]";
     if (!std::binary_search(gt.image_ids.begin(), gt.image_ids.end(), box.image_id)) {
-      throw std::invalid_argument(where + ": image_id " + std::to_string(box.image_id) +
+      throw std::invalid_argument(at + ": image_id " + std::to_string(box.image_id) +
                                   " is not in \"images\"");
     }
     if (!std::binary_search(gt.categories.begin(), gt.categories.end(),
                             CocoCategory{box.category_id, ""},
                             [](const auto& x, const auto& y) { return x.id < y.id; })) {
-      throw std::invalid_argument(where + ": category_id " + std::to_string(box.category_id) +
+      throw std::invalid_argument(at + ": category_id " + std::to_string(box.category_id) +
                                   " is not in \"categories\"");
     }
-    ValidateGroundTruth(box, where);
-    gt.annotations.push_back(std::move(box));
   }
   return gt;
 }
 
-CocoGroundTruth ReadCocoGroundTruth(const std::string& path) {
-  return ParseCocoGroundTruth(ReadFile(path), path);
-}
-
-std::vector<Detection> ParseCocoDetections(const std::string& text, const std::string& source,
-                                           const CocoGroundTruth& gt,
-                                           int64_t* num_unknown_category) {
-  const json root = ParseJson(text, source);
-  if (!root.is_array()) {
-    throw std::invalid_argument(
-        source + ": detections must be a JSON array of {image_id, category_id, bbox, score}");
-  }
+template <typename Input>
+std::vector<Detection> ParseDetections(Input&& input, const std::string& source,
+                                       const CocoGroundTruth& gt, int64_t* num_unknown_category) {
   std::vector<Detection> detections;
-  detections.reserve(root.size());
   int64_t unknown_category = 0;
-  for (size_t i = 0; i < root.size(); ++i) {
-    const json& d = root[i];
-    const std::string where = source + ": [" + std::to_string(i) + "]";
+  size_t index = 0;
+  auto add = [&](const json& d) {
+    const std::string where = source + ": [" + std::to_string(index++) + "]";
     if (!d.is_object()) throw std::invalid_argument(where + ": must be an object, got " + d.dump());
     Detection det;
     det.image_id = IntField(d, "image_id", where);
@@ -222,17 +241,56 @@ std::vector<Detection> ParseCocoDetections(const std::string& text, const std::s
                             CocoCategory{det.category_id, ""},
                             [](const auto& x, const auto& y) { return x.id < y.id; })) {
       ++unknown_category;
-      continue;
+      return;
     }
     detections.push_back(det);
-  }
+  };
+  const json root = ParseWithCallback(
+      std::forward<Input>(input), source, [&](int depth, json::parse_event_t event, json& parsed) {
+        if (depth == 0 &&
+            (event == json::parse_event_t::object_start || event == json::parse_event_t::value)) {
+          throw std::invalid_argument(
+              source + ": detections must be a JSON array of {image_id, category_id, bbox, score}");
+        }
+        if (depth != 1) return true;
+        if (event == json::parse_event_t::object_end || event == json::parse_event_t::value ||
+            event == json::parse_event_t::array_end) {
+          add(parsed);
+          return false;
+        }
+        return true;
+      });
   if (num_unknown_category) *num_unknown_category = unknown_category;
   return detections;
 }
 
+std::ifstream OpenForReading(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open for reading");
+  return in;
+}
+
+}  // namespace
+
+CocoGroundTruth ParseCocoGroundTruth(const std::string& text, const std::string& source) {
+  return ParseGroundTruth(text, source);
+}
+
+CocoGroundTruth ReadCocoGroundTruth(const std::string& path) {
+  std::ifstream in = OpenForReading(path);
+  return ParseGroundTruth(in, path);
+}
+
+std::vector<Detection> ParseCocoDetections(const std::string& text, const std::string& source,
+                                           const CocoGroundTruth& gt,
+                                           int64_t* num_unknown_category) {
+  return ParseDetections(text, source, gt, num_unknown_category);
+}
+
 std::vector<Detection> ReadCocoDetections(const std::string& path, const CocoGroundTruth& gt,
                                           int64_t* num_unknown_category) {
-  return ParseCocoDetections(ReadFile(path), path, gt, num_unknown_category);
+  std::ifstream in = OpenForReading(path);
+  return ParseDetections(in, path, gt, num_unknown_category);
 }
 
 EvalResult EvaluateCoco(const CocoGroundTruth& gt, const std::vector<Detection>& detections,

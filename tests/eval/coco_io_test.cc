@@ -165,6 +165,17 @@ TEST(CocoIo, NegativeOrMissingBoxesAndScoresAreErrors) {
             "dt.json: [0]: missing \"score\"");
   EXPECT_EQ(message(R"({"image_id": 3, "category_id": 1, "bbox": [0, "a", 5, 5], "score": 1})"),
             "dt.json: [0]: \"bbox\" must be [x, y, w, h] (4 numbers), got [0,\"a\",5,5]");
+  EXPECT_EQ(message(R"(7)"), "dt.json: [0]: must be an object, got 7");
+  EXPECT_EQ(message(R"({"image_id": 3, "category_id": 1, "bbox": [0, 0, 5, 5], "score": 1}, [1])"),
+            "dt.json: [1]: must be an object, got [1]");
+  try {
+    ParseCocoDetections(R"({"image_id": 3})", "dt.json", gt);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "dt.json: detections must be a JSON array of {image_id, category_id, bbox, score}");
+  }
   // JSON has no NaN literal: a NaN written by a careless exporter is malformed JSON.
   try {
     ParseCocoDetections(
@@ -200,6 +211,12 @@ TEST(CocoIo, GroundTruthDefaultsAndUnknownCategories) {
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "gt.json: annotations[0]: image_id 6 is not in \"images\"");
+  }
+  try {
+    ParseCocoGroundTruth(R"({"images": [], "categories": [], "annotations": [3]})", "gt.json");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "gt.json: annotations[0]: must be an object, got 3");
   }
 }
 
