@@ -45,8 +45,9 @@ Box GridBox(double x0, double y0, double x1, double y1) {
   return {Grid(x0), Grid(y0), Grid(std::max(x0, x1)), Grid(std::max(y0, y1))};
 }
 
-// Writes the synthetic frames as COCO ground truth and a COCO results list, streaming (3M
-// detections need no DOM), through temporaries renamed at the end.
+// Writes the synthetic frames as COCO ground truth (with the "area" COCOeval needs: the box area)
+// and a COCO results list, streaming (3M detections need no DOM), through temporaries renamed at
+// the end.
 class CocoWriter {
  public:
   explicit CocoWriter(const std::string& dir)
@@ -65,11 +66,11 @@ class CocoWriter {
       std::snprintf(
           line, sizeof(line),
           "%s\n{\"id\": %lld, \"image_id\": %lld, \"category_id\": %lld, \"bbox\": [%.17g, "
-          "%.17g, %.17g, %.17g], \"iscrowd\": %d, \"visible_fraction\": %.17g, "
+          "%.17g, %.17g, %.17g], \"area\": %.17g, \"iscrowd\": %d, \"visible_fraction\": %.17g, "
           "\"distance_m\": %.17g}",
           gt_count_++ ? "," : "", static_cast<long long>(g.id), static_cast<long long>(g.image_id),
           static_cast<long long>(g.category_id), g.bbox.x0, g.bbox.y0, g.bbox.Width(),
-          g.bbox.Height(), g.iscrowd ? 1 : 0, g.visible_fraction.value_or(0),
+          g.bbox.Height(), g.bbox.Area(), g.iscrowd ? 1 : 0, g.visible_fraction.value_or(0),
           g.distance_m.value_or(0));
       gt_ << line;
     }

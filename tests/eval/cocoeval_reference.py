@@ -8,7 +8,7 @@ bisect_left is searchsorted(side='left'), and np.mean is numpy's pairwise summat
 seeded random COCO files (ties, crowds, empty images, area on bucket boundaries), runs the tool
 with --sizes coco --pycocotools-headline --pycocotools-ignore and compares the 12 stats.
 
-usage: cocoeval_reference.py FFDTB_BINARY WORK_DIR
+usage: cocoeval_reference.py FFDTB_BINARY WORK_DIR [GT_JSON DT_JSON]
 """
 import bisect
 import json
@@ -262,8 +262,13 @@ def main():
     ffdtb, work = sys.argv[1], sys.argv[2]
     os.makedirs(work, exist_ok=True)
     failures = 0
-    for seed in (1, 2, 3):
-        gt, dts = make_data(seed)
+    # Optional GT and DT paths: compare on those files instead of the generated ones.
+    given = sys.argv[3:5] if len(sys.argv) >= 5 else None
+    for seed in ((0,) if given else (1, 2, 3)):
+        if given:
+            gt, dts = (json.load(open(p)) for p in given)
+        else:
+            gt, dts = make_data(seed)
         with open(os.path.join(work, 'gt.json'), 'w') as f:
             json.dump(gt, f)
         with open(os.path.join(work, 'dt.json'), 'w') as f:
