@@ -346,6 +346,14 @@ TEST(CocoEvaluator, UnmatchedDetectionOutsideAreaBucketIsIgnored) {
   EXPECT_NEAR(Stat(result, "AP_L"), 1.0, kTol);
 }
 
+TEST(CocoEvaluator, NothingEvaluatedGivesMinusOneEverywhere) {
+  Evaluator evaluator;
+  evaluator.AddFrame(1, {}, {});
+  const EvalResult result = evaluator.Evaluate();
+  EXPECT_EQ(result.K(), 0);
+  for (const auto& line : Summarize(result)) EXPECT_EQ(line.value, -1.0) << line.key;
+}
+
 TEST(AreaBuckets, BoundariesFollowEachPreset) {
   // coco: COCOeval's closed intervals, so 32^2 is small and medium; paper: (10^2, 30^2] half-open.
   const auto coco = AreaBuckets(SizePreset::kCoco), paper = AreaBuckets(SizePreset::kPaper);
