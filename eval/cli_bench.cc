@@ -162,6 +162,7 @@ void AddBenchCommand(CLI::App& app) {
       "bench", "Benchmarks that print their figures with machine and build details");
   bench->require_subcommand(1);
   AddRenderBench(*bench);
+  AddMetricsBench(*bench);
 }
 
 }  // namespace ffd::eval
