@@ -106,6 +106,20 @@ void RunRenderBench(const RenderBenchArgs& args) {
                   1e3 * median);
       entry["fps"][mode.name] = 1.0 / median;
     }
+    // Cross-check the packed depth readback against MuJoCo's float readback on this GL.
+    options.float_depth_readback = true;
+    sim::Renderer reference(model, options);
+    const sim::Frame fast =
+        renderer->Render(state, sim::CameraSpec::Named(args.camera), sim::kDepth);
+    const sim::Frame slow =
+        reference.Render(state, sim::CameraSpec::Named(args.camera), sim::kDepth);
+    double max_diff = 0;
+    for (size_t i = 0; i < fast.depth.size(); ++i) {
+      max_diff = std::max(max_diff, static_cast<double>(std::abs(fast.depth[i] - slow.depth[i])));
+    }
+    std::printf("         depth check    max |packed - float readback| = %.2e m over %zu px\n",
+                max_diff, fast.depth.size());
+    entry["depth_readback_max_diff_m"] = max_diff;
     report["backends"][backend] = entry;
   }
 

@@ -80,11 +80,12 @@ class EglContext : public GlContext {
     if (context_ == EGL_NO_CONTEXT) Fail("no EGL display gave an OpenGL context (" + tried + ")");
   }
   ~EglContext() override {
+    // The display stays initialised: EGL hands every context on a platform the same display, and
+    // terminating it would end the other renderers' contexts too.
     if (context_ != EGL_NO_CONTEXT) {
       api_.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       api_.DestroyContext(display_, context_);
     }
-    if (display_ != EGL_NO_DISPLAY) api_.Terminate(display_);
   }
   std::string backend() const override { return "egl"; }
   std::string platform() const override { return platform_; }
@@ -116,11 +117,10 @@ class EglContext : public GlContext {
   }
 
   // Initialises `display` and makes an OpenGL context current on it; on failure records why in
-  // `tried` and leaves no display behind.
+  // `tried`.
   void TryDisplay(EGLDisplay display, const std::string& name, std::string* tried) {
     auto fail = [&](const std::string& why) {
       *tried += (tried->empty() ? "" : "; ") + name + ": " + why;
-      if (display != EGL_NO_DISPLAY) api_.Terminate(display);
     };
     if (display == EGL_NO_DISPLAY || !api_.Initialize(display, nullptr, nullptr))
       return fail("cannot initialise");

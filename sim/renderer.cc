@@ -6,6 +6,15 @@
 #include "sim/mujoco_errors.h"
 
 namespace ffd::sim {
+namespace {
+
+// OpenGL enums for the packed depth readback (values fixed by the OpenGL ABI).
+constexpr unsigned kGlReadFramebuffer = 0x8CA8, kGlDepthStencil = 0x84F9,
+                   kGlUnsignedInt248 = 0x84FA;
+using ReadPixelsFn = void (*)(int, int, int, int, unsigned, unsigned, void*);
+using BindFramebufferFn = void (*)(unsigned, unsigned);
+
+}  // namespace
 
 Eigen::Matrix3d Intrinsics::K() const {
   Eigen::Matrix3d k;
@@ -53,13 +62,22 @@ struct Renderer::Impl {
   mjvOption option;
   std::vector<std::uint8_t> rgb_raw, seg_raw;  // bottom-up, as GL reads them
   std::vector<float> depth_raw;
+  std::vector<std::uint32_t> depth_packed;  // 24-bit depth << 8 | stencil, bottom-up
   std::vector<std::int32_t> segid_to_geom;
+  // Depth is read as the buffer stores it (24-bit integers) rather than through mjr_readPixels'
+  // float conversion, which on NVIDIA costs more than the render itself (docs/benchmarks.md).
+  ReadPixelsFn read_pixels = nullptr;
+  BindFramebufferFn bind_framebuffer = nullptr;
 
   explicit Impl(const WorldModel& m) : model(m) {}
   ~Impl() {
     if (gl) {
-      gl->MakeCurrent();
-      mjr_freeContext(&context);
+      try {
+        gl->MakeCurrent();
+        mjr_freeContext(&context);
+      } catch (const std::exception&) {
+        // The context is already gone; its GL objects went with it.
+      }
     }
     mjv_freeScene(&scene);
   }
@@ -103,6 +121,10 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
   impl_->rgb_raw.resize(3 * pixels);
   impl_->seg_raw.resize(3 * pixels);
   impl_->depth_raw.resize(pixels);
+  impl_->depth_packed.resize(pixels);
+  impl_->read_pixels = reinterpret_cast<ReadPixelsFn>(impl_->gl->GetProcAddress("glReadPixels"));
+  impl_->bind_framebuffer =
+      reinterpret_cast<BindFramebufferFn>(impl_->gl->GetProcAddress("glBindFramebuffer"));
 }
 
 Renderer::~Renderer() = default;
@@ -178,10 +200,18 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   frame->geom_id.resize(want_seg ? pixels : 0);
   frame->body_id.resize(want_seg ? pixels : 0);
 
+  // Without multisampling the off-screen FBO holds the depth directly and can be read packed.
+  const bool packed_depth = want_depth && options_.multisamples == 0 &&
+                            !options_.float_depth_readback && im.read_pixels && im.bind_framebuffer;
   if (want_rgb || want_depth) {
     mjr_render(viewport, &im.scene, &im.context);
     mjr_readPixels(want_rgb ? im.rgb_raw.data() : nullptr,
-                   want_depth ? im.depth_raw.data() : nullptr, viewport, &im.context);
+                   want_depth && !packed_depth ? im.depth_raw.data() : nullptr, viewport,
+                   &im.context);
+    if (packed_depth) {
+      im.bind_framebuffer(kGlReadFramebuffer, im.context.offFBO);
+      im.read_pixels(0, 0, w, h, kGlDepthStencil, kGlUnsignedInt248, im.depth_packed.data());
+    }
   }
   if (want_seg) {
     im.scene.flags[mjRND_SEGMENT] = 1;
@@ -209,7 +239,9 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
     if (want_depth) {
       for (int col = 0; col < w; ++col) {
         // Perspective depth buffer in [0, 1] to metres along the optical axis.
-        const double z = znear * zfar / (zfar - im.depth_raw[src + col] * (zfar - znear));
+        const double d = packed_depth ? (im.depth_packed[src + col] >> 8) * (1.0 / 16777215.0)
+                                      : im.depth_raw[src + col];
+        const double z = znear * zfar / (zfar - d * (zfar - znear));
         frame->depth[dst + col] = z > options_.max_depth ? 0.0f : static_cast<float>(z);
       }
     }

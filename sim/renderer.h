@@ -27,6 +27,9 @@ struct RendererOptions {
   // Depth sensor range (m along the optical axis): farther pixels read 0, as a RealSense does.
   // It also keeps the skybox, which MuJoCo draws as a finite surface, out of the depth image.
   double max_depth = 20;
+  // Read depth through mjr_readPixels' float conversion instead of the packed 24-bit buffer: the
+  // same values, slower; kept to cross-check the fast path (ffdtb bench render does).
+  bool float_depth_readback = false;
 };
 
 // Where to look from: a camera of the model, or a free camera orbiting a point.

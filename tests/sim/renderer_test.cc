@@ -161,6 +161,23 @@ TEST_P(RendererTest, DepthBeyondSensorRangeReadsZero) {
   EXPECT_NEAR(frame.depth[Index(frame, ProjectWorld(frame, {0.4, -0.3, 1.5}))], 1.5, 0.015);
 }
 
+TEST_P(RendererTest, PackedDepthReadbackEqualsMujocosFloatReadback) {
+  RendererOptions options;
+  options.backend = GetParam();
+  options.width = kWidth;
+  options.height = kHeight;
+  Renderer fast(model_, options);
+  const Frame packed = fast.Render(state_, CameraSpec::Named("top"), kDepth);
+  options.float_depth_readback = true;
+  Renderer slow(model_, options);
+  const Frame reference = slow.Render(state_, CameraSpec::Named("top"), kDepth);
+  ASSERT_EQ(packed.depth.size(), reference.depth.size());
+  for (size_t i = 0; i < packed.depth.size(); ++i) {
+    // Same 24-bit values; only float vs double rounding of the normalised depth differs.
+    ASSERT_NEAR(packed.depth[i], reference.depth[i], 1e-4 * reference.depth[i]) << "pixel " << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::Values("osmesa", "egl"),
                          [](const auto& param_info) { return param_info.param; });
 
