@@ -10,6 +10,7 @@ namespace ffd::eval {
 std::vector<CommandEntry> Commands() {
   std::vector<CommandEntry> commands = {
       {"bench", AddBenchCommand},
+      {"eval-detections", AddEvalDetectionsCommand},
 #ifdef FFDTB_HAVE_OPENCV
       {"render", AddRenderCommand},
 #endif
@@ -21,7 +22,8 @@ std::vector<CommandEntry> Commands() {
       {"render-dataset", AddRenderDatasetCommand},
 #endif
   };
-  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
   return commands;
 }
 
@@ -39,7 +41,9 @@ std::string ResolveAssetPath(const std::string& path) {
 }
 
 int RunCli(int argc, char** argv) {
-  CLI::App app{"ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp controller)"};
+  CLI::App app{
+      "ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp "
+      "controller)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   for (const auto& command : Commands()) command.add(app);

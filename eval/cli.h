@@ -25,6 +25,9 @@ int RunCli(int argc, char** argv);
 // Subcommands, one per file (cli_<name>.cc).
 void AddRenderCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddEvalDetectionsCommand(CLI::App& app);
+// Benchmarks under `ffdtb bench`, one per file (bench_<name>.cc).
+void AddMetricsBench(CLI::App& bench);
 void AddSceneCommand(CLI::App& app);           // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);   // with scenes/ and OpenCV
 void AddDatasetStatsCommand(CLI::App& app);    // with scenes/ and OpenCV

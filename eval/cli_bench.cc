@@ -60,9 +60,11 @@ void RunRenderBench(const RenderBenchArgs& args) {
                            {"scene", model.source()}, {"ngeom", model.mj()->ngeom},
                            {"camera", args.camera},   {"width", args.width},
                            {"height", args.height},   {"frames", args.frames}};
-  std::printf("machine  %s\nscene    %s (%d geoms), camera %s, %dx%d, median of %d frames after %d warm-up\n",
-              Describe(machine).c_str(), model.source().c_str(), model.mj()->ngeom, args.camera.c_str(), args.width,
-              args.height, args.frames, args.warmup);
+  std::printf(
+      "machine  %s\nscene    %s (%d geoms), camera %s, %dx%d, median of %d frames after %d "
+      "warm-up\n",
+      Describe(machine).c_str(), model.source().c_str(), model.mj()->ngeom, args.camera.c_str(),
+      args.width, args.height, args.frames, args.warmup);
 
   struct Mode {
     const char* name;
@@ -71,7 +73,8 @@ void RunRenderBench(const RenderBenchArgs& args) {
   const Mode modes[] = {{"rgb", sim::kRgb},
                         {"rgb+depth", sim::kRgb | sim::kDepth},
                         {"rgb+depth+seg", sim::kRgb | sim::kDepth | sim::kSegmentation}};
-  const int steps_per_frame = std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * model.timestep()))));
+  const int steps_per_frame =
+      std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * model.timestep()))));
   for (const auto& backend : backends) {
     sim::RendererOptions options;
     options.backend = backend;
@@ -97,7 +100,8 @@ void RunRenderBench(const RenderBenchArgs& args) {
     for (const Mode& mode : modes) {
       std::vector<double> seconds;
       for (int i = 0; i < args.warmup + args.frames; ++i) {
-        for (int s = 0; s < steps_per_frame; ++s) sim::Step(model, &state);  // the world moves between frames
+        for (int s = 0; s < steps_per_frame; ++s)
+          sim::Step(model, &state);  // the world moves between frames
         const auto t0 = Clock::now();
         renderer->Render(state, sim::CameraSpec::Named(args.camera), mode.channels, &frame);
         const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -107,11 +111,25 @@ void RunRenderBench(const RenderBenchArgs& args) {
       // 10th percentile: on a shared machine, closer to the cost on idle cores than the median.
       std::sort(seconds.begin(), seconds.end());
       const double p10 = seconds[seconds.size() / 10];
-      std::printf("         %-14s %8.1f frames/s  (median %.3f ms; p10 %.3f ms = %.1f frames/s)\n", mode.name,
-                  1.0 / median, 1e3 * median, 1e3 * p10, 1.0 / p10);
+      std::printf("         %-14s %8.1f frames/s  (median %.3f ms; p10 %.3f ms = %.1f frames/s)\n",
+                  mode.name, 1.0 / median, 1e3 * median, 1e3 * p10, 1.0 / p10);
       entry["fps"][mode.name] = 1.0 / median;
       entry["fps_p10"][mode.name] = 1.0 / p10;
     }
+    // Cross-check the packed depth readback against MuJoCo's float readback on this GL.
+    options.float_depth_readback = true;
+    sim::Renderer reference(model, options);
+    const sim::Frame fast =
+        renderer->Render(state, sim::CameraSpec::Named(args.camera), sim::kDepth);
+    const sim::Frame slow =
+        reference.Render(state, sim::CameraSpec::Named(args.camera), sim::kDepth);
+    double max_diff = 0;
+    for (size_t i = 0; i < fast.depth.size(); ++i) {
+      max_diff = std::max(max_diff, static_cast<double>(std::abs(fast.depth[i] - slow.depth[i])));
+    }
+    std::printf("         depth check    max |packed - float readback| = %.2e m over %zu px\n",
+                max_diff, fast.depth.size());
+    entry["depth_readback_max_diff_m"] = max_diff;
     report["backends"][backend] = entry;
   }
 
@@ -126,12 +144,15 @@ void RunRenderBench(const RenderBenchArgs& args) {
     for (int i = 0; i < per_batch; ++i) sim::Step(model, &state);
     batch_us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - t0).count() / per_batch);
   }
-  const double median_us = Median(batch_us), best_us = *std::min_element(batch_us.begin(), batch_us.end());
+  const double median_us = Median(batch_us),
+               best_us = *std::min_element(batch_us.begin(), batch_us.end());
   const double steps_per_second = 1e6 / median_us;
-  std::printf("physics  %.0f steps/s (median %.1f us/step, best batch %.1f us/step; timestep %.4f s, %d x %d steps, "
-              "nv %d, health: %d unstable)\n",
-              steps_per_second, median_us, best_us, model.timestep(), batches, per_batch, model.mj()->nv,
-              state.health().unstable_steps);
+  std::printf(
+      "physics  %.0f steps/s (median %.1f us/step, best batch %.1f us/step; timestep %.4f s, %d x "
+      "%d steps, "
+      "nv %d, health: %d unstable)\n",
+      steps_per_second, median_us, best_us, model.timestep(), batches, per_batch, model.mj()->nv,
+      state.health().unstable_steps);
   report["physics_us_per_step_median"] = median_us;
   report["physics_us_per_step_best_batch"] = best_us;
   report["physics_steps_per_second"] = steps_per_second;
@@ -143,16 +164,27 @@ void RunRenderBench(const RenderBenchArgs& args) {
 
 void AddRenderBench(CLI::App& bench) {
   auto args = std::make_shared<RenderBenchArgs>();
-  CLI::App* cmd = bench.add_subcommand(
-      "render", "Median frames/s for RGB, RGB+depth, RGB+depth+segmentation per backend, and physics steps/s");
+  CLI::App* cmd = bench.add_subcommand("render",
+                                       "Median frames/s for RGB, RGB+depth, RGB+depth+segmentation "
+                                       "per backend, and physics steps/s");
   cmd->add_option("--scene", args->scene, SceneArgHelp())->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Scene seed when --scene names a scene type")->capture_default_str();
-  cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Scene seed when --scene names a scene type")
+      ->capture_default_str();
+  cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")
+      ->capture_default_str();
   cmd->add_option("--camera", args->camera, "Model camera to render from")->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--height", args->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 8192));
-  cmd->add_option("--frames", args->frames, "Timed frames per mode")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--warmup", args->warmup, "Untimed frames first")->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--width", args->width, "Image width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", args->height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--frames", args->frames, "Timed frames per mode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--warmup", args->warmup, "Untimed frames first")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--physics-steps", args->physics_steps, "Timed physics steps")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000000));
@@ -163,9 +195,11 @@ void AddRenderBench(CLI::App& bench) {
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures with machine and build details");
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Benchmarks that print their figures with machine and build details");
   bench->require_subcommand(1);
   AddRenderBench(*bench);
+  AddMetricsBench(*bench);
 }
 
 }  // namespace ffd::eval

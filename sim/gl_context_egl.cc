@@ -1,7 +1,10 @@
-// EGL without a window: each GPU device (EGL_EXT_platform_device) in turn, then Mesa's surfaceless
-// platform (llvmpipe on machines without a GPU). Which one ran is reported in platform().
+// EGL without a window: each GPU device (EGL_EXT_platform_device; Mesa's software device skipped)
+// in turn, then Mesa's surfaceless platform (llvmpipe on machines without a GPU). Which one ran
+// is reported in platform().
 //
 // libEGL is loaded at run time (RTLD_GLOBAL), not linked; see gl_context_osmesa.cc for why.
+// No X11: this backend never opens a window, and the GPU box has no X headers.
+#define EGL_NO_X11
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <dlfcn.h>
@@ -26,6 +29,7 @@ struct EglApi {
   decltype(&eglGetError) GetError = nullptr;
   PFNEGLGETPLATFORMDISPLAYEXTPROC GetPlatformDisplay = nullptr;
   PFNEGLQUERYDEVICESEXTPROC QueryDevices = nullptr;
+  PFNEGLQUERYDEVICESTRINGEXTPROC QueryDeviceString = nullptr;
 };
 
 template <typename Fn>
@@ -38,7 +42,9 @@ class EglContext : public GlContext {
  public:
   EglContext() {
     void* library = dlopen("libEGL.so.1", RTLD_NOW | RTLD_GLOBAL);
-    if (!library) throw RendererError("renderer backend 'egl' failed: cannot load libEGL.so.1 (Debian package libegl1)");
+    if (!library)
+      throw RendererError(
+          "renderer backend 'egl' failed: cannot load libEGL.so.1 (Debian package libegl1)");
     Load(library, "eglGetProcAddress", &api_.GetProcAddress);
     Load(library, "eglInitialize", &api_.Initialize);
     Load(library, "eglTerminate", &api_.Terminate);
@@ -48,9 +54,12 @@ class EglContext : public GlContext {
     Load(library, "eglDestroyContext", &api_.DestroyContext);
     Load(library, "eglMakeCurrent", &api_.MakeCurrent);
     Load(library, "eglGetError", &api_.GetError);
-    api_.GetPlatformDisplay =
-        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(api_.GetProcAddress("eglGetPlatformDisplayEXT"));
-    api_.QueryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(api_.GetProcAddress("eglQueryDevicesEXT"));
+    api_.GetPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        api_.GetProcAddress("eglGetPlatformDisplayEXT"));
+    api_.QueryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(api_.GetProcAddress("eglQueryDevicesEXT"));
+    api_.QueryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+        api_.GetProcAddress("eglQueryDeviceStringEXT"));
     if (!api_.GetPlatformDisplay) Fail("eglGetPlatformDisplayEXT is not available");
 
     std::string tried;
@@ -58,22 +67,25 @@ class EglContext : public GlContext {
     EGLint count = 0;
     if (api_.QueryDevices && api_.QueryDevices(16, devices, &count)) {
       for (EGLint i = 0; i < count && context_ == EGL_NO_CONTEXT; ++i) {
-        TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr), "device " + std::to_string(i),
-                   &tried);
+        if (IsSoftwareDevice(devices[i])) continue;  // Mesa's llvmpipe: use surfaceless below
+        TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                   "device " + std::to_string(i), &tried);
       }
     }
     if (context_ == EGL_NO_CONTEXT) {
-      TryDisplay(api_.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), "surfaceless",
-                 &tried);
+      TryDisplay(
+          api_.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+          "surfaceless", &tried);
     }
     if (context_ == EGL_NO_CONTEXT) Fail("no EGL display gave an OpenGL context (" + tried + ")");
   }
   ~EglContext() override {
+    // The display stays initialised: EGL hands every context on a platform the same display, and
+    // terminating it would end the other renderers' contexts too.
     if (context_ != EGL_NO_CONTEXT) {
       api_.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       api_.DestroyContext(display_, context_);
     }
-    if (display_ != EGL_NO_DISPLAY) api_.Terminate(display_);
   }
   std::string backend() const override { return "egl"; }
   std::string platform() const override { return platform_; }
@@ -87,7 +99,9 @@ class EglContext : public GlContext {
   }
 
  private:
-  [[noreturn]] void Fail(const std::string& why) const { throw RendererError("renderer backend 'egl' failed: " + why); }
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw RendererError("renderer backend 'egl' failed: " + why);
+  }
 
   std::string ErrorCode() const {
     char code[16];
@@ -95,19 +109,39 @@ class EglContext : public GlContext {
     return code;
   }
 
+  bool IsSoftwareDevice(EGLDeviceEXT device) const {
+    if (!api_.QueryDeviceString) return false;
+    const char* extensions = api_.QueryDeviceString(device, EGL_EXTENSIONS);
+    return extensions &&
+           std::string(extensions).find("EGL_MESA_device_software") != std::string::npos;
+  }
+
   // Initialises `display` and makes an OpenGL context current on it; on failure records why in
-  // `tried` and leaves no display behind.
+  // `tried`.
   void TryDisplay(EGLDisplay display, const std::string& name, std::string* tried) {
     auto fail = [&](const std::string& why) {
       *tried += (tried->empty() ? "" : "; ") + name + ": " + why;
-      if (display != EGL_NO_DISPLAY) api_.Terminate(display);
     };
-    if (display == EGL_NO_DISPLAY || !api_.Initialize(display, nullptr, nullptr)) return fail("cannot initialise");
+    if (display == EGL_NO_DISPLAY || !api_.Initialize(display, nullptr, nullptr))
+      return fail("cannot initialise");
     if (!api_.BindAPI(EGL_OPENGL_API)) return fail("no desktop OpenGL");
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE,   8, EGL_GREEN_SIZE,
-                                     8,                EGL_BLUE_SIZE,   8,              EGL_ALPHA_SIZE, 8,
-                                     EGL_DEPTH_SIZE,   24,              EGL_STENCIL_SIZE, 8,
-                                     EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_ALPHA_SIZE,
+                                     8,
+                                     EGL_DEPTH_SIZE,
+                                     24,
+                                     EGL_STENCIL_SIZE,
+                                     8,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_NONE};
     EGLConfig config;
     EGLint num_configs = 0;
     if (!api_.ChooseConfig(display, config_attribs, &config, 1, &num_configs) || num_configs < 1) {

@@ -24,15 +24,21 @@ struct RendererOptions {
   bool shadows = true;             // lights with castshadow cast them; a priced option on llvmpipe
   bool reflections = false;        // reflective materials
   int extra_geoms = 500;           // room in the visual scene beyond the model's geoms (decor)
+  // Depth sensor range (m along the optical axis): farther pixels read 0, as a RealSense does.
+  // It also keeps the skybox, which MuJoCo draws as a finite surface, out of the depth image.
+  double max_depth = 20;
+  // Read depth through mjr_readPixels' float conversion instead of the packed 24-bit buffer: the
+  // same values, slower; kept to cross-check the fast path (ffdtb bench render does).
+  bool float_depth_readback = false;
 };
 
 // Where to look from: a camera of the model, or a free camera orbiting a point.
 struct CameraSpec {
-  std::string name;                          // model camera name; empty for a free camera
+  std::string name;                                  // model camera name; empty for a free camera
   Eigen::Vector3d lookat = Eigen::Vector3d::Zero();  // free camera: m
-  double distance = 2;                       // free camera: m
-  double azimuth_deg = 90;                   // free camera
-  double elevation_deg = -20;                // free camera
+  double distance = 2;                               // free camera: m
+  double azimuth_deg = 90;                           // free camera
+  double elevation_deg = -20;                        // free camera
   static CameraSpec Named(const std::string& name);
   static CameraSpec Free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
                          double elevation_deg);
@@ -46,7 +52,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the requested channels (a mask of Channel values) of `state` as seen by `camera`.
-  Frame Render(const WorldState& state, const CameraSpec& camera, unsigned channels = kRgb | kDepth);
+  Frame Render(const WorldState& state, const CameraSpec& camera,
+               unsigned channels = kRgb | kDepth);
   // Same, reusing `frame`'s buffers (no allocation per frame in the episode loop).
   void Render(const WorldState& state, const CameraSpec& camera, unsigned channels, Frame* frame);
 

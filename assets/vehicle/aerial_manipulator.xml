@@ -21,7 +21,7 @@
         <geom type="capsule" size="0.014" rgba="0.55 0.57 0.6 1"/>
       </default>
       <default class="am_servo">
-        <joint type="hinge" axis="0 1 0" damping="0.6" armature="0.01"/>
+        <joint type="hinge" axis="0 1 0" damping="3" armature="0.02"/>
       </default>
       <default class="am_finger">
         <joint type="slide" axis="0 1 0" range="0 0.048" damping="2" armature="0.002"/>
@@ -54,17 +54,17 @@
       <geom name="rotor_disc_fr" type="cylinder" pos=" 0.18 -0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
       <geom name="rotor_disc_bl" type="cylinder" pos="-0.18  0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
       <geom name="rotor_disc_br" type="cylinder" pos="-0.18 -0.18 0.047" size="0.127 0.003" mass="0.012" rgba="0.6 0.6 0.65 0.35"/>
-      <site name="rotor_fl" pos=" 0.18  0.18 0.047" size="0.01"/>
-      <site name="rotor_fr" pos=" 0.18 -0.18 0.047" size="0.01"/>
-      <site name="rotor_bl" pos="-0.18  0.18 0.047" size="0.01"/>
-      <site name="rotor_br" pos="-0.18 -0.18 0.047" size="0.01"/>
+      <site name="rotor_fl" pos=" 0.18  0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_fr" pos=" 0.18 -0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_bl" pos="-0.18  0.18 0.047" size="0.01" group="3"/>
+      <site name="rotor_br" pos="-0.18 -0.18 0.047" size="0.01" group="3"/>
       <!-- Landing skids, tall enough to clear the arm in its home pose. -->
       <geom name="leg_l" type="capsule" fromto="0 0.09 -0.02 0 0.13 -0.25" size="0.008" mass="0.04"/>
       <geom name="leg_r" type="capsule" fromto="0 -0.09 -0.02 0 -0.13 -0.25" size="0.008" mass="0.04"/>
       <geom name="skid_l" type="capsule" fromto="-0.12 0.13 -0.25 0.12 0.13 -0.25" size="0.01" mass="0.03"/>
       <geom name="skid_r" type="capsule" fromto="-0.12 -0.13 -0.25 0.12 -0.13 -0.25" size="0.01" mass="0.03"/>
       <!-- IMU at the centre plate. -->
-      <site name="imu" pos="0 0 0" size="0.01"/>
+      <site name="imu" pos="0 0 0" size="0.01" group="3"/>
       <!-- RGB-D camera (RealSense D435 colour stream: 69 deg horizontal field of view; at
            320x256 that is fovy = 2 atan(tan(34.5 deg) / 1.25) = 57.6 deg), on the front of the
            plate above the arm, pitched down 20 deg so the gripper's workspace is in view. -->
@@ -121,9 +121,9 @@
   <actuator>
     <!-- MuJoCo wants stateless actuators first: the servos, then the rotors with their motor lag. -->
     <!-- Arm servos: position control (rad), torque limits of hobby-grade smart servos (N m). -->
-    <position name="shoulder" joint="shoulder" kp="40" ctrlrange="-0.6 1.9" forcerange="-6 6"/>
-    <position name="elbow" joint="elbow" kp="30" ctrlrange="-2.2 2.2" forcerange="-4 4"/>
-    <position name="wrist" joint="wrist" kp="12" ctrlrange="-1.6 1.6" forcerange="-2 2"/>
+    <position name="shoulder" joint="shoulder" kp="200" ctrlrange="-0.6 1.9" forcerange="-6 6"/>
+    <position name="elbow" joint="elbow" kp="150" ctrlrange="-2.2 2.2" forcerange="-4 4"/>
+    <position name="wrist" joint="wrist" kp="60" ctrlrange="-1.6 1.6" forcerange="-2 2"/>
     <!-- Gripper: finger travel in m (0 open, 100 mm apart; 0.048 closed), grip force limit 10 N. -->
     <position name="gripper" joint="finger_left" kp="400" ctrlrange="0 0.048" forcerange="-10 10"/>
     <!-- Rotors: ctrl is the commanded thrust (N) of each rotor, 0 to 14 N (thrust-to-weight 2.4).
