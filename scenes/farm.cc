@@ -102,21 +102,47 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
   const double hl = 0.5 * f.room_length, hw = 0.5 * f.room_width, h = f.room_height, t = 0.05;
   w.AddStatic("floor", StaticShape::Kind::kPlane, Vector3d::Zero(), id, Vector3d(hl, hw, 0),
               "floor", "catcher");
-  w.AddStatic("wall", StaticShape::Kind::kBox, Vector3d(hl + t, 0, 0.5 * h), id,
-              Vector3d(t, hw, 0.5 * h), "wall");
-  w.AddStatic("wall", StaticShape::Kind::kBox, Vector3d(-hl - t, 0, 0.5 * h), id,
-              Vector3d(t, hw, 0.5 * h), "wall");
-  w.AddStatic("wall", StaticShape::Kind::kBox, Vector3d(0, hw + t, 0.5 * h), id,
-              Vector3d(hl, t, 0.5 * h), "wall");
-  w.AddStatic("wall", StaticShape::Kind::kBox, Vector3d(0, -hw - t, 0.5 * h), id,
-              Vector3d(hl, t, 0.5 * h), "wall");
-  w.AddStatic("ceiling", StaticShape::Kind::kBox, Vector3d(0, 0, h + t), id, Vector3d(hl, hw, t),
-              "ceiling");
-  // Ceiling ducts along x.
+  // Walls and ceiling are planes facing into the room: plane contacts are analytic, while a
+  // room-sized box has a bounding sphere that holds the vehicle everywhere, so every vehicle geom
+  // went through the general convex collider against it every step.
+  (void)t;
+  auto facing = [](const Vector3d& normal) {
+    return Quaterniond::FromTwoVectors(Vector3d::UnitZ(), normal);
+  };
+  w.AddStatic("wall", StaticShape::Kind::kPlane, Vector3d(hl, 0, 0.5 * h),
+              facing(-Vector3d::UnitX()), Vector3d(0.5 * h, hw, 0), "wall");
+  w.AddStatic("wall", StaticShape::Kind::kPlane, Vector3d(-hl, 0, 0.5 * h),
+              facing(Vector3d::UnitX()), Vector3d(0.5 * h, hw, 0), "wall");
+  w.AddStatic("wall", StaticShape::Kind::kPlane, Vector3d(0, hw, 0.5 * h),
+              facing(-Vector3d::UnitY()), Vector3d(hl, 0.5 * h, 0), "wall");
+  w.AddStatic("wall", StaticShape::Kind::kPlane, Vector3d(0, -hw, 0.5 * h),
+              facing(Vector3d::UnitY()), Vector3d(hl, 0.5 * h, 0), "wall");
+  w.AddStatic("ceiling", StaticShape::Kind::kPlane, Vector3d(0, 0, h), facing(-Vector3d::UnitZ()),
+              Vector3d(hl, hw, 0), "ceiling");
+  // Ceiling ducts along x (decor; the ceiling plane bounds the flight space).
   for (const double y : {-0.3 * hw, 0.45 * hw}) {
-    w.AddStaticSegment("pipe", StaticShape::Kind::kCylinder, Vector3d(-hl, y, h - 0.25),
-                       Vector3d(hl, y, h - 0.25), 0.15, "duct");
+    w.world() << "    <geom name=\"duct_" << (y < 0 ? "a" : "b")
+              << "\" class=\"decor\" type=\"cylinder\" fromto=\"" << Vec(Vector3d(-hl, y, h - 0.25))
+              << " " << Vec(Vector3d(hl, y, h - 0.25)) << "\" size=\"0.15\" material=\"duct\"/>\n";
   }
+  // Long static parts are split into pieces of at most one section along x, so the bounding-sphere
+  // test keeps the convex collider to the pieces near the vehicle.
+  const int pieces = std::max(1, static_cast<int>(std::ceil(f.rack_length / f.section_length)));
+  auto box_run = [&](const std::string& role, const Vector3d& center, const Vector3d& half,
+                     const std::string& material) {
+    const double len = 2 * half.x() / pieces;
+    for (int k = 0; k < pieces; ++k) {
+      const Vector3d c(center.x() - half.x() + (k + 0.5) * len, center.y(), center.z());
+      w.AddStatic(role, StaticShape::Kind::kBox, c, Quaterniond::Identity(),
+                  Vector3d(0.5 * len, half.y(), half.z()), material);
+    }
+  };
+  auto pipe_run = [&](const Vector3d& a, const Vector3d& b, double radius) {
+    for (int k = 0; k < pieces; ++k) {
+      w.AddStaticSegment("pipe", StaticShape::Kind::kCapsule, a + (b - a) * k / pieces,
+                         a + (b - a) * (k + 1) / pieces, radius, "pipe");
+    }
+  };
 
   // Racks: row i centred at y_i; the origin lies in the aisle between the two middle racks.
   const double pitch = f.rack_depth + f.aisle_width;
@@ -145,13 +171,11 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
                     id, Vector3d(0.02, 0.02, 0.5 * top), "rack");
       }
     }
-    w.AddStatic("rack", StaticShape::Kind::kBox, Vector3d(0, yc, 0.5 * top), id,
-                Vector3d(rl, 0.01, 0.5 * top), "back_panel");
+    box_run("rack", Vector3d(0, yc, 0.5 * top), Vector3d(rl, 0.01, 0.5 * top), "back_panel");
     MeshBuilder trellis, stems, leaves[2], flowers, spots;
     for (int tier = 0; tier < f.tiers; ++tier) {
       const double z = f.first_tier_height + tier * f.tier_height;
-      w.AddStatic("shelf", StaticShape::Kind::kBox, Vector3d(0, yc, z - 0.02), id,
-                  Vector3d(rl, hd, 0.02), "rack");
+      box_run("shelf", Vector3d(0, yc, z - 0.02), Vector3d(rl, hd, 0.02), "rack");
       // LED bars under the shelf above (or the rack top), alternating white and pink per tier.
       const double z_led = (tier + 1 < f.tiers ? z + f.tier_height - 0.06 : top - 0.04);
       const char* led = ((tier + r) % 2 == 0) ? "led_pink" : "led_white";
@@ -164,14 +188,12 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
       // Gullies with substrate and an irrigation pipe along each face.
       for (const double s : sides) {
         const double yg = yc + s * (hd - 0.15);
-        w.AddStatic("shelf", StaticShape::Kind::kBox, Vector3d(0, yg, z + 0.05), id,
-                    Vector3d(rl, 0.1, 0.05), "gully");
+        box_run("shelf", Vector3d(0, yg, z + 0.05), Vector3d(rl, 0.1, 0.05), "gully");
         w.world() << "    <geom name=\"soil_" << r << "_" << tier << "_" << (s > 0 ? "p" : "n")
                   << "\" class=\"decor\" type=\"box\" pos=\"" << Vec(Vector3d(0, yg, z + 0.1))
                   << "\" size=\"" << Num(rl - 0.02) << " 0.085 0.005\" material=\"soil\"/>\n";
-        w.AddStaticSegment("pipe", StaticShape::Kind::kCylinder,
-                           Vector3d(-rl, yc + s * (hd - 0.03), z + 0.13),
-                           Vector3d(rl, yc + s * (hd - 0.03), z + 0.13), 0.012, "pipe");
+        pipe_run(Vector3d(-rl, yc + s * (hd - 0.03), z + 0.13),
+                 Vector3d(rl, yc + s * (hd - 0.03), z + 0.13), 0.012);
         // Trellised plants, one section at a time: strings from the gully to the shelf above, stems
         // along them, leaves around, fruit hanging in the front band (the harvesting region).
         const double z_top = z + f.tier_height - 0.12, z_bottom = z + 0.12;
