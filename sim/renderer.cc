@@ -131,7 +131,8 @@ Renderer::~Renderer() = default;
 
 void Renderer::SetGeomGroupVisible(int group, bool visible) {
   if (group < 0 || group >= mjNGROUP) {
-    throw RendererError("geom group must be within 0.." + std::to_string(mjNGROUP - 1) + ", got " + std::to_string(group));
+    throw RendererError("geom group must be within 0.." + std::to_string(mjNGROUP - 1) + ", got " +
+                        std::to_string(group));
   }
   impl_->option.geomgroup[group] = visible ? 1 : 0;
 }
