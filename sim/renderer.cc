@@ -129,6 +129,14 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
 
 Renderer::~Renderer() = default;
 
+void Renderer::SetGeomGroupVisible(int group, bool visible) {
+  if (group < 0 || group >= mjNGROUP) {
+    throw RendererError("geom group must be within 0.." + std::to_string(mjNGROUP - 1) + ", got " +
+                        std::to_string(group));
+  }
+  impl_->option.geomgroup[group] = visible ? 1 : 0;
+}
+
 const std::string& Renderer::backend() const { return impl_->backend; }
 std::string Renderer::platform() const { return impl_->gl->platform(); }
 const std::string& Renderer::gl_renderer() const { return impl_->gl_renderer; }
