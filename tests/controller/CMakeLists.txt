@@ -1,0 +1,16 @@
+# Controller suites. Unit tests use the controller alone; the closed-loop tests link ffd_sim to fly
+# the vehicle in MuJoCo (the library itself never sees MuJoCo).
+add_library(ffd_controller_test_support STATIC sim_harness.cc vehicle_params_from_sim.cc)
+target_link_libraries(ffd_controller_test_support PUBLIC ffd_controller ffd_sim PRIVATE ffdtb_warnings)
+target_include_directories(ffd_controller_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ffd_controller_test_support PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+ffdtb_add_gtest(controller_unit_test
+  SOURCES arm_kinematics_test.cc rotor_allocation_test.cc trajectory_test.cc
+          odometry_error_model_test.cc
+  LIBS ffd_controller
+  LABELS unit)
+ffdtb_add_gtest(controller_sim_test
+  SOURCES vehicle_params_test.cc flight_sim_test.cc arm_sim_test.cc
+  LIBS ffd_controller_test_support
+  LABELS unit)
