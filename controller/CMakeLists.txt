@@ -11,6 +11,8 @@ add_library(ffd_controller
   flight_controller.cc
   odometry_error_model.cc
   rotor_allocation.cc
+  target_localisation.cc
+  target_tracker.cc
   trajectory.cc
 )
 target_include_directories(ffd_controller PUBLIC ${PROJECT_SOURCE_DIR})

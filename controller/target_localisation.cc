@@ -1,0 +1,75 @@
+#include "controller/target_localisation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace ffd::controller {
+
+const char* LocalisationStatusName(LocalisationStatus status) {
+  switch (status) {
+    case LocalisationStatus::kOk:
+      return "ok";
+    case LocalisationStatus::kOutsideImage:
+      return "outside_image";
+    case LocalisationStatus::kNoDepth:
+      return "no_depth";
+  }
+  return "unknown";
+}
+
+double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
+                   double max_depth, int min_valid, int* count) {
+  u0 = std::max(u0, 0);
+  v0 = std::max(v0, 0);
+  u1 = std::min(u1, camera.width);
+  v1 = std::min(v1, camera.height);
+  std::vector<float> values;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const float d = camera.depth[static_cast<size_t>(v) * camera.width + u];
+      if (d >= min_depth && d <= max_depth) values.push_back(d);
+    }
+  }
+  if (count) *count = static_cast<int>(values.size());
+  if (values.empty() || static_cast<int>(values.size()) < min_valid) return 0;
+  const auto mid = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& camera,
+                                  const RigidState& odometry, const LocalisationParams& params) {
+  LocalisedTarget out;
+  out.score = detection.score;
+  const double cu = 0.5 * (detection.x0 + detection.x1), cv = 0.5 * (detection.y0 + detection.y1);
+  const double hw = 0.5 * params.central_fraction * std::abs(detection.x1 - detection.x0);
+  const double hh = 0.5 * params.central_fraction * std::abs(detection.y1 - detection.y0);
+  // Pixel (u, v) covers [u, u+1): the region's pixels are those whose centres fall inside it.
+  const int u0 = static_cast<int>(std::ceil(cu - hw - 0.5)),
+            u1 = static_cast<int>(std::floor(cu + hw - 0.5)) + 1;
+  const int v0 = static_cast<int>(std::ceil(cv - hh - 0.5)),
+            v1 = static_cast<int>(std::floor(cv + hh - 0.5)) + 1;
+  if (!camera.valid() || u1 <= 0 || v1 <= 0 || u0 >= camera.width || v0 >= camera.height) {
+    out.status = LocalisationStatus::kOutsideImage;
+    return out;
+  }
+  int count = 0;
+  out.depth = MedianDepth(camera, u0, v0, std::max(u1, u0 + 1), std::max(v1, v0 + 1),
+                          params.min_depth, params.max_depth, params.min_valid_pixels, &count);
+  if (out.depth <= 0) {
+    out.status = LocalisationStatus::kNoDepth;
+    return out;
+  }
+  // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.
+  const Eigen::Vector3d ray = camera.K.inverse() * Eigen::Vector3d(cu, cv, 1);
+  out.p_camera = out.depth * ray + params.centre_behind_surface * ray.normalized();
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.linear() = odometry.orientation.toRotationMatrix();
+  T_world_body.translation() = odometry.position;
+  out.p_world = T_world_body * camera.T_body_camera * out.p_camera;
+  out.status = LocalisationStatus::kOk;
+  return out;
+}
+
+}  // namespace ffd::controller

@@ -1,0 +1,48 @@
+// Perception to targets: a detection box and the depth image inside it become a 3-D fruit position
+// in the world, through the camera intrinsics, the camera extrinsics and the odometry.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "controller/detection.h"
+#include "controller/observation.h"
+#include "controller/rigid_state.h"
+
+namespace ffd::controller {
+
+struct LocalisationParams {
+  double central_fraction = 0.5;  // side of the central region sampled, as a fraction of the box
+  double min_depth = 0.1;         // m, nearer readings are ignored (lens, own arm)
+  double max_depth = 6.0;         // m, farther readings are ignored
+  int min_valid_pixels = 4;       // fewer valid depth pixels: no position
+  double centre_behind_surface = 0.035;  // m, fruit centre behind its visible surface (a radius)
+};
+
+enum class LocalisationStatus {
+  kOk,
+  kOutsideImage,  // the box's central region has no pixel inside the image
+  kNoDepth,       // too few valid depth readings in it
+};
+const char* LocalisationStatusName(LocalisationStatus status);
+
+struct LocalisedTarget {
+  LocalisationStatus status = LocalisationStatus::kNoDepth;
+  Eigen::Vector3d p_camera = Eigen::Vector3d::Zero();  // m, fruit centre, camera (OpenCV) frame
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();   // m, fruit centre, world
+  double depth = 0;  // m, median depth of the central region (the visible surface)
+  double score = 0;  // the detection's
+  bool ok() const { return status == LocalisationStatus::kOk; }
+};
+
+// The fruit centre behind `detection`: the ray through the box centre, at the median depth of the
+// box's central region plus `centre_behind_surface` along the ray.
+LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& camera,
+                                  const RigidState& odometry, const LocalisationParams& params);
+
+// Median of the valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0,
+// v1), clipped to the image; 0 when fewer than `min_valid` are valid. `count` gets the number of
+// valid.
+double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
+                   double max_depth, int min_valid, int* count);
+
+}  // namespace ffd::controller

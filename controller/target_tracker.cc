@@ -1,0 +1,97 @@
+#include "controller/target_tracker.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace ffd::controller {
+
+void TargetTracker::Update(double t, const std::vector<TargetMeasurement>& measurements) {
+  const double dt = last_t_ < 0 ? 0.0 : std::max(0.0, t - last_t_);
+  last_t_ = t;
+  const double q = params_.process_noise * params_.process_noise * dt;
+  for (Track& track : tracks_) track.covariance += q * Eigen::Matrix3d::Identity();
+
+  auto measurement_cov = [&](const TargetMeasurement& m) {
+    const double s =
+        params_.measurement_noise + params_.noise_per_metre * std::max(0.0, m.depth - 1);
+    return Eigen::Matrix3d(s * s * Eigen::Matrix3d::Identity());
+  };
+
+  // Candidate pairs inside both gates, closest (Mahalanobis) first.
+  std::vector<std::tuple<double, int, int>> pairs;  // d2, track index, measurement index
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    for (int j = 0; j < static_cast<int>(measurements.size()); ++j) {
+      const Eigen::Vector3d r = measurements[j].position - tracks_[i].position;
+      if (r.norm() > params_.gate_distance) continue;
+      const Eigen::Matrix3d S = tracks_[i].covariance + measurement_cov(measurements[j]);
+      const double d2 = r.dot(S.inverse() * r);
+      if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> track_used(tracks_.size(), false), meas_used(measurements.size(), false);
+  for (const auto& [d2, i, j] : pairs) {
+    if (track_used[i] || meas_used[j]) continue;
+    track_used[i] = meas_used[j] = true;
+    Track& track = tracks_[i];
+    const TargetMeasurement& m = measurements[j];
+    // Kalman update, identity measurement model.
+    const Eigen::Matrix3d S = track.covariance + measurement_cov(m);
+    const Eigen::Matrix3d K = track.covariance * S.inverse();
+    track.position += K * (m.position - track.position);
+    track.covariance = (Eigen::Matrix3d::Identity() - K) * track.covariance;
+    track.hits += 1;
+    track.misses = 0;
+    track.score += (m.score - track.score) / std::min(track.hits, 10);
+    track.last_seen = t;
+    if (track.hits >= params_.confirm_hits) track.confirmed = true;
+  }
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!track_used[i]) tracks_[i].misses += 1;
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const Track& track) {
+                                 return track.misses > (track.confirmed
+                                                            ? params_.max_misses_confirmed
+                                                            : params_.max_misses_tentative);
+                               }),
+                tracks_.end());
+  for (size_t j = 0; j < measurements.size(); ++j) {
+    if (meas_used[j]) continue;
+    Track track;
+    track.id = next_id_++;
+    track.position = measurements[j].position;
+    track.covariance = measurement_cov(measurements[j]);
+    track.hits = 1;
+    track.score = measurements[j].score;
+    track.last_seen = t;
+    track.confirmed = params_.confirm_hits <= 1;
+    tracks_.push_back(track);
+  }
+}
+
+const Track* TargetTracker::Find(int id) const {
+  for (const Track& track : tracks_) {
+    if (track.id == id) return &track;
+  }
+  return nullptr;
+}
+
+std::vector<const Track*> TargetTracker::Confirmed() const {
+  std::vector<const Track*> out;
+  for (const Track& track : tracks_) {
+    if (track.confirmed) out.push_back(&track);
+  }
+  return out;
+}
+
+void TargetTracker::Remove(int id) {
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [id](const Track& track) { return track.id == id; }),
+                tracks_.end());
+}
+
+}  // namespace ffd::controller

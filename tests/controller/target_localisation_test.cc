@@ -1,0 +1,90 @@
+#include "controller/target_localisation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "controller/vehicle_params.h"
+
+namespace ffd::controller {
+namespace {
+
+// A 320 x 256 depth image of one sphere (the onboard camera's intrinsics, fovy 57.6 deg), rendered
+// by ray casting, and the detection box around its silhouette.
+struct SphereScene {
+  static constexpr int kWidth = 320, kHeight = 256;
+  std::vector<float> depth = std::vector<float>(kWidth * kHeight, 0.0f);
+  CameraView camera;
+  RigidState odometry;
+  Detection box{1e9, 1e9, -1e9, -1e9, 0.9};
+
+  SphereScene(const Eigen::Vector3d& centre_world, double radius, double background) {
+    const double f = 0.5 * kHeight / std::tan(0.5 * 57.6 * M_PI / 180);
+    camera.time = 0;
+    camera.width = kWidth;
+    camera.height = kHeight;
+    camera.depth = depth.data();
+    camera.K << f, 0, 0.5 * kWidth, 0, f, 0.5 * kHeight, 0, 0, 1;
+    camera.T_body_camera = VehicleParams::DefaultCameraPose();
+    odometry.position = {1.0, 2.0, 1.5};
+    odometry.orientation = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+    Eigen::Isometry3d T_wb = Eigen::Isometry3d::Identity();
+    T_wb.linear() = odometry.orientation.toRotationMatrix();
+    T_wb.translation() = odometry.position;
+    const Eigen::Vector3d c = (T_wb * camera.T_body_camera).inverse() * centre_world;
+    for (int v = 0; v < kHeight; ++v) {
+      for (int u = 0; u < kWidth; ++u) {
+        const Eigen::Vector3d ray = camera.K.inverse() * Eigen::Vector3d(u + 0.5, v + 0.5, 1);
+        // |s ray - c| = radius, nearest s > 0; depth is s (ray has z = 1).
+        const double a = ray.squaredNorm(), b = -2 * ray.dot(c),
+                     cc = c.squaredNorm() - radius * radius;
+        const double disc = b * b - 4 * a * cc;
+        float d = static_cast<float>(background);
+        if (disc >= 0) {
+          d = static_cast<float>((-b - std::sqrt(disc)) / (2 * a));
+          box.x0 = std::min<double>(box.x0, u);
+          box.y0 = std::min<double>(box.y0, v);
+          box.x1 = std::max<double>(box.x1, u + 1);
+          box.y1 = std::max<double>(box.y1, v + 1);
+        }
+        depth[v * kWidth + u] = d;
+      }
+    }
+  }
+};
+
+TEST(TargetLocalisationTest, RecoversTheFruitCentreFromBoxAndDepth) {
+  const Eigen::Vector3d fruit(1.0 + 1.2 * std::cos(0.7), 2.0 + 1.2 * std::sin(0.7), 1.2);
+  const SphereScene scene(fruit, 0.035, 4.0);
+  ASSERT_LT(scene.box.x0, scene.box.x1) << "sphere not in view";
+  LocalisationParams params;
+  params.centre_behind_surface = 0.035;
+  const LocalisedTarget t = LocaliseDetection(scene.box, scene.camera, scene.odometry, params);
+  ASSERT_TRUE(t.ok()) << LocalisationStatusName(t.status);
+  // Within 1 cm: the central region's median surface is a little behind the nearest point.
+  EXPECT_LT((t.p_world - fruit).norm(), 0.01) << t.p_world.transpose();
+}
+
+TEST(TargetLocalisationTest, IgnoresTheBackgroundAroundTheFruit) {
+  const Eigen::Vector3d fruit(1.0 + 0.9 * std::cos(0.7), 2.0 + 0.9 * std::sin(0.7), 1.3);
+  const SphereScene scene(fruit, 0.04, 0.0);  // no depth behind it (sky)
+  LocalisationParams params;
+  params.centre_behind_surface = 0.04;
+  params.central_fraction = 1.0;  // the whole box, corners included
+  const LocalisedTarget t = LocaliseDetection(scene.box, scene.camera, scene.odometry, params);
+  ASSERT_TRUE(t.ok());
+  EXPECT_LT((t.p_world - fruit).norm(), 0.02);
+}
+
+TEST(TargetLocalisationTest, ReportsBoxesWithoutDepthOrOutsideTheImage) {
+  const SphereScene scene({0, 0, -10}, 0.03, 0.0);  // behind the camera: nothing in view
+  Detection inside{100, 100, 120, 120, 0.8}, outside{400, 300, 420, 320, 0.8};
+  EXPECT_EQ(LocaliseDetection(inside, scene.camera, scene.odometry, {}).status,
+            LocalisationStatus::kNoDepth);
+  EXPECT_EQ(LocaliseDetection(outside, scene.camera, scene.odometry, {}).status,
+            LocalisationStatus::kOutsideImage);
+}
+
+}  // namespace
+}  // namespace ffd::controller

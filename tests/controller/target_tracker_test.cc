@@ -1,0 +1,82 @@
+#include "controller/target_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace ffd::controller {
+namespace {
+
+std::vector<TargetMeasurement> Noisy(const std::vector<Eigen::Vector3d>& fruit, std::mt19937* rng) {
+  std::normal_distribution<double> n(0, 0.01);
+  std::vector<TargetMeasurement> out;
+  for (const auto& p : fruit)
+    out.push_back({p + Eigen::Vector3d(n(*rng), n(*rng), n(*rng)), 1.0, 0.9});
+  return out;
+}
+
+TEST(TargetTrackerTest, KeepsIdentitiesThroughAMissedFrame) {
+  const std::vector<Eigen::Vector3d> fruit = {{1, 0, 1.5}, {1.08, 0.02, 1.45}, {1.5, 0.3, 1.2}};
+  TargetTracker tracker;
+  std::mt19937 rng(1);
+  double t = 0;
+  for (int frame = 0; frame < 5; ++frame, t += 1.0 / 30) tracker.Update(t, Noisy(fruit, &rng));
+  ASSERT_EQ(tracker.Confirmed().size(), 3u);
+  std::vector<int> ids;
+  for (const auto& p : fruit) {
+    for (const Track& track : tracker.tracks()) {
+      if ((track.position - p).norm() < 0.03) ids.push_back(track.id);
+    }
+  }
+  ASSERT_EQ(ids.size(), 3u);
+  // Frame 5: the detector misses everything; frame 6: it misses the middle fruit and lists the
+  // others in a different order.
+  tracker.Update(t, {});
+  t += 1.0 / 30;
+  std::vector<TargetMeasurement> partial = Noisy({fruit[2], fruit[0]}, &rng);
+  tracker.Update(t, partial);
+  t += 1.0 / 30;
+  for (int frame = 0; frame < 3; ++frame, t += 1.0 / 30) tracker.Update(t, Noisy(fruit, &rng));
+  ASSERT_EQ(tracker.tracks().size(), 3u) << "no duplicate tracks";
+  for (int i = 0; i < 3; ++i) {
+    const Track* track = tracker.Find(ids[i]);
+    ASSERT_NE(track, nullptr) << "fruit " << i << " lost its identity";
+    EXPECT_LT((track->position - fruit[i]).norm(), 0.02);
+    EXPECT_TRUE(track->confirmed);
+  }
+}
+
+TEST(TargetTrackerTest, DropsAOneFrameFalsePositiveWithoutConfirmingIt) {
+  TargetTracker tracker;
+  tracker.Update(0.0, {{{1, 0, 1}, 1, 0.9}});
+  tracker.Update(0.033, {{{1, 0, 1}, 1, 0.9}, {{2, 1, 1}, 2, 0.4}});  // a spurious box
+  tracker.Update(0.066, {{{1, 0, 1}, 1, 0.9}});
+  tracker.Update(0.100, {{{1, 0, 1}, 1, 0.9}});
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_EQ(tracker.tracks()[0].id, 0);
+  EXPECT_TRUE(tracker.tracks()[0].confirmed);
+}
+
+TEST(TargetTrackerTest, DeletesATrackAfterTooManyMisses) {
+  TrackerParams params;
+  params.max_misses_confirmed = 3;
+  TargetTracker tracker(params);
+  for (int i = 0; i < 4; ++i) tracker.Update(i * 0.033, {{{1, 0, 1}, 1, 0.9}});
+  for (int i = 4; i < 7; ++i) tracker.Update(i * 0.033, {});
+  EXPECT_EQ(tracker.tracks().size(), 1u) << "three misses are tolerated";
+  tracker.Update(7 * 0.033, {});
+  EXPECT_TRUE(tracker.tracks().empty());
+}
+
+TEST(TargetTrackerTest, FilterAveragesNoiseDown) {
+  TargetTracker tracker;
+  std::mt19937 rng(4);
+  const Eigen::Vector3d fruit(0.5, 0.5, 1);
+  for (int i = 0; i < 60; ++i) tracker.Update(i / 30.0, Noisy({fruit}, &rng));
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  // 60 measurements of 1 cm noise: the estimate is well under the single-shot error.
+  EXPECT_LT((tracker.tracks()[0].position - fruit).norm(), 0.006);
+}
+
+}  // namespace
+}  // namespace ffd::controller
