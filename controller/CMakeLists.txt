@@ -8,9 +8,11 @@ endif()
 add_library(ffd_controller
   arm_kinematics.cc
   centre_of_mass.cc
+  collision_world.cc
   flight_controller.cc
   odometry_error_model.cc
   rotor_allocation.cc
+  static_obstacle.cc
   target_localisation.cc
   target_tracker.cc
   trajectory.cc

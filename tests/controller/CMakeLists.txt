@@ -6,7 +6,7 @@ target_include_directories(ffd_controller_test_support PUBLIC ${PROJECT_SOURCE_D
 target_compile_definitions(ffd_controller_test_support PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 ffdtb_add_gtest(controller_unit_test
-  SOURCES arm_kinematics_test.cc rotor_allocation_test.cc trajectory_test.cc
+  SOURCES arm_kinematics_test.cc collision_world_test.cc rotor_allocation_test.cc trajectory_test.cc
           odometry_error_model_test.cc target_localisation_test.cc target_tracker_test.cc
   LIBS ffd_controller
   LABELS unit)

@@ -1,0 +1,28 @@
+// The scene's known static structure as the planner sees it (trunks, main branches, racks, bins):
+// primitives with a pose, the kind of map a farm survey gives. eval/ converts scenes' SceneInfo.
+#pragma once
+
+#include <Eigen/Geometry>
+
+namespace ffd::controller {
+
+struct StaticObstacle {
+  enum class Shape { kBox, kCapsule, kCylinder, kSphere };
+  Shape shape = Shape::kBox;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // shape frame to world
+  // m. Box: half extents (x, y, z). Capsule: radius, half length of the segment along its z.
+  // Cylinder: radius, half height along its z. Sphere: radius.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  int id = -1;  // the caller's id, reported back in hits
+
+  static StaticObstacle Box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half_extents,
+                            int id = -1);
+  static StaticObstacle Sphere(const Eigen::Vector3d& centre, double radius, int id = -1);
+  // A capsule or cylinder between two points.
+  static StaticObstacle Capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                                int id = -1);
+  static StaticObstacle Cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                                 int id = -1);
+};
+
+}  // namespace ffd::controller
