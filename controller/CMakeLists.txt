@@ -9,8 +9,11 @@ add_library(ffd_controller
   arm_kinematics.cc
   centre_of_mass.cc
   collision_world.cc
+  controller.cc
   flight_controller.cc
+  mission.cc
   odometry_error_model.cc
+  outcome.cc
   rotor_allocation.cc
   static_obstacle.cc
   target_localisation.cc

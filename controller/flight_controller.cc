@@ -78,6 +78,7 @@ FlightOutput FlightController::Update(double t, const RigidState& odometry, cons
   const double horizontal = acc.head<2>().norm(), max_h = acc.z() * std::tan(gains_.max_tilt);
   if (horizontal > max_h) acc.head<2>() *= max_h / horizontal;
   const Eigen::Vector3d force = mass.mass * acc;
+  out.force = force;
 
   // Desired attitude: b3 along the force, b1 as close to the desired heading as b3 allows.
   const Eigen::Vector3d b3 = force.normalized();

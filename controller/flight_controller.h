@@ -34,6 +34,7 @@ struct FlightOutput {
   AllocationResult allocation;  // rotor thrusts and the wrench they achieve
   Wrench wrench_request = Wrench::Zero();
   Eigen::Matrix3d R_desired = Eigen::Matrix3d::Identity();   // body to world
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();           // N, desired force, world
   Eigen::Vector3d position_error = Eigen::Vector3d::Zero();  // m, centre of mass, world
   Eigen::Vector3d attitude_error = Eigen::Vector3d::Zero();  // rad, e_R (body axes)
 };

@@ -8,6 +8,7 @@ target_compile_definitions(ffd_controller_test_support PRIVATE FFDTB_SOURCE_DIR=
 ffdtb_add_gtest(controller_unit_test
   SOURCES arm_kinematics_test.cc collision_world_test.cc rotor_allocation_test.cc trajectory_test.cc
           odometry_error_model_test.cc target_localisation_test.cc target_tracker_test.cc
+          mission_test.cc outcome_test.cc
   LIBS ffd_controller
   LABELS unit)
 ffdtb_add_gtest(controller_sim_test

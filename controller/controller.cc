@@ -1,0 +1,62 @@
+#include "controller/controller.h"
+
+#include "controller/centre_of_mass.h"
+
+namespace ffd::controller {
+
+Controller::Controller(const VehicleParams& vehicle, const ControllerConfig& config,
+                       const std::vector<StaticObstacle>& obstacles)
+    : vehicle_(vehicle),
+      config_(config),
+      world_(obstacles.empty() ? nullptr : std::make_unique<CollisionWorld>(obstacles)),
+      flight_(vehicle, config.flight),
+      arm_(vehicle),
+      tracker_(config.tracker),
+      mission_(vehicle, config.mission, world_.get()) {}
+
+Command Controller::Update(const Observation& obs) {
+  // State: the odometry predicted over its latency with the IMU.
+  state_ = flight_.Predict(obs.odometry, obs.imu);
+
+  // Perception: each new frame's detections to world points, then one tracker update per frame.
+  if (obs.camera.valid() && obs.camera.time > last_frame_time_) {
+    last_frame_time_ = obs.camera.time;
+    std::vector<TargetMeasurement> measurements;
+    for (const Detection& d : obs.detections) {
+      if (d.score < config_.min_detection_score) continue;
+      const LocalisedTarget t =
+          LocaliseDetection(d, obs.camera, obs.odometry, config_.localisation);
+      if (t.ok()) measurements.push_back({t.p_world, t.depth, t.score});
+    }
+    tracker_.Update(obs.camera.time, measurements);
+  }
+
+  // Mission: set points for flight, arm and gripper.
+  MissionInput in;
+  in.time = obs.time;
+  in.state = state_;
+  in.imu = obs.imu;
+  in.arm = obs.arm_angles;
+  in.gripper = obs.gripper;
+  in.tracker = &tracker_;
+  // The horizontal force the flight controller spends pulling away from the fruit: mass times
+  // its commanded acceleration, against the approach heading.
+  const Eigen::Vector3d heading = YawRotation(mission_.plan().yaw).col(0);
+  const Eigen::Vector3d force =
+      last_flight_.force -
+      last_flight_.force.dot(Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitZ();
+  in.pull_force = -force.dot(heading);
+  const MissionOutput m = mission_.Step(in);
+
+  // Flight with the centre of mass of the arm as it is and the fruit if held.
+  const MassState mass = VehicleMassState(vehicle_, obs.arm_angles, m.payload_mass);
+  last_flight_ = flight_.Update(obs.time, obs.odometry, obs.imu, m.setpoint, mass);
+
+  Command cmd;
+  for (int i = 0; i < kNumRotors; ++i) cmd.rotor_thrust[i] = last_flight_.allocation.thrusts[i];
+  cmd.arm_targets = arm_.SagCompensated(m.arm_targets, m.payload_mass);
+  cmd.gripper = m.gripper;
+  return cmd;
+}
+
+}  // namespace ffd::controller

@@ -1,0 +1,57 @@
+// The controller under test as eval/ drives it: Observation in, Command out. It chains the stages
+// every tick: predict the state (odometry + IMU), turn a new frame's detections into fruit
+// positions and track them, step the mission, fly (SE(3) control and rotor allocation with the
+// arm's centre of mass and the held fruit), and command the arm with servo sag compensated.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "controller/arm_kinematics.h"
+#include "controller/collision_world.h"
+#include "controller/command.h"
+#include "controller/flight_controller.h"
+#include "controller/mission.h"
+#include "controller/observation.h"
+#include "controller/static_obstacle.h"
+#include "controller/target_localisation.h"
+#include "controller/target_tracker.h"
+#include "controller/vehicle_params.h"
+
+namespace ffd::controller {
+
+struct ControllerConfig {
+  FlightGains flight;
+  LocalisationParams localisation;
+  TrackerParams tracker;
+  MissionParams mission;
+  double min_detection_score = 0.3;  // detections below this are not localised
+};
+
+class Controller {
+ public:
+  // `obstacles`: the scene's known static structure, for approach planning.
+  Controller(const VehicleParams& vehicle, const ControllerConfig& config,
+             const std::vector<StaticObstacle>& obstacles = {});
+
+  Command Update(const Observation& observation);
+
+  const Mission& mission() const { return mission_; }
+  const TargetTracker& tracker() const { return tracker_; }
+  const FlightOutput& last_flight() const { return last_flight_; }
+  const RigidState& state_estimate() const { return state_; }
+
+ private:
+  VehicleParams vehicle_;
+  ControllerConfig config_;
+  std::unique_ptr<CollisionWorld> world_;
+  FlightController flight_;
+  ArmKinematics arm_;
+  TargetTracker tracker_;
+  Mission mission_;
+  RigidState state_;
+  FlightOutput last_flight_;
+  double last_frame_time_ = -1;
+};
+
+}  // namespace ffd::controller

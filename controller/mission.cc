@@ -1,0 +1,366 @@
+#include "controller/mission.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/flight_controller.h"
+
+namespace ffd::controller {
+namespace {
+
+constexpr const char* kPhaseNames[] = {
+#define FFD_PHASE_NAME(e, name) name,
+    FFD_MISSION_PHASES(FFD_PHASE_NAME)
+#undef FFD_PHASE_NAME
+};
+
+bool Touching(const GripperSensors& g, double threshold) {
+  return g.touch_left > threshold && g.touch_right > threshold;
+}
+
+}  // namespace
+
+const char* MissionPhaseName(MissionPhase phase) {
+  const int i = static_cast<int>(phase);
+  return i >= 0 && i < static_cast<int>(sizeof(kPhaseNames) / sizeof(kPhaseNames[0]))
+             ? kPhaseNames[i]
+             : "unknown";
+}
+
+Mission::Mission(const VehicleParams& vehicle, const MissionParams& params,
+                 const CollisionWorld* world)
+    : vehicle_(vehicle), params_(params), world_(world), arm_(vehicle) {
+  arm_targets_ = vehicle_.home_arm;
+  const GraspPoses poses =
+      PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z}, params_.grasp_pose.pitch,
+                     params_.pre_grasp_standoff, params_.pre_grasp_standoff);
+  pre_grasp_angles_ = ArmFor(poses.pre_grasp);
+  grasp_angles_ = ArmFor(poses.grasp);
+}
+
+void Mission::Enter(MissionPhase phase, double t) {
+  phase_ = phase;
+  phase_start_ = t;
+}
+
+void Mission::FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in) {
+  // From the current set point when there is one (no jump), else from where we are.
+  const FlatSetpoint from = Output(in).setpoint;
+  const bool have = phase_ != MissionPhase::kIdle;
+  segment_ = MinimumJerkSegment(have ? from.position : in.state.position,
+                                have ? from.yaw : YawOf(in.state.orientation.toRotationMatrix()), p,
+                                yaw, in.time, params_.limits);
+  servoing_ = false;
+}
+
+bool Mission::SegmentArrived(const MissionInput& in) const {
+  return segment_.Done(in.time) &&
+         (in.state.position - segment_.goal()).norm() < params_.arrive_tolerance;
+}
+
+ArmAngles Mission::ArmFor(const ArmPose& pose) const {
+  const IkResult ik = arm_.Inverse(pose, arm_targets_);
+  return ik.ok() ? ik.angles : arm_targets_;
+}
+
+Eigen::Vector3d Mission::StopFor(const Eigen::Vector3d& fruit) const {
+  return fruit -
+         YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+}
+
+void Mission::EndAttempt(Outcome outcome, double t) {
+  if (!attempt_open_) return;
+  attempts_.push_back({target_id_, target_, attempt_start_, t, outcome});
+  attempt_open_ = false;
+}
+
+void Mission::Abort(Outcome outcome, const MissionInput& in) {
+  EndAttempt(outcome, in.time);
+  gripper_ = 0;
+  holding_ = false;
+  retreat_with_fruit_ = false;
+  Enter(MissionPhase::kRetreat, in.time);
+  FlyTo(plan_.start, plan_.yaw, in);
+}
+
+void Mission::ResumeSearch(const MissionInput& in) {
+  arm_targets_ = vehicle_.home_arm;
+  gripper_ = 0;
+  Enter(MissionPhase::kSearch, in.time);
+  const int i = std::min<int>(next_waypoint_, static_cast<int>(params_.scan.size()) - 1);
+  if (i >= 0) FlyTo(params_.scan[i].position, params_.scan[i].yaw, in);
+}
+
+bool Mission::SelectTarget(const MissionInput& in) {
+  if (!in.tracker) return false;
+  std::vector<const Track*> candidates;
+  for (const Track* track : in.tracker->Confirmed()) {
+    if (track->score >= params_.min_score && !tried_.count(track->id)) candidates.push_back(track);
+  }
+  // Confident first, then near.
+  std::sort(candidates.begin(), candidates.end(), [&](const Track* a, const Track* b) {
+    const double da = (a->position - in.state.position).norm(),
+                 db = (b->position - in.state.position).norm();
+    return a->score - 0.1 * da > b->score - 0.1 * db;
+  });
+  for (const Track* track : candidates) {
+    tried_.insert(track->id);
+    const Eigen::Vector3d d = track->position - in.state.position;
+    ApproachQuery query;
+    query.fruit = track->position;
+    query.fruit_in_body = {params_.grasp_pose.x, 0, params_.grasp_pose.z};
+    query.shoulder_in_body = vehicle_.shoulder_position;
+    query.camera_in_body = vehicle_.T_body_camera.translation();
+    query.preferred_yaw = std::atan2(d.y(), d.x());
+    ApproachPlan plan;
+    if (world_) {
+      plan = world_->ChooseApproach(query, VehicleEnvelope{});
+    } else {
+      plan.status = ApproachStatus::kFound;
+      plan.yaw = query.preferred_yaw;
+      const Eigen::Matrix3d R = YawRotation(plan.yaw);
+      plan.stop = query.fruit - R * query.fruit_in_body;
+      plan.start = plan.stop - query.corridor_length * R.col(0);
+    }
+    target_id_ = track->id;
+    target_ = track->position;
+    if (plan.status != ApproachStatus::kFound || !arm_.Inverse(params_.grasp_pose, {}).ok()) {
+      attempts_.push_back({track->id, track->position, in.time, in.time, Outcome::kUnreachable});
+      continue;
+    }
+    plan_ = plan;
+    attempt_open_ = true;
+    attempt_start_ = in.time;
+    Enter(MissionPhase::kApproach, in.time);
+    FlyTo(plan_.start, plan_.yaw, in);
+    arm_targets_ = pre_grasp_angles_;
+    return true;
+  }
+  return false;
+}
+
+MissionOutput Mission::Output(const MissionInput& in) const {
+  MissionOutput out;
+  out.setpoint = servoing_ ? servo_ : segment_.Sample(in.time);
+  out.arm_targets = arm_targets_;
+  out.gripper = gripper_;
+  out.payload_mass = holding_ ? params_.fruit_mass : 0;
+  out.phase = phase_;
+  return out;
+}
+
+MissionOutput Mission::Step(const MissionInput& in) {
+  const double dt = last_time_ < 0 ? 0 : std::max(0.0, in.time - last_time_);
+  last_time_ = in.time;
+  const Eigen::Matrix3d R = in.state.orientation.toRotationMatrix();
+
+  if (phase_ == MissionPhase::kIdle) {
+    home_ = in.state.position;
+    FlyTo(home_ + Eigen::Vector3d(0, 0, params_.takeoff_height), YawOf(R), in);
+    Enter(MissionPhase::kTakeOff, in.time);
+    return Output(in);
+  }
+  if (phase_ == MissionPhase::kDone) return Output(in);
+
+  // Checks that end an attempt whatever the phase.
+  const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  if (tilt > params_.crash_tilt || in.state.position.z() < home_.z() - params_.min_altitude) {
+    if (!attempt_open_)
+      attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kCrash});
+    EndAttempt(Outcome::kCrash, in.time);
+    Enter(MissionPhase::kDone, in.time);
+    return Output(in);
+  }
+  if (attempt_open_ && in.imu.accel.norm() > params_.collision_accel) {
+    Abort(Outcome::kCollision, in);
+    return Output(in);
+  }
+  if (attempt_open_ && in.time - attempt_start_ > params_.attempt_timeout) {
+    Abort(Outcome::kTimeout, in);
+    return Output(in);
+  }
+  const bool touching = Touching(in.gripper, params_.touch_threshold);
+  if (holding_ && !touching && !released_) {
+    Abort(Outcome::kSlipped, in);
+    return Output(in);
+  }
+  const Eigen::Vector3d heading = YawRotation(plan_.yaw).col(0);
+
+  switch (phase_) {
+    case MissionPhase::kTakeOff:
+      if (SegmentArrived(in)) {
+        next_waypoint_ = 0;
+        if (params_.scan.empty()) {
+          attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
+          Enter(MissionPhase::kDone, in.time);
+        } else {
+          ResumeSearch(in);
+        }
+      }
+      break;
+
+    case MissionPhase::kSelect:
+      // One tick: choose among the confirmed fruit, or back to the scan where it left off.
+      if (!SelectTarget(in)) Enter(MissionPhase::kSearch, in.time);
+      break;
+
+    case MissionPhase::kSearch:
+      if (in.tracker) {
+        for (const Track* track : in.tracker->Confirmed()) {
+          if (track->score >= params_.min_score && !tried_.count(track->id)) {
+            Enter(MissionPhase::kSelect, in.time);
+            break;
+          }
+        }
+        if (phase_ == MissionPhase::kSelect) break;
+      }
+      if (SegmentArrived(in)) {
+        ++next_waypoint_;
+        if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
+          FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
+        } else {
+          if (attempts_.empty()) {
+            attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
+          }
+          Enter(MissionPhase::kDone, in.time);
+        }
+      }
+      break;
+
+    case MissionPhase::kApproach: {
+      const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr;
+      if (!track || in.time - track->last_seen > params_.lost_track_timeout) {
+        Abort(Outcome::kLostTrack, in);
+        break;
+      }
+      target_ = track->position;  // re-detected every frame: the servo follows it
+      if (!servoing_ && SegmentArrived(in)) {
+        servo_ = segment_.Sample(in.time);
+        servoing_ = true;
+      }
+      if (servoing_) {
+        const Eigen::Vector3d to_stop = StopFor(target_) - servo_.position;
+        const double step = params_.servo_speed * dt;
+        servo_.velocity.setZero();
+        if (to_stop.norm() > step) {
+          servo_.velocity = params_.servo_speed * to_stop.normalized();
+          servo_.position += step * to_stop.normalized();
+        } else {
+          servo_.position += to_stop;
+          if ((in.state.position - servo_.position).norm() < params_.stop_tolerance) {
+            Enter(MissionPhase::kReach, in.time);
+          }
+        }
+      }
+      break;
+    }
+
+    case MissionPhase::kReach: {
+      if (const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr) {
+        target_ = track->position;
+      }
+      // The fruit in the arm plane as seen now; the arm slides from pre-grasp onto it.
+      const Eigen::Vector3d fruit_body = R.transpose() * (target_ - in.state.position);
+      const GraspPoses poses =
+          PlanGraspPoses({fruit_body.x(), fruit_body.z()}, params_.grasp_pose.pitch,
+                         params_.pre_grasp_standoff, 0);
+      const double s = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
+      ArmPose pose = poses.pre_grasp;
+      pose.x += s * (poses.grasp.x - pose.x);
+      pose.z += s * (poses.grasp.z - pose.z);
+      const IkResult ik = arm_.Inverse(pose, arm_targets_);
+      if (!ik.ok()) {
+        Abort(Outcome::kUnreachable, in);
+        break;
+      }
+      arm_targets_ = ik.angles;
+      bool settled = s >= 1;
+      for (int i = 0; i < kNumArmJoints; ++i) {
+        settled = settled && std::abs(in.arm[i] - arm_targets_[i]) < params_.arm_tolerance;
+      }
+      if (settled) Enter(MissionPhase::kGrasp, in.time);
+      break;
+    }
+
+    case MissionPhase::kGrasp:
+      gripper_ = vehicle_.gripper_closed_travel;
+      if (touching) {
+        holding_ = true;
+        released_ = false;
+        pull_start_ = in.state.position;
+        pull_over_since_ = -1;
+        Enter(MissionPhase::kPull, in.time);
+      } else if (in.gripper.finger_travel > 0.95 * vehicle_.gripper_closed_travel ||
+                 in.time - phase_start_ > params_.grasp_timeout) {
+        Abort(Outcome::kMissedGrasp, in);
+      }
+      break;
+
+    case MissionPhase::kPull: {
+      const double backed = (pull_start_ - in.state.position).dot(heading);
+      if (backed >= params_.stem_break_travel) {
+        retreat_with_fruit_ = true;
+        Enter(MissionPhase::kRetreat, in.time);
+        FlyTo(plan_.start, plan_.yaw, in);
+        break;
+      }
+      if (in.pull_force > params_.max_pull_force) {
+        if (pull_over_since_ < 0) pull_over_since_ = in.time;
+      } else {
+        pull_over_since_ = -1;
+      }
+      if ((pull_over_since_ >= 0 && in.time - pull_over_since_ > params_.pull_force_time) ||
+          in.time - phase_start_ > params_.pull_timeout) {
+        Abort(Outcome::kStemNotBroken, in);
+        break;
+      }
+      // Back off along the approach at the pull speed, a little beyond the break travel.
+      const double limit = params_.stem_break_travel + 0.04;
+      if ((pull_start_ - servo_.position).dot(heading) < limit) {
+        servo_.position -= params_.pull_speed * dt * heading;
+        servo_.velocity = -params_.pull_speed * heading;
+      } else {
+        servo_.velocity.setZero();
+      }
+      servoing_ = true;
+      break;
+    }
+
+    case MissionPhase::kRetreat:
+      if (SegmentArrived(in)) {
+        if (retreat_with_fruit_) {
+          // Grasp centre (the fruit) over the bin's opening.
+          const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
+          Enter(MissionPhase::kDrop, in.time);
+          FlyTo(above - YawRotation(plan_.yaw) *
+                            Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z),
+                plan_.yaw, in);
+        } else {
+          ResumeSearch(in);
+        }
+      }
+      break;
+
+    case MissionPhase::kDrop:
+      if (!released_ && SegmentArrived(in)) {
+        released_ = true;
+        gripper_ = 0;
+        phase_start_ = in.time;
+      }
+      if (released_ && in.time - phase_start_ > params_.release_time) {
+        holding_ = false;
+        released_ = false;
+        retreat_with_fruit_ = false;
+        EndAttempt(Outcome::kSuccess, in.time);
+        ResumeSearch(in);
+      }
+      break;
+
+    case MissionPhase::kIdle:
+    case MissionPhase::kDone:
+      break;
+  }
+  return Output(in);
+}
+
+}  // namespace ffd::controller

@@ -1,0 +1,162 @@
+// The picking mission as a state machine: take off, search along a scan pattern, select a fruit,
+// approach it (position-based visual servoing on the tracked fruit, re-estimated every camera
+// frame), reach with the arm, close the gripper on touch, pull until the stem breaks, retreat, drop
+// the fruit into the bin, next fruit. Every attempt ends with an Outcome. The machine decides set
+// points only; flight control and servo commands come from the Controller that owns it.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <set>
+#include <vector>
+
+#include "controller/arm_kinematics.h"
+#include "controller/collision_world.h"
+#include "controller/observation.h"
+#include "controller/outcome.h"
+#include "controller/rigid_state.h"
+#include "controller/target_tracker.h"
+#include "controller/trajectory.h"
+#include "controller/vehicle_params.h"
+
+namespace ffd::controller {
+
+#define FFD_MISSION_PHASES(X) \
+  X(kIdle, "idle")            \
+  X(kTakeOff, "take_off")     \
+  X(kSearch, "search")        \
+  X(kSelect, "select")        \
+  X(kApproach, "approach")    \
+  X(kReach, "reach")          \
+  X(kGrasp, "grasp")          \
+  X(kPull, "pull")            \
+  X(kRetreat, "retreat")      \
+  X(kDrop, "drop")            \
+  X(kDone, "done")
+
+enum class MissionPhase {
+#define FFD_PHASE_ENUM(e, name) e,
+  FFD_MISSION_PHASES(FFD_PHASE_ENUM)
+#undef FFD_PHASE_ENUM
+};
+const char* MissionPhaseName(MissionPhase phase);
+
+struct ScanWaypoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, body origin, world
+  double yaw = 0;                                      // rad
+};
+
+struct MissionParams {
+  double takeoff_height = 1.0;              // m, climbed from the start position
+  std::vector<ScanWaypoint> scan;           // the search pattern, flown in order
+  Eigen::Vector3d bin = {0, 0, 0.5};        // m, world, the bin's opening centre
+  double drop_height = 0.5;                 // m, release above the bin's opening
+  TrajectoryLimits limits;                  // transit flights
+  double servo_speed = 0.25;                // m/s, PBVS set point speed along the corridor
+  double min_score = 0.5;                   // tracks below this mean score are not picked
+  double arrive_tolerance = 0.05;           // m, waypoint reached
+  double stop_tolerance = 0.02;             // m, at the grasping stop
+  double lost_track_timeout = 1.0;          // s without re-detection during approach and reach
+  ArmPose grasp_pose = {0.55, -0.10, 0.0};  // body frame grasp centre at the stop (fruit there)
+  double pre_grasp_standoff = 0.10;         // m, arm held this short of the fruit on approach
+  double reach_time = 1.0;                  // s, arm from pre-grasp to grasp
+  double arm_tolerance = 0.03;              // rad, arm settled
+  double touch_threshold = 0.3;             // N, on each pad
+  double grasp_timeout = 2.0;               // s, gripper closing
+  double pull_speed = 0.05;                 // m/s, backing off with the fruit
+  double stem_break_travel = 0.06;          // m, backed off this far still holding: stem broke
+  double max_pull_force = 12.0;             // N, sustained pull above this aborts
+  double pull_force_time = 0.5;             // s, how long above the limit before aborting
+  double pull_timeout = 5.0;                // s
+  double release_time = 1.0;                // s, gripper open over the bin
+  double fruit_mass = 0.2;                  // kg, assumed payload once held
+  double attempt_timeout = 60.0;            // s, select to drop
+  double crash_tilt = 1.2;                  // rad
+  double min_altitude = 0.15;               // m, above the start height less this is a crash
+  double collision_accel = 40.0;            // m/s^2, specific force jump felt as an impact
+};
+
+// What the mission reads each tick.
+struct MissionInput {
+  double time = 0;   // s
+  RigidState state;  // the controller's estimate of the vehicle
+  ImuSample imu;
+  ArmAngles arm{};  // rad
+  GripperSensors gripper;
+  const TargetTracker* tracker = nullptr;  // fruit tracks, world
+  double pull_force = 0;  // N, the flight controller's force away from the fruit, horizontal
+};
+
+struct MissionOutput {
+  FlatSetpoint setpoint;
+  ArmAngles arm_targets{};  // rad, before sag compensation
+  double gripper = 0;       // m, finger travel
+  double payload_mass = 0;  // kg, held at the grasp centre
+  MissionPhase phase = MissionPhase::kIdle;
+};
+
+struct Attempt {
+  int track_id = -1;                                 // -1: no target (no_detection)
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, world, as tracked when chosen
+  double start_time = 0, end_time = 0;               // s
+  Outcome outcome = Outcome::kTimeout;
+};
+
+class Mission {
+ public:
+  // `world` (may be null: open space) holds the scene's static structure for approach planning.
+  Mission(const VehicleParams& vehicle, const MissionParams& params,
+          const CollisionWorld* world = nullptr);
+
+  MissionOutput Step(const MissionInput& input);
+
+  MissionPhase phase() const { return phase_; }
+  const std::vector<Attempt>& attempts() const { return attempts_; }
+  int target_id() const { return target_id_; }
+  const ApproachPlan& plan() const { return plan_; }
+
+ private:
+  void Enter(MissionPhase phase, double t);
+  void FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in);
+  void EndAttempt(Outcome outcome, double t);
+  void Abort(Outcome outcome, const MissionInput& in);  // ends the attempt, retreats empty
+  void ResumeSearch(const MissionInput& in);
+  bool SegmentArrived(const MissionInput& in) const;
+  ArmAngles ArmFor(const ArmPose& pose) const;  // IK, or the last good targets when infeasible
+  bool SelectTarget(const MissionInput& in);
+  Eigen::Vector3d StopFor(const Eigen::Vector3d& fruit) const;
+  MissionOutput Output(const MissionInput& in) const;
+
+  VehicleParams vehicle_;
+  MissionParams params_;
+  const CollisionWorld* world_;
+  ArmKinematics arm_;
+
+  MissionPhase phase_ = MissionPhase::kIdle;
+  double phase_start_ = 0;
+  double last_time_ = -1;
+  MinimumJerkSegment segment_;
+  FlatSetpoint servo_;  // PBVS set point (approach, pull)
+  bool servoing_ = false;
+  int next_waypoint_ = 0;
+  Eigen::Vector3d home_ = Eigen::Vector3d::Zero();
+
+  int target_id_ = -1;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  ApproachPlan plan_;
+  std::set<int> tried_;
+  std::vector<Attempt> attempts_;
+  bool attempt_open_ = false;
+  double attempt_start_ = 0;
+
+  ArmAngles arm_targets_{};
+  ArmAngles pre_grasp_angles_{}, grasp_angles_{};
+  double gripper_ = 0;
+  bool holding_ = false;
+  Eigen::Vector3d pull_start_ = Eigen::Vector3d::Zero();
+  double pull_over_since_ = -1;
+  bool retreat_with_fruit_ = false;
+  bool released_ = false;
+};
+
+}  // namespace ffd::controller

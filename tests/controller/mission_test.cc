@@ -1,0 +1,163 @@
+// Mission state transitions driven by synthetic observations: a vehicle that follows its set
+// points exactly, a fruit the tracker sees at 33 Hz when visible, and a scripted gripper.
+#include "controller/mission.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "controller/flight_controller.h"
+
+namespace ffd::controller {
+namespace {
+
+constexpr double kDt = 0.01;  // s, mission tick
+
+class MissionTest : public ::testing::Test {
+ protected:
+  MissionTest() {
+    params_.takeoff_height = 1.0;
+    params_.scan = {{{0, 0, 1.5}, 0}, {{1.0, 0, 1.5}, 0}};
+    params_.bin = {-1, 0, 0.5};
+    in_.state.position = {0, 0, 0.5};
+    in_.imu.accel = {0, 0, 9.81};
+  }
+
+  // Runs until `until(phase)` or `seconds` pass. The gripper closes at 0.05 m/s and touches the
+  // fruit at 30 mm of travel when `fruit_in_gripper_`.
+  void Run(Mission* mission, double seconds,
+           const std::function<bool(MissionPhase)>& until = nullptr) {
+    for (int i = 0; i < static_cast<int>(seconds / kDt); ++i) {
+      in_.time = t_;
+      if (i % 3 == 0) {
+        std::vector<TargetMeasurement> m;
+        if (fruit_visible_) m.push_back({fruit_, 1.0, 0.9});
+        tracker_.Update(t_, m);
+      }
+      in_.tracker = &tracker_;
+      const MissionOutput out = mission->Step(in_);
+      if (phases_.empty() || phases_.back() != MissionPhaseName(out.phase)) {
+        phases_.push_back(MissionPhaseName(out.phase));
+      }
+      if (follow_) {
+        in_.state.position = out.setpoint.position;
+        in_.state.orientation = Eigen::AngleAxisd(out.setpoint.yaw, Eigen::Vector3d::UnitZ());
+      }
+      in_.arm = out.arm_targets;
+      const double travel_goal = fruit_in_gripper_ ? std::min(out.gripper, 0.03) : out.gripper;
+      double& travel = in_.gripper.finger_travel;
+      travel += std::clamp(travel_goal - travel, -0.05 * kDt, 0.05 * kDt);
+      const bool touch = fruit_in_gripper_ && travel >= 0.03 - 1e-9 && out.gripper > 0.03;
+      in_.gripper.touch_left = in_.gripper.touch_right = touch && !slip_ ? 2.0 : 0.0;
+      t_ += kDt;
+      if (until && until(out.phase)) return;
+    }
+  }
+
+  Outcome OnlyOutcome(const Mission& mission) {
+    EXPECT_EQ(mission.attempts().size(), 1u);
+    return mission.attempts().empty() ? Outcome::kTimeout : mission.attempts()[0].outcome;
+  }
+
+  VehicleParams vehicle_;
+  MissionParams params_;
+  MissionInput in_;
+  TargetTracker tracker_;
+  Eigen::Vector3d fruit_ = {1.6, 0.1, 1.4};
+  bool fruit_visible_ = true, fruit_in_gripper_ = true, slip_ = false, follow_ = true;
+  double t_ = 0;
+  std::vector<std::string> phases_;
+};
+
+TEST_F(MissionTest, APickRunsThroughEveryPhaseToSuccess) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  const std::vector<std::string> expected = {"take_off", "search", "select",  "approach", "reach",
+                                             "grasp",    "pull",   "retreat", "drop",     "search"};
+  EXPECT_EQ(phases_, expected);
+}
+
+TEST_F(MissionTest, ApproachStopsWithTheFruitAtTheGraspCentre) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kReach; });
+  ASSERT_EQ(mission.phase(), MissionPhase::kReach);
+  const Eigen::Vector3d in_body =
+      in_.state.orientation.toRotationMatrix().transpose() * (fruit_ - in_.state.position);
+  EXPECT_NEAR(in_body.x(), params_.grasp_pose.x, 0.02);
+  EXPECT_NEAR(in_body.y(), 0, 0.02);
+  EXPECT_NEAR(in_body.z(), params_.grasp_pose.z, 0.02);
+}
+
+TEST_F(MissionTest, NoDetectionWhenTheScanFindsNothing) {
+  fruit_visible_ = false;
+  Mission mission(vehicle_, params_);
+  Run(&mission, 30, [](MissionPhase p) { return p == MissionPhase::kDone; });
+  EXPECT_EQ(mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kNoDetection);
+}
+
+TEST_F(MissionTest, LostTrackWhenTheFruitVanishesOnApproach) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kApproach; });
+  fruit_visible_ = false;
+  Run(&mission, 5, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kLostTrack);
+  EXPECT_EQ(mission.phase(), MissionPhase::kRetreat);
+}
+
+TEST_F(MissionTest, MissedGraspWhenTheFingersCloseOnNothing) {
+  fruit_in_gripper_ = false;
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kMissedGrasp);
+}
+
+TEST_F(MissionTest, SlippedWhenTouchIsLostWhilePulling) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kPull; });
+  slip_ = true;
+  Run(&mission, 2, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSlipped);
+}
+
+TEST_F(MissionTest, StemNotBrokenWhenThePullStaysAboveTheForceLimit) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kPull; });
+  follow_ = false;  // the stem holds the vehicle where it is
+  in_.pull_force = params_.max_pull_force + 5;
+  const double pull_from = t_;
+  Run(&mission, 3, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kStemNotBroken);
+  // Aborted once the force has stayed above the limit for pull_force_time, not before.
+  EXPECT_NEAR(mission.attempts().back().end_time - pull_from, params_.pull_force_time, 0.05);
+}
+
+TEST_F(MissionTest, UnreachableWhenEveryCorridorIsBlocked) {
+  std::vector<StaticObstacle> cage;
+  for (int i = 0; i < 4; ++i) {
+    const double a = i * M_PI / 2;
+    cage.push_back(StaticObstacle::Box(
+        fruit_ + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0),
+        {0.02 + 0.3 * std::abs(std::sin(a)), 0.02 + 0.3 * std::abs(std::cos(a)), 1}));
+  }
+  const CollisionWorld world(cage);
+  Mission mission(vehicle_, params_, &world);
+  Run(&mission, 30, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kUnreachable);
+}
+
+TEST_F(MissionTest, CrashWhenTheVehicleTipsOver) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kApproach; });
+  follow_ = false;
+  in_.state.orientation = Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitX());
+  Run(&mission, 0.05);
+  EXPECT_EQ(mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kCrash);
+}
+
+}  // namespace
+}  // namespace ffd::controller
