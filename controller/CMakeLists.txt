@@ -15,6 +15,7 @@ add_library(ffd_controller
   odometry_error_model.cc
   outcome.cc
   rotor_allocation.cc
+  scan_pattern.cc
   static_obstacle.cc
   target_localisation.cc
   target_tracker.cc

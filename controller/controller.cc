@@ -50,6 +50,7 @@ Command Controller::Update(const Observation& obs) {
 
   // Flight with the centre of mass of the arm as it is and the fruit if held.
   const MassState mass = VehicleMassState(vehicle_, obs.arm_angles, m.payload_mass);
+  flight_.FreezeIntegral(m.in_contact);
   last_flight_ = flight_.Update(obs.time, obs.odometry, obs.imu, m.setpoint, mass);
 
   Command cmd;

@@ -65,7 +65,7 @@ FlightOutput FlightController::Update(double t, const RigidState& odometry, cons
   const Eigen::Vector3d x_d = setpoint.position + YawRotation(setpoint.yaw) * mass.com;
   const Eigen::Vector3d e_x = x - x_d, e_v = v - setpoint.velocity;
   out.position_error = e_x;
-  integral_ += e_x * dt;
+  if (!integral_frozen_) integral_ += e_x * dt;
   const Eigen::Vector3d i_acc = gains_.ki.cwiseProduct(integral_);
   if (i_acc.norm() > gains_.integral_limit) {
     integral_ *= gains_.integral_limit / i_acc.norm();  // anti-windup: hold at the limit

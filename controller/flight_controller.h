@@ -26,7 +26,7 @@ struct FlightGains {
   double integral_limit = 1.5;            // m/s^2, largest integral correction
   Eigen::Vector3d kR = {150, 150, 30};    // 1/s^2, attitude
   Eigen::Vector3d kw = {20, 20, 8};       // 1/s, angular rate
-  double max_tilt = 0.6;                  // rad, the desired thrust vector is clipped to this
+  double max_tilt = 0.7;                  // rad, the desired thrust vector is clipped to this
   double odometry_latency = 0.0;          // s, how far to predict the odometry forward
 };
 
@@ -44,6 +44,9 @@ class FlightController {
   FlightController(const VehicleParams& params, const FlightGains& gains);
 
   void Reset();  // clears the integral and the clock
+  // Holds the position integral at its value while frozen: in contact (pulling a stem) the
+  // position error is intended and must not wind the integral up.
+  void FreezeIntegral(bool frozen) { integral_frozen_ = frozen; }
   // One control tick at time `t` (s): the odometry estimate, the IMU (its gyro is the rate
   // feedback, it is not delayed), the set point for the body origin and the current mass state.
   FlightOutput Update(double t, const RigidState& odometry, const ImuSample& imu,
@@ -59,6 +62,7 @@ class FlightController {
   RotorAllocator allocator_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();  // m s, of the position error
   double last_t_ = -1;
+  bool integral_frozen_ = false;
 };
 
 // Skew-symmetric matrix of v (hat map) and its inverse (vee map).

@@ -63,6 +63,31 @@ ArmAngles Mission::ArmFor(const ArmPose& pose) const {
   return ik.ok() ? ik.angles : arm_targets_;
 }
 
+bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body) {
+  if (const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr) {
+    target_ = track->position;
+  }
+  // In the heading frame (yaw only), not the body frame: an arm that chased the body's pitch
+  // would push the body further with its reaction torque (a loop that oscillates at ~3 Hz).
+  const Eigen::Vector3d p =
+      YawRotation(YawOf(in.state.orientation.toRotationMatrix())).transpose() *
+      (target_ - in.state.position);
+  if (fruit_body) *fruit_body = p;
+  const GraspPoses poses =
+      PlanGraspPoses({p.x(), p.z()}, params_.grasp_pose.pitch, params_.pre_grasp_standoff, 0);
+  ArmPose pose = poses.pre_grasp;
+  pose.x += s * (poses.grasp.x - pose.x);
+  pose.z += s * (poses.grasp.z - pose.z);
+  const IkResult ik = arm_.Inverse(pose, arm_targets_);
+  if (ik.ok()) arm_targets_ = ik.angles;
+  return ik.ok();
+}
+
+Eigen::Vector3d Mission::GraspCentreWorld(const MissionInput& in) const {
+  const ArmPose p = arm_.Forward(in.arm);
+  return in.state.position + in.state.orientation * Eigen::Vector3d(p.x, 0, p.z);
+}
+
 Eigen::Vector3d Mission::StopFor(const Eigen::Vector3d& fruit) const {
   return fruit -
          YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
@@ -145,6 +170,7 @@ MissionOutput Mission::Output(const MissionInput& in) const {
   out.arm_targets = arm_targets_;
   out.gripper = gripper_;
   out.payload_mass = holding_ ? params_.fruit_mass : 0;
+  out.in_contact = phase_ == MissionPhase::kPull;
   out.phase = phase_;
   return out;
 }
@@ -180,7 +206,12 @@ MissionOutput Mission::Step(const MissionInput& in) {
     return Output(in);
   }
   const bool touching = Touching(in.gripper, params_.touch_threshold);
-  if (holding_ && !touching && !released_) {
+  if (!holding_ || touching || released_) {
+    untouched_since_ = -1;
+  } else if (untouched_since_ < 0) {
+    untouched_since_ = in.time;
+  }
+  if (untouched_since_ >= 0 && in.time - untouched_since_ > params_.slip_debounce) {
     Abort(Outcome::kSlipped, in);
     return Output(in);
   }
@@ -256,49 +287,73 @@ MissionOutput Mission::Step(const MissionInput& in) {
     }
 
     case MissionPhase::kReach: {
-      if (const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr) {
-        target_ = track->position;
-      }
-      // The fruit in the arm plane as seen now; the arm slides from pre-grasp onto it.
-      const Eigen::Vector3d fruit_body = R.transpose() * (target_ - in.state.position);
-      const GraspPoses poses =
-          PlanGraspPoses({fruit_body.x(), fruit_body.z()}, params_.grasp_pose.pitch,
-                         params_.pre_grasp_standoff, 0);
-      const double s = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
-      ArmPose pose = poses.pre_grasp;
-      pose.x += s * (poses.grasp.x - pose.x);
-      pose.z += s * (poses.grasp.z - pose.z);
-      const IkResult ik = arm_.Inverse(pose, arm_targets_);
-      if (!ik.ok()) {
+      // The arm slides from pre-grasp onto the fruit as seen now (PBVS for the arm).
+      const double u = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
+      const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk: no servo kick
+      Eigen::Vector3d fruit_body;
+      if (!ServoArmOntoFruit(in, s, &fruit_body)) {
         Abort(Outcome::kUnreachable, in);
         break;
       }
-      arm_targets_ = ik.angles;
-      bool settled = s >= 1;
+      // Settled: the arm at its targets and the grasp centre (by the encoders) on the fruit.
+      const ArmPose reached = arm_.Forward(in.arm);
+      const double tilt_now = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+      bool settled = s >= 1 && tilt_now < params_.level_tolerance &&
+                     std::hypot(reached.x - fruit_body.x(), reached.z - fruit_body.z()) <
+                         params_.grasp_tolerance &&
+                     std::abs(fruit_body.y()) < params_.grasp_tolerance;
       for (int i = 0; i < kNumArmJoints; ++i) {
         settled = settled && std::abs(in.arm[i] - arm_targets_[i]) < params_.arm_tolerance;
       }
-      if (settled) Enter(MissionPhase::kGrasp, in.time);
+      if (settled) {
+        Enter(MissionPhase::kGrasp, in.time);
+      } else if (in.time - phase_start_ > params_.reach_time + params_.settle_timeout) {
+        Abort(Outcome::kTimeout, in);
+      }
       break;
     }
 
     case MissionPhase::kGrasp:
-      gripper_ = vehicle_.gripper_closed_travel;
+      // Close at a bounded speed; on touch, squeeze (the actuator's force limit sets the grip).
+      gripper_ =
+          std::min(vehicle_.gripper_closed_travel,
+                   std::max(gripper_, in.gripper.finger_travel) + params_.gripper_close_speed * dt);
       if (touching) {
+        gripper_ = vehicle_.gripper_closed_travel;
+        if (touch_since_ < 0) touch_since_ = in.time;
+      } else {
+        touch_since_ = -1;
+        // Until the pads touch, the arm keeps following the fruit through the vehicle's motion.
+        if (in.gripper.touch_left <= params_.touch_threshold &&
+            in.gripper.touch_right <= params_.touch_threshold) {
+          ServoArmOntoFruit(in, 1.0, nullptr);
+        }
+      }
+      if (touch_since_ >= 0 && in.time - touch_since_ >= params_.squeeze_time) {
+        touch_since_ = -1;
         holding_ = true;
         released_ = false;
         pull_start_ = in.state.position;
+        pull_start_grasp_ = GraspCentreWorld(in);
         pull_over_since_ = -1;
         Enter(MissionPhase::kPull, in.time);
-      } else if (in.gripper.finger_travel > 0.95 * vehicle_.gripper_closed_travel ||
+      } else if ((touch_since_ < 0 &&
+                  in.gripper.finger_travel > 0.95 * vehicle_.gripper_closed_travel) ||
                  in.time - phase_start_ > params_.grasp_timeout) {
         Abort(Outcome::kMissedGrasp, in);
       }
       break;
 
     case MissionPhase::kPull: {
-      const double backed = (pull_start_ - in.state.position).dot(heading);
+      // The stem has broken once the grasp centre (odometry and encoders), still touching the
+      // fruit, has come away from where it closed.
+      const double backed = (pull_start_grasp_ - GraspCentreWorld(in)).dot(heading);
       if (backed >= params_.stem_break_travel) {
+        // Free of the stem: retreat from where the vehicle is, not from the pulled set point
+        // (which lies well behind it), so the vehicle does not lurch with the fruit.
+        servo_.position = in.state.position;
+        servo_.velocity.setZero();
+        servo_.acceleration.setZero();
         retreat_with_fruit_ = true;
         Enter(MissionPhase::kRetreat, in.time);
         FlyTo(plan_.start, plan_.yaw, in);
@@ -314,14 +369,19 @@ MissionOutput Mission::Step(const MissionInput& in) {
         Abort(Outcome::kStemNotBroken, in);
         break;
       }
-      // Back off along the approach at the pull speed, a little beyond the break travel.
-      const double limit = params_.stem_break_travel + 0.04;
+      // Back off along the approach at the pull speed: the growing position error is the pull.
+      const double limit = params_.stem_break_travel + params_.pull_setpoint_beyond;
       if ((pull_start_ - servo_.position).dot(heading) < limit) {
         servo_.position -= params_.pull_speed * dt * heading;
         servo_.velocity = -params_.pull_speed * heading;
       } else {
         servo_.velocity.setZero();
       }
+      // Pull force feedforward, ramped: the stem holds the vehicle back, so the position error
+      // alone would pull only as hard as the position gain allows.
+      const double pull =
+          std::min(params_.max_pull_force, params_.pull_force_rate * (in.time - phase_start_));
+      servo_.acceleration = -pull / (vehicle_.mass + params_.fruit_mass) * heading;
       servoing_ = true;
       break;
     }

@@ -61,11 +61,19 @@ struct MissionParams {
   double pre_grasp_standoff = 0.10;         // m, arm held this short of the fruit on approach
   double reach_time = 1.0;                  // s, arm from pre-grasp to grasp
   double arm_tolerance = 0.03;              // rad, arm settled
+  double grasp_tolerance = 0.012;           // m, grasp centre on the fruit before closing
+  double level_tolerance = 0.03;            // rad, vehicle tilt allowed when closing
+  double settle_timeout = 3.0;              // s, after reach_time, to settle on the fruit
   double touch_threshold = 0.3;             // N, on each pad
   double grasp_timeout = 2.0;               // s, gripper closing
+  double gripper_close_speed = 0.08;        // m/s, finger travel rate while closing (no slam)
+  double squeeze_time = 0.3;                // s, both pads touching this long before pulling
+  double slip_debounce = 0.1;               // s, touch lost this long while holding: slipped
   double pull_speed = 0.05;                 // m/s, backing off with the fruit
-  double stem_break_travel = 0.06;          // m, backed off this far still holding: stem broke
-  double max_pull_force = 12.0;             // N, sustained pull above this aborts
+  double stem_break_travel = 0.05;          // m, backed off this far still holding: stem broke
+  double pull_setpoint_beyond = 0.10;       // m, how far past the break travel the set point goes
+  double pull_force_rate = 10.0;            // N/s, ramp of the feedforward pull force
+  double max_pull_force = 18.0;             // N, sustained pull above this aborts
   double pull_force_time = 0.5;             // s, how long above the limit before aborting
   double pull_timeout = 5.0;                // s
   double release_time = 1.0;                // s, gripper open over the bin
@@ -92,6 +100,7 @@ struct MissionOutput {
   ArmAngles arm_targets{};  // rad, before sag compensation
   double gripper = 0;       // m, finger travel
   double payload_mass = 0;  // kg, held at the grasp centre
+  bool in_contact = false;  // pulling against the stem: flight holds its position integral
   MissionPhase phase = MissionPhase::kIdle;
 };
 
@@ -125,6 +134,10 @@ class Mission {
   ArmAngles ArmFor(const ArmPose& pose) const;  // IK, or the last good targets when infeasible
   bool SelectTarget(const MissionInput& in);
   Eigen::Vector3d StopFor(const Eigen::Vector3d& fruit) const;
+  Eigen::Vector3d GraspCentreWorld(const MissionInput& in) const;  // m, from odometry + encoders
+  // Arm targets putting the grasp centre a fraction `s` of the way from pre-grasp onto the
+  // tracked fruit (in the body frame now, returned in `fruit_body`); false when IK fails.
+  bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
   MissionOutput Output(const MissionInput& in) const;
 
   VehicleParams vehicle_;
@@ -154,7 +167,10 @@ class Mission {
   double gripper_ = 0;
   bool holding_ = false;
   Eigen::Vector3d pull_start_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d pull_start_grasp_ = Eigen::Vector3d::Zero();
   double pull_over_since_ = -1;
+  double touch_since_ = -1;      // s, both pads touching since (grasp)
+  double untouched_since_ = -1;  // s, touch lost since (holding)
   bool retreat_with_fruit_ = false;
   bool released_ = false;
 };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string_view>
 
 namespace ffd::controller {
@@ -36,5 +37,6 @@ inline constexpr int kNumOutcomes = 0
 const char* OutcomeName(Outcome outcome);
 // The outcome with that name; nullopt for an unknown name.
 std::optional<Outcome> OutcomeFromName(std::string_view name);
+inline std::ostream& operator<<(std::ostream& os, Outcome o) { return os << OutcomeName(o); }
 
 }  // namespace ffd::controller

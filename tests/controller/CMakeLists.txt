@@ -15,3 +15,7 @@ ffdtb_add_gtest(controller_sim_test
   SOURCES vehicle_params_test.cc flight_sim_test.cc arm_sim_test.cc
   LIBS ffd_controller_test_support
   LABELS unit)
+ffdtb_add_gtest(controller_pick_test
+  SOURCES pick_sim_test.cc
+  LIBS ffd_controller_test_support
+  LABELS slow)

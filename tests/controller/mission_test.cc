@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controller/flight_controller.h"
+#include "controller/scan_pattern.h"
 
 namespace ffd::controller {
 namespace {
@@ -157,6 +158,17 @@ TEST_F(MissionTest, CrashWhenTheVehicleTipsOver) {
   Run(&mission, 0.05);
   EXPECT_EQ(mission.phase(), MissionPhase::kDone);
   EXPECT_EQ(OnlyOutcome(mission), Outcome::kCrash);
+}
+
+TEST(ScanPatternTest, SpinLooksAllRoundAndRowsAlternate) {
+  const std::vector<ScanWaypoint> spin = SpinScan({0, 0, 2}, 6);
+  ASSERT_EQ(spin.size(), 7u);
+  EXPECT_NEAR(std::remainder(spin[3].yaw - M_PI, 2 * M_PI), 0, 1e-12);
+  const std::vector<ScanWaypoint> rows = RowScan({0, 0, 2}, {3, 0, 2}, {0, 0, -0.4}, 3, 1.57);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_DOUBLE_EQ(rows[1].position.x(), 3);
+  EXPECT_DOUBLE_EQ(rows[2].position.x(), 3) << "the second row starts where the first ended";
+  EXPECT_DOUBLE_EQ(rows[2].position.z(), 1.6);
 }
 
 }  // namespace
