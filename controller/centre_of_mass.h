@@ -12,9 +12,12 @@ namespace ffd::controller {
 struct MassState {
   double mass = 0;                                // kg, vehicle plus payload
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // m, body frame
+  // kg m^2, about `com`, body axes: the home-pose inertia with the arm links and the payload
+  // moved as point masses (the links' own small rotational inertia is taken as constant).
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Identity();
 };
 
-// Mass and centre of mass with the arm at `q` and `payload_mass` kg at the grasp centre.
+// Mass, centre of mass and inertia with the arm at `q` and `payload_mass` kg at the grasp centre.
 MassState VehicleMassState(const VehicleParams& params, const ArmAngles& q, double payload_mass);
 
 }  // namespace ffd::controller

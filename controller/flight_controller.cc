@@ -98,7 +98,7 @@ FlightOutput FlightController::Update(double t, const RigidState& odometry, cons
   const Eigen::Vector3d w_d = R.transpose() * (setpoint.yaw_rate * e3);
   const Eigen::Vector3d e_w = w - w_d;
   out.attitude_error = e_R;
-  const Eigen::Matrix3d& J = params_.inertia;
+  const Eigen::Matrix3d& J = mass.inertia;  // follows the arm pose and the payload
   const Eigen::Vector3d torque =
       -J * (gains_.kR.cwiseProduct(e_R) + gains_.kw.cwiseProduct(e_w)) + w.cross(J * w);
 

@@ -19,3 +19,8 @@ ffdtb_add_gtest(controller_pick_test
   SOURCES pick_sim_test.cc
   LIBS ffd_controller_test_support
   LABELS slow)
+
+# controller/ sees only what a real vehicle sees: no MuJoCo, no sim/ (ARCHITECTURE.md).
+add_test(NAME controller_includes_neither_mujoco_nor_sim
+         COMMAND sh -c "! grep -rnE '#include *[<\"](mujoco|sim/|scenes/|eval/)' '${PROJECT_SOURCE_DIR}/controller'")
+set_tests_properties(controller_includes_neither_mujoco_nor_sim PROPERTIES LABELS unit)

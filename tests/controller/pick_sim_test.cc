@@ -87,7 +87,7 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
   const mjModel* m = sim.state().mj_model();
   const int fruit_body = sim.model().BodyId("fruit");
   const int fruit_qpos = m->jnt_qposadr[sim.model().JointId("fruit")];
-  double next_frame = 0, held_since = -1, longest_hold = 0;
+  double next_frame = 0, held_since = -1, longest_hold = 0, peak_carry_tilt = 0;
   std::vector<Detection> detections;
   const double frame_period = 1.0 / 30;
   MissionPhase last_phase = MissionPhase::kIdle;
@@ -132,6 +132,11 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
     const bool held = st.welds()[0].released && (fruit - grasp).norm() < 0.04 &&
                       st.mj_data()->sensordata[sim.vehicle().touch_left_adr] > 0.3 &&
                       st.mj_data()->sensordata[sim.vehicle().touch_right_adr] > 0.3;
+    if (held) {
+      const double tilt = std::acos(std::clamp(
+          (truth.orientation.toRotationMatrix() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+      peak_carry_tilt = std::max(peak_carry_tilt, tilt);
+    }
     if (held && held_since < 0) held_since = t;
     if (!held) held_since = -1;
     if (held_since >= 0) longest_hold = std::max(longest_hold, t - held_since);
@@ -142,7 +147,8 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
   std::cout << "attempt: " << OutcomeName(attempt.outcome) << " after "
             << attempt.end_time - attempt.start_time << " s; stem released " << stem.released
             << " (peak force " << stem.peak_force << " N) at t " << stem.release_time
-            << " s; held for " << longest_hold << " s\n";
+            << " s; held for " << longest_hold << " s, peak tilt while carrying " << peak_carry_tilt
+            << " rad\n";
   EXPECT_EQ(attempt.outcome, Outcome::kSuccess);
   EXPECT_TRUE(stem.released);
   EXPECT_GT(longest_hold, 2.0) << "'picked': detached and held for 2 s";

@@ -39,7 +39,7 @@ TEST(VehicleParamsTest, DefaultsMatchTheMjcf) {
       << s.T_body_camera.matrix();
 }
 
-TEST(VehicleParamsTest, CentreOfMassModelMatchesMujocoAtAnyArmPose) {
+TEST(VehicleParamsTest, MassModelMatchesMujocoAtAnyArmPose) {
   testing::SimHarness sim;
   const mjModel* m = sim.state().mj_model();
   mjData* d = sim.state().mj_data();
@@ -52,6 +52,20 @@ TEST(VehicleParamsTest, CentreOfMassModelMatchesMujocoAtAnyArmPose) {
                                   Eigen::Vector3d(d->xpos + 3 * v.root_body);
     const MassState model = VehicleMassState(sim.params(), q, 0);
     EXPECT_LT((model.com - truth).norm(), 1e-6) << truth.transpose();
+    // Inertia about the com, from MuJoCo's bodies (parallel axis theorem); the model treats the
+    // links as point masses, so it may differ by their own rotational inertia (~1e-3 kg m^2).
+    const Eigen::Vector3d com_world(d->subtree_com + 3 * v.root_body);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int b = 1; b < m->nbody; ++b) {
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ri(d->ximat + 9 * b);
+      const Eigen::Vector3d r = Eigen::Vector3d(d->xipos + 3 * b) - com_world;
+      J += Ri * Eigen::Vector3d(m->body_inertia + 3 * b).asDiagonal() * Ri.transpose() +
+           m->body_mass[b] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    }
+    EXPECT_LT((model.inertia - J).norm(), 2e-3)
+        << "arm " << q[0] << " " << q[1] << " " << q[2] << "\n"
+        << model.inertia << "\n"
+        << J;
   }
 }
 
