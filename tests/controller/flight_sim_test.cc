@@ -86,6 +86,43 @@ TEST_F(FlightSimTest, HoldsPositionWithin2cmRmsWithNominalOdometryErrors) {
   EXPECT_LT(rms, 0.02);
 }
 
+// The same over ten odometry seeds (each its own bias, drift and noise): the worst RMS.
+TEST(FlightSimSeedsTest, HoldsPositionWithin2cmRmsForEveryOdometrySeed) {
+  double worst = 0, sum = 0;
+  const int kSeeds = 10;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    testing::SimHarness sim;
+    FlightGains gains;
+    gains.odometry_latency = OdometryErrorParams{}.latency;
+    FlightController controller(sim.params(), gains);
+    OdometryErrorModel odometry(OdometryErrorParams{}, seed);
+    FlatSetpoint hold;
+    hold.position = sim.Truth().position;
+    double sum2 = 0;
+    int n = 0;
+    for (int i = 0; i < static_cast<int>(7.0 / sim.dt()); ++i) {
+      const double t = sim.time();
+      const FlightOutput out = controller.Update(t, odometry.Apply(t, sim.Truth()), sim.Imu(), hold,
+                                                 VehicleMassState(sim.params(), sim.Arm(), 0));
+      Command cmd;
+      for (int r = 0; r < kNumRotors; ++r) cmd.rotor_thrust[r] = out.allocation.thrusts[r];
+      cmd.arm_targets = sim.params().home_arm;
+      sim.Apply(cmd);
+      sim.Step();
+      if (t >= 2.0) {  // after 2 s of settling, 5 s measured
+        sum2 += (sim.Truth().position - hold.position).squaredNorm();
+        ++n;
+      }
+    }
+    const double rms = std::sqrt(sum2 / n);
+    worst = std::max(worst, rms);
+    sum += rms;
+    EXPECT_LT(rms, 0.02) << "seed " << seed;
+  }
+  std::cout << "hover RMS over " << kSeeds << " odometry seeds: mean " << sum / kSeeds * 1000
+            << " mm, worst " << worst * 1000 << " mm\n";
+}
+
 TEST_F(FlightSimTest, HoldsPositionWithin5mmRmsWithPerfectOdometry) {
   const Eigen::Vector3d start = sim_.Truth().position;
   OdometryErrorModel odometry(OdometryErrorParams::Perfect(), 1);
