@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <vector>
 
@@ -20,11 +21,34 @@ namespace {
 
 constexpr double kFruitRadius = 0.035;  // m
 
-std::string PickScene(const Eigen::Vector3d& fruit) {
+struct PickCase {
+  Eigen::Vector3d fruit;  // m, world
+  unsigned seed;          // odometry errors and detection noise
+  double box_jitter = 0;  // px, standard deviation of each box edge
+  double dropout = 0;     // probability that a frame has no detection
+  bool trunk = false;     // a trunk where a direct approach would stop
+};
+
+// The trunk: vertical, 0.35 m short of the fruit on the line from the start and 0.2 m to its side:
+// clear of the camera's view from the start, but where the vehicle would stop on a direct approach.
+StaticObstacle TrunkFor(const Eigen::Vector3d& fruit) {
+  const Eigen::Vector3d dir = Eigen::Vector3d(fruit.x(), fruit.y(), 0).normalized();
+  const Eigen::Vector3d side(-dir.y(), dir.x(), 0);
+  const Eigen::Vector3d base = fruit - 0.35 * dir + 0.2 * side;
+  return StaticObstacle::Cylinder({base.x(), base.y(), 0}, {base.x(), base.y(), 3.5}, 0.06, 1);
+}
+
+std::string PickScene(const PickCase& c) {
   std::ostringstream body;
-  body << "<body name=\"fruit\" pos=\"" << fruit.x() << " " << fruit.y() << " " << fruit.z()
+  body << "<body name=\"fruit\" pos=\"" << c.fruit.x() << " " << c.fruit.y() << " " << c.fruit.z()
        << "\"><freejoint name=\"fruit\"/><geom name=\"fruit\" type=\"sphere\" size=\""
        << kFruitRadius << "\" mass=\"0.15\" condim=\"4\" friction=\"1.0 0.02 0.001\"/></body>";
+  if (c.trunk) {
+    const StaticObstacle t = TrunkFor(c.fruit);
+    const Eigen::Vector3d p = t.pose.translation();
+    body << "<geom name=\"trunk\" type=\"cylinder\" pos=\"" << p.x() << " " << p.y() << " " << p.z()
+         << "\" size=\"" << t.size.x() << " " << t.size.y() << "\"/>";
+  }
   return testing::VehicleScene(body.str(), R"(<equality><weld name="stem" body1="fruit"/></equality>
       <custom><numeric name="breakable:stem" data="8"/></custom>)");
 }
@@ -62,16 +86,11 @@ struct OracleCamera {
   }
 };
 
-struct PickCase {
-  Eigen::Vector3d fruit;  // m, world
-  unsigned odometry_seed;
-};
-
 class PickSimTest : public ::testing::TestWithParam<PickCase> {};
 
 TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
-  const Eigen::Vector3d fruit_start = GetParam().fruit;
-  testing::SimHarness sim(PickScene(fruit_start));
+  const PickCase& c = GetParam();
+  testing::SimHarness sim(PickScene(c));
   const VehicleParams& params = sim.params();
   ControllerConfig config;
   config.flight.odometry_latency = OdometryErrorParams{}.latency;
@@ -80,8 +99,15 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
   config.mission.scan = SpinScan({0, 0, 1.8}, 8);
   config.mission.bin = {-0.6, 0, 1.2};
   config.mission.fruit_mass = 0.15;
-  Controller controller(params, config);
-  OdometryErrorModel odometry(OdometryErrorParams{}, GetParam().odometry_seed);
+  std::vector<StaticObstacle> obstacles;
+  if (c.trunk) obstacles.push_back(TrunkFor(c.fruit));
+  Controller controller(params, config, obstacles);
+  OdometryErrorModel odometry(OdometryErrorParams{}, c.seed);
+  std::mt19937 rng(c.seed);
+  std::normal_distribution<double> jitter(0, 1);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  const int trunk_geom = c.trunk ? sim.model().GeomId("trunk") : -1;
+  int trunk_contacts = 0;
   OracleCamera camera;
 
   const mjModel* m = sim.state().mj_model();
@@ -108,7 +134,13 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
       const Eigen::Vector3d fruit(sim.state().mj_data()->xpos + 3 * fruit_body);
       Detection box;
       detections.clear();
-      if (camera.Render(T_wb * params.T_body_camera, fruit, &box)) detections.push_back(box);
+      if (camera.Render(T_wb * params.T_body_camera, fruit, &box) && uniform(rng) >= c.dropout) {
+        box.x0 += c.box_jitter * jitter(rng);
+        box.y0 += c.box_jitter * jitter(rng);
+        box.x1 += c.box_jitter * jitter(rng);
+        box.y1 += c.box_jitter * jitter(rng);
+        detections.push_back(box);
+      }
       obs.camera.time = t;
       obs.camera.width = camera.intrinsics.width;
       obs.camera.height = camera.intrinsics.height;
@@ -120,6 +152,10 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
     sim.Apply(controller.Update(obs));
     sim.Step();
     ASSERT_FALSE(sim.state().health().Diverged()) << "t = " << t;
+    for (int k = 0; k < sim.state().mj_data()->ncon; ++k) {
+      const mjContact& con = sim.state().mj_data()->contact[k];
+      if (con.geom1 == trunk_geom || con.geom2 == trunk_geom) ++trunk_contacts;
+    }
     if (controller.mission().phase() != last_phase) {
       last_phase = controller.mission().phase();
       std::cout << "t " << t << " s: " << MissionPhaseName(last_phase) << "\n";
@@ -150,6 +186,12 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
             << " s; held for " << longest_hold << " s, peak tilt while carrying " << peak_carry_tilt
             << " rad\n";
   EXPECT_EQ(attempt.outcome, Outcome::kSuccess);
+  EXPECT_EQ(trunk_contacts, 0) << "touched the trunk";
+  if (c.trunk) {
+    std::cout << "approach heading " << controller.mission().plan().yaw
+              << " rad (direct: " << std::atan2(c.fruit.y(), c.fruit.x()) << "), "
+              << controller.mission().plan().free_headings << " of 16 headings free\n";
+  }
   EXPECT_TRUE(stem.released);
   EXPECT_GT(longest_hold, 2.0) << "'picked': detached and held for 2 s";
   // Only contact holds the fruit: the stem is the sole equality constraint on it.
@@ -160,13 +202,16 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
   }
 }
 
-// Fruit ahead, to the side and behind the start, low and high; seeds for the odometry errors.
-INSTANTIATE_TEST_SUITE_P(Placements, PickSimTest,
-                         ::testing::Values(PickCase{{1.3, 0.05, 1.7}, 314},
-                                           PickCase{{0.9, -0.6, 1.5}, 2718},
-                                           PickCase{{-0.8, 0.9, 2.0}, 1618},
-                                           PickCase{{1.6, 1.2, 1.9}, 4669},
-                                           PickCase{{0.5, -1.4, 1.6}, 5772}));
+// Fruit ahead, to the side and behind the start, low and high; detections exact, then jittered
+// (3 px per box edge) with 30 % of frames missed; then a trunk beside the fruit.
+INSTANTIATE_TEST_SUITE_P(
+    Placements, PickSimTest,
+    ::testing::Values(PickCase{{1.3, 0.05, 1.7}, 314}, PickCase{{0.9, -0.6, 1.5}, 2718},
+                      PickCase{{-0.8, 0.9, 2.0}, 1618}, PickCase{{1.6, 1.2, 1.9}, 4669},
+                      PickCase{{0.5, -1.4, 1.6}, 5772}, PickCase{{1.3, 0.05, 1.7}, 11, 3.0, 0.3},
+                      PickCase{{-0.9, -0.7, 1.8}, 12, 3.0, 0.3},
+                      PickCase{{1.3, 0.05, 1.7}, 21, 0, 0, true},
+                      PickCase{{0.6, 1.1, 1.6}, 22, 3.0, 0.3, true}));
 
 }  // namespace
 }  // namespace ffd::controller
