@@ -191,6 +191,9 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
     std::cout << "approach heading " << controller.mission().plan().yaw
               << " rad (direct: " << std::atan2(c.fruit.y(), c.fruit.x()) << "), "
               << controller.mission().plan().free_headings << " of 16 headings free\n";
+    // The direct heading would stop the vehicle on the trunk: the planner must have turned away.
+    const double direct = std::atan2(c.fruit.y(), c.fruit.x());
+    EXPECT_GT(std::abs(std::remainder(controller.mission().plan().yaw - direct, 2 * M_PI)), 0.3);
   }
   EXPECT_TRUE(stem.released);
   EXPECT_GT(longest_hold, 2.0) << "'picked': detached and held for 2 s";
