@@ -113,7 +113,7 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
   const mjModel* m = sim.state().mj_model();
   const int fruit_body = sim.model().BodyId("fruit");
   const int fruit_qpos = m->jnt_qposadr[sim.model().JointId("fruit")];
-  double next_frame = 0, held_since = -1, longest_hold = 0, peak_carry_tilt = 0;
+  double next_frame = 0, held_since = -1, longest_hold = 0, peak_carry_tilt = 0, peak_tilt_time = 0;
   std::vector<Detection> detections;
   const double frame_period = 1.0 / 30;
   MissionPhase last_phase = MissionPhase::kIdle;
@@ -171,6 +171,7 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
     if (held) {
       const double tilt = std::acos(std::clamp(
           (truth.orientation.toRotationMatrix() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+      if (tilt > peak_carry_tilt) peak_tilt_time = t;
       peak_carry_tilt = std::max(peak_carry_tilt, tilt);
     }
     if (held && held_since < 0) held_since = t;
@@ -184,7 +185,7 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
             << attempt.end_time - attempt.start_time << " s; stem released " << stem.released
             << " (peak force " << stem.peak_force << " N) at t " << stem.release_time
             << " s; held for " << longest_hold << " s, peak tilt while carrying " << peak_carry_tilt
-            << " rad\n";
+            << " rad at t " << peak_tilt_time << " s\n";
   EXPECT_EQ(attempt.outcome, Outcome::kSuccess);
   EXPECT_EQ(trunk_contacts, 0) << "touched the trunk";
   if (c.trunk) {
