@@ -48,6 +48,7 @@ void Mission::FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in
   const FlatSetpoint from = Output(in).setpoint;
   const bool have = phase_ != MissionPhase::kIdle;
   segment_ = MinimumJerkSegment(have ? from.position : in.state.position,
+                                have ? from.velocity : Eigen::Vector3d::Zero(),
                                 have ? from.yaw : YawOf(in.state.orientation.toRotationMatrix()), p,
                                 yaw, in.time, params_.limits);
   servoing_ = false;
@@ -352,7 +353,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
         // Free of the stem: retreat from where the vehicle is, not from the pulled set point
         // (which lies well behind it), so the vehicle does not lurch with the fruit.
         servo_.position = in.state.position;
-        servo_.velocity.setZero();
+        servo_.velocity = in.state.velocity;
         servo_.acceleration.setZero();
         retreat_with_fruit_ = true;
         Enter(MissionPhase::kRetreat, in.time);

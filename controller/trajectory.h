@@ -27,6 +27,11 @@ class MinimumJerkSegment {
   // From (p0, yaw0) at t0 to (p1, yaw1), at rest at both ends, as fast as `limits` allow.
   MinimumJerkSegment(const Eigen::Vector3d& p0, double yaw0, const Eigen::Vector3d& p1, double yaw1,
                      double t0, const TrajectoryLimits& limits);
+  // As above but leaving p0 with velocity `v0` (m/s; zero acceleration), so a set point already
+  // moving continues smoothly; the duration is the rest-to-rest one.
+  MinimumJerkSegment(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0, double yaw0,
+                     const Eigen::Vector3d& p1, double yaw1, double t0,
+                     const TrajectoryLimits& limits);
 
   FlatSetpoint Sample(double t) const;  // held at the end points outside [t0, t0 + duration]
   double start_time() const { return t0_; }
@@ -38,7 +43,8 @@ class MinimumJerkSegment {
 
  private:
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero(), p1_ = Eigen::Vector3d::Zero();
-  double yaw0_ = 0, dyaw_ = 0;  // rad; dyaw_ the shortest way round
+  Eigen::Vector3d v0_ = Eigen::Vector3d::Zero();  // m/s, initial velocity
+  double yaw0_ = 0, dyaw_ = 0;                    // rad; dyaw_ the shortest way round
   double t0_ = 0, duration_ = 0;
 };
 

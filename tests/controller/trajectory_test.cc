@@ -45,5 +45,23 @@ TEST(MinimumJerkSegmentTest, VelocityIsTheDerivativeOfPosition) {
   }
 }
 
+TEST(MinimumJerkSegmentTest, LeavesWithTheGivenVelocityAndEndsAtRest) {
+  const Eigen::Vector3d a(0, 0, 1), b(-1, 0, 1), v0(-0.4, 0.1, 0);
+  const MinimumJerkSegment seg(a, v0, 0.0, b, 0.0, 0.0, TrajectoryLimits{});
+  EXPECT_LT((seg.Sample(0).velocity - v0).norm(), 1e-12);
+  EXPECT_LT(seg.Sample(0).acceleration.norm(), 1e-12);
+  EXPECT_LT((seg.Sample(0).position - a).norm(), 1e-12);
+  const FlatSetpoint end = seg.Sample(seg.end_time());
+  EXPECT_LT((end.position - b).norm(), 1e-12);
+  EXPECT_LT(end.velocity.norm() + end.acceleration.norm(), 1e-9);
+  const double h = 1e-6;
+  for (double t = 0.1; t < seg.duration(); t += 0.3) {
+    const Eigen::Vector3d dp = (seg.Sample(t + h).position - seg.Sample(t - h).position) / (2 * h);
+    const Eigen::Vector3d dv = (seg.Sample(t + h).velocity - seg.Sample(t - h).velocity) / (2 * h);
+    EXPECT_LT((dp - seg.Sample(t).velocity).norm(), 1e-6);
+    EXPECT_LT((dv - seg.Sample(t).acceleration).norm(), 1e-5);
+  }
+}
+
 }  // namespace
 }  // namespace ffd::controller
