@@ -9,6 +9,7 @@
 
 namespace ffd::controller {
 
+// Fill it with VehicleMassState(); the defaults are placeholders, not a vehicle.
 struct MassState {
   double mass = 0;                                // kg, vehicle plus payload
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // m, body frame
