@@ -1,0 +1,65 @@
+# FFD detector. `ffd_detector_core` needs only LibTorch and builds standalone on the GPU machine:
+#   cmake -S detector -B build-det -G Ninja -DCMAKE_PREFIX_PATH=<libtorch> && ninja -C build-det
+# Same sources against Debian's LibTorch 1.13 (CPU) and LibTorch 2.x (CUDA).
+cmake_minimum_required(VERSION 3.18)
+if(NOT PROJECT_NAME)
+  project(ffd_detector_standalone LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  endif()
+  find_program(CCACHE_PROGRAM ccache)
+  if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  endif()
+  add_library(ffdtb_warnings INTERFACE)
+  target_compile_options(ffdtb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+  find_package(Torch REQUIRED)
+  set(FFD_DETECTOR_STANDALONE ON)
+  # Sources include "detector/..." relative to the repository root.
+  get_filename_component(FFD_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR} DIRECTORY)
+else()
+  set(FFD_REPO_ROOT ${PROJECT_SOURCE_DIR})
+endif()
+
+if(NOT Torch_FOUND)
+  message(STATUS "detector: LibTorch not found, skipping ffd_detector")
+  return()
+endif()
+
+# Torch-free pieces (config, JSON, codec, assignment) and the LibTorch pieces in few, cohesive
+# translation units (each LibTorch TU costs ~20 s to compile here).
+add_library(ffd_detector_core STATIC
+  assignment.cc
+  box_codec.cc
+  config.cc
+  json_lite.cc
+)
+target_include_directories(ffd_detector_core PUBLIC ${FFD_REPO_ROOT})
+# Torch's headers as SYSTEM so our warning flags do not apply to them.
+get_target_property(FFD_TORCH_INCLUDES torch INTERFACE_INCLUDE_DIRECTORIES)
+if(FFD_TORCH_INCLUDES)
+  target_include_directories(ffd_detector_core SYSTEM PUBLIC ${FFD_TORCH_INCLUDES})
+endif()
+target_link_libraries(ffd_detector_core PUBLIC ${TORCH_LIBRARIES} PRIVATE ffdtb_warnings)
+
+# The Detector-facing library (data tools with OpenCV come here later); tests link against it.
+add_library(ffd_detector INTERFACE)
+target_link_libraries(ffd_detector INTERFACE ffd_detector_core)
+
+if(FFD_DETECTOR_STANDALONE)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    enable_testing()
+    include(GoogleTest)
+    function(ffdtb_add_gtest target)
+      cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+      add_executable(${target} ${T_SOURCES})
+      target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main ffdtb_warnings)
+      gtest_discover_tests(${target} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 120)
+    endfunction()
+    add_subdirectory(${FFD_REPO_ROOT}/tests/detector ${CMAKE_BINARY_DIR}/tests/detector)
+  endif()
+endif()

@@ -1,0 +1,138 @@
+// FFD configuration: plain structs with their defaults, one visitor per struct that is the single
+// list of keys (used by the key=value loader, by the writer and by the weights file's metadata).
+// No torch and no third-party parser, so the core builds where only LibTorch and CMake exist.
+//
+// File format (docs/detector.md): one `key = value` per line, `#` starts a comment, model keys are
+// prefixed `model.`; integer lists are comma separated ("2,2,3,3,4"). Unknown keys, malformed
+// values and out-of-range values are errors naming the file, the line and the key.
+#ifndef FFD_DETECTOR_CONFIG_H_
+#define FFD_DETECTOR_CONFIG_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "detector/query_layout.h"
+
+namespace ffd::detector {
+
+struct ModelConfig {
+  int version = 1;
+  int image_width = 320;                                     // px, network input
+  int image_height = 256;                                    // px
+  std::vector<int> backbone_layers{2, 2, 3, 3, 4};           // 3x3 conv+BN+ReLU per stage
+  std::vector<int> backbone_channels{16, 32, 64, 128, 256};  // per stage
+  int tile_size = 32;                 // px: 16, 32 or 64 (the stages' total stride)
+  int queries_per_tile = 10;          // N_g
+  int query_dim = 24;                 // d
+  int lor_repeats = 3;                // QT + CCGC blocks
+  int ccgc_expansion = 2;             // r
+  std::string ccgc_gate = "sigmoid";  // sigmoid | softmax (ablation)
+  int box_ffn_layers = 3;             // FFN_b depth (FFN_c has one layer)
+
+  // Per-stage max-pool stride: 2 everywhere for 32 px tiles; the final stage's stride changes to 1
+  // (16 px) or 4 (64 px), as in the paper's tile-size ablation.
+  std::vector<int> StageStrides() const;
+  QueryLayout Layout() const;
+  // Throws std::invalid_argument naming the key and the valid range.
+  void Validate() const;
+
+  template <typename V>
+  void Visit(V& v) {
+    v("model.version", version);
+    v("model.image_width", image_width);
+    v("model.image_height", image_height);
+    v("model.backbone_layers", backbone_layers);
+    v("model.backbone_channels", backbone_channels);
+    v("model.tile_size", tile_size);
+    v("model.queries_per_tile", queries_per_tile);
+    v("model.query_dim", query_dim);
+    v("model.lor_repeats", lor_repeats);
+    v("model.ccgc_expansion", ccgc_expansion);
+    v("model.ccgc_gate", ccgc_gate);
+    v("model.box_ffn_layers", box_ffn_layers);
+  }
+};
+
+struct TrainConfig {
+  int version = 1;
+  std::string train_data;            // packed dataset (docs/detector.md)
+  std::string val_data;              // optional
+  std::string out_dir = "runs/ffd";  // checkpoints, final weights, log
+  int epochs = 1000;
+  int max_iterations = 0;  // > 0: stop after this many iterations (overrides epochs)
+  int batch_size = 8;
+  double lr = 1e-3;
+  double min_lr = 0.0;  // cosine annealing floor
+  double weight_decay = 1e-4;
+  double adam_beta1 = 0.9;
+  double adam_beta2 = 0.99;
+  int seed = 1;
+  double background_weight = 0.1;  // CE weight of the background class (fruit has weight 1)
+  double box_weight = 1.0;         // lambda in L = L_c + lambda * L_b, and in the matching cost
+  double smooth_l1_beta = 1.0;     // beta of the smooth L1 loss
+  std::string matcher = "tiled";   // tiled | global (DETR-style, for the timing comparison)
+  bool mirror = true;              // horizontal flip with p = 0.5
+  int val_every = 10;              // epochs between validations (0: never)
+  int checkpoint_every = 10;       // epochs between checkpoints (0: only at the end)
+  bool progress = true;            // progress bar on stderr
+  std::string device = "cpu";      // cpu | cuda | cuda:N
+  int threads = 0;                 // torch intra-op threads; 0 keeps torch's default
+
+  void Validate() const;
+
+  template <typename V>
+  void Visit(V& v) {
+    v("version", version);
+    v("train_data", train_data);
+    v("val_data", val_data);
+    v("out_dir", out_dir);
+    v("epochs", epochs);
+    v("max_iterations", max_iterations);
+    v("batch_size", batch_size);
+    v("lr", lr);
+    v("min_lr", min_lr);
+    v("weight_decay", weight_decay);
+    v("adam_beta1", adam_beta1);
+    v("adam_beta2", adam_beta2);
+    v("seed", seed);
+    v("background_weight", background_weight);
+    v("box_weight", box_weight);
+    v("smooth_l1_beta", smooth_l1_beta);
+    v("matcher", matcher);
+    v("mirror", mirror);
+    v("val_every", val_every);
+    v("checkpoint_every", checkpoint_every);
+    v("progress", progress);
+    v("device", device);
+    v("threads", threads);
+  }
+};
+
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
+// Every key of the config with its value as text, in visitor order.
+KeyValues ToKeyValues(const ModelConfig& config);
+KeyValues ToKeyValues(const TrainConfig& config);
+
+// Parses key=value text (`source` names it in errors) and applies it onto *model and *train
+// (either may be null, then its keys are unknown). Validates the result.
+void ApplyConfigText(const std::string& text, const std::string& source, ModelConfig* model,
+                     TrainConfig* train);
+// Reads a config file and applies it (see ApplyConfigText).
+void LoadConfigFile(const std::string& path, ModelConfig* model, TrainConfig* train);
+// Applies one "key=value" override (command line).
+void ApplyOverride(const std::string& key_equals_value, ModelConfig* model, TrainConfig* train);
+
+// Builds a ModelConfig from stored key/values (a weights file's metadata); keys not starting with
+// "model." are ignored, missing model keys are an error.
+ModelConfig ModelConfigFromKeyValues(const KeyValues& kv, const std::string& source);
+// The keys whose values differ, as "key: a vs b" lines; empty when equal.
+std::vector<std::string> DiffConfigs(const ModelConfig& a, const ModelConfig& b);
+
+// Config file text for both structs (commented defaults file).
+std::string FormatConfig(const ModelConfig& model, const TrainConfig& train);
+
+}  // namespace ffd::detector
+
+#endif  // FFD_DETECTOR_CONFIG_H_

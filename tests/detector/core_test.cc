@@ -1,0 +1,182 @@
+// Torch-free parts of the FFD core: query layout, box codec, assignment solver, JSON, config.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "detector/assignment.h"
+#include "detector/box_codec.h"
+#include "detector/config.h"
+#include "detector/json_lite.h"
+#include "detector/query_layout.h"
+
+namespace ffd::detector {
+namespace {
+
+TEST(QueryLayoutTest, IndicesRoundTrip) {
+  const QueryLayout layout;  // 320x256, 32 px tiles, N_g = 10
+  EXPECT_EQ(layout.NumTiles(), 80);
+  EXPECT_EQ(layout.NumQueries(), 800);
+  for (int q = 0; q < layout.NumQueries(); ++q) {
+    EXPECT_EQ(layout.QueryIndex(layout.TileOfQuery(q), layout.SlotOfQuery(q)), q);
+  }
+  EXPECT_EQ(layout.TileAt(0.f, 0.f), 0);
+  EXPECT_EQ(layout.TileAt(33.f, 1.f), 1);
+  EXPECT_EQ(layout.TileAt(1.f, 33.f), layout.GridWidth());
+  EXPECT_EQ(layout.TileAt(320.f, 256.f), layout.NumTiles() - 1);  // far border
+  EXPECT_EQ(layout.TileAt(-1.f, 5.f), -1);
+}
+
+TEST(BoxCodecTest, RoundTripsRandomBoxesInEveryTileSize) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (int tile_size : {16, 32, 64}) {
+    QueryLayout layout;
+    layout.tile_size = tile_size;
+    for (int k = 0; k < 500; ++k) {
+      const float w = 1.f + 100.f * u(rng), h = 1.f + 100.f * u(rng);
+      const float cx = 320.f * u(rng), cy = 256.f * u(rng);
+      const Box box{cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2};
+      const int tile = layout.TileAt(cx, cy);
+      const EncodedBox e = EncodeBox(box, layout, tile);
+      // The centre lies in its own tile, so its offsets lie in [0, 1].
+      EXPECT_GE(e[0], 0.f);
+      EXPECT_LE(e[0], 1.f);
+      EXPECT_GE(e[1], 0.f);
+      EXPECT_LE(e[1], 1.f);
+      EXPECT_NEAR(e[2], std::log(box.Width() / 320.f), 1e-5);  // box.Width() holds w rounded
+      const Box back = DecodeBox(e, layout, tile);
+      // float32 exp/log round trip: a few ulps of coordinates up to ~400 px.
+      EXPECT_NEAR(back.x0, box.x0, 1e-3);
+      EXPECT_NEAR(back.y0, box.y0, 1e-3);
+      EXPECT_NEAR(back.x1, box.x1, 1e-3);
+      EXPECT_NEAR(back.y1, box.y1, 1e-3);
+    }
+  }
+}
+
+TEST(BoxCodecTest, MatchesThePapersEquationOnAWorkedExample) {
+  const QueryLayout layout;  // 320x256, tile 32
+  // Tile (2, 1) = 12 has its corner at (64, 32). Box centre (80, 40), 32 x 16 px.
+  const EncodedBox e = EncodeBox({64.f, 32.f, 96.f, 48.f}, layout, 12);
+  EXPECT_FLOAT_EQ(e[0], 0.5f);   // (80 - 64) / 32
+  EXPECT_FLOAT_EQ(e[1], 0.25f);  // (40 - 32) / 32
+  EXPECT_FLOAT_EQ(e[2], std::log(32.f / 320.f));
+  EXPECT_FLOAT_EQ(e[3], std::log(16.f / 256.f));
+  EXPECT_THROW(EncodeBox({5.f, 5.f, 5.f, 9.f}, layout, 0), std::invalid_argument);
+}
+
+double BruteForce(const std::vector<double>& c, int rows, int cols) {
+  // Enumerate injective maps from the smaller side into the larger.
+  const bool tall = rows <= cols;
+  const int n = tall ? rows : cols, m = tall ? cols : rows;
+  std::vector<int> perm(m);
+  std::iota(perm.begin(), perm.end(), 0);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) total += tall ? c[i * cols + perm[i]] : c[perm[i] * cols + i];
+    best = std::min(best, total);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+TEST(AssignmentTest, MatchesBruteForceOnRandomRectangularMatrices) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-5.0, 10.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int rows = 1 + static_cast<int>(rng() % 6), cols = 1 + static_cast<int>(rng() % 6);
+    std::vector<double> c(static_cast<size_t>(rows) * cols);
+    for (double& x : c) x = (trial % 3 == 0) ? std::round(u(rng)) : u(rng);  // ties every third
+    const std::vector<int> a = SolveAssignment(c, rows, cols);
+    ASSERT_EQ(static_cast<int>(a.size()), rows);
+    std::vector<int> used(cols, 0);
+    int assigned = 0;
+    for (int r = 0; r < rows; ++r) {
+      if (a[r] < 0) continue;
+      ASSERT_LT(a[r], cols);
+      EXPECT_EQ(used[a[r]]++, 0) << "column used twice";
+      ++assigned;
+    }
+    EXPECT_EQ(assigned, std::min(rows, cols));
+    EXPECT_NEAR(AssignmentCost(c, cols, a), BruteForce(c, rows, cols), 1e-9)
+        << rows << "x" << cols << " trial " << trial;
+  }
+}
+
+TEST(AssignmentTest, SolvesAHandWorkedThreeByFour) {
+  // Row minima 1 (col 1), 2 (col 1), 3 (col 3): rows 0 and 1 compete for column 1; the optimum
+  // gives it to row 1 (2) and row 0 takes column 0 (2): total 2 + 2 + 3 = 7.
+  const std::vector<double> c = {2, 1, 9, 9,  //
+                                 9, 2, 9, 9,  //
+                                 9, 9, 9, 3};
+  const std::vector<int> a = SolveAssignment(c, 3, 4);
+  EXPECT_EQ(a, (std::vector<int>{0, 1, 3}));
+  EXPECT_THROW(SolveAssignment({1.0, std::nan("")}, 1, 2), std::invalid_argument);
+  EXPECT_THROW(SolveAssignment({1.0}, 1, 2), std::invalid_argument);
+}
+
+TEST(JsonTest, ParsesAndDumpsASafetensorsHeader) {
+  const std::string text =
+      "{\"w\": {\"dtype\": \"F32\", \"shape\": [2, 3], \"data_offsets\": [0, 24]},"
+      " \"__metadata__\": {\"k\": \"a \\\"q\\\" \\n\"}}";
+  const Json j = Json::Parse(text);
+  EXPECT_EQ(j.Find("w")->Find("shape")->Items()[1].AsInt(), 3);
+  EXPECT_EQ(j.Find("__metadata__")->Find("k")->AsString(), "a \"q\" \n");
+  EXPECT_EQ(Json::Parse(j.Dump()).Dump(), j.Dump());
+  EXPECT_THROW(Json::Parse("{\"a\": [1, 2}"), std::runtime_error);
+  EXPECT_THROW(Json::Parse("{\"a\": 1, \"a\": 2}"), std::runtime_error);
+  EXPECT_THROW(j.Find("w")->AsString(), std::runtime_error);
+}
+
+TEST(ConfigTest, ParsesKeyValuesAndRejectsUnknownKeysWithTheirLine) {
+  ModelConfig model;
+  TrainConfig train;
+  ApplyConfigText("# c\nmodel.tile_size = 64\nlr = 0.002  # inline\nmatcher = global\n", "t.cfg",
+                  &model, &train);
+  EXPECT_EQ(model.tile_size, 64);
+  EXPECT_DOUBLE_EQ(train.lr, 0.002);
+  EXPECT_EQ(train.matcher, "global");
+  try {
+    ApplyConfigText("lr = 1\nmodel.tile_sise = 32\n", "t.cfg", &model, &train);
+    FAIL() << "unknown key accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("t.cfg:2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("model.tile_sise"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("model.tile_size"), std::string::npos) << "lists valid keys: " << msg;
+  }
+  EXPECT_THROW(ApplyConfigText("model.tile_size = 48\n", "t.cfg", &model, &train),
+               std::invalid_argument);
+  EXPECT_THROW(ApplyConfigText("batch_size = eight\n", "t.cfg", &model, &train),
+               std::invalid_argument);
+}
+
+TEST(ConfigTest, KeyValuesRoundTripAndDiffNamesKeys) {
+  ModelConfig a;
+  a.query_dim = 16;
+  a.backbone_channels = {8, 16, 32, 64, 128};
+  const ModelConfig b = ModelConfigFromKeyValues(ToKeyValues(a), "test");
+  EXPECT_TRUE(DiffConfigs(a, b).empty());
+  const std::vector<std::string> diff = DiffConfigs(a, ModelConfig());
+  ASSERT_EQ(diff.size(), 2u);
+  EXPECT_EQ(diff[0].rfind("model.backbone_channels", 0), 0u);
+}
+
+TEST(ConfigTest, StageStridesGiveTheTileSize) {
+  ModelConfig c;
+  EXPECT_EQ(c.StageStrides(), (std::vector<int>{2, 2, 2, 2, 2}));
+  c.tile_size = 16;
+  EXPECT_EQ(c.StageStrides(), (std::vector<int>{2, 2, 2, 2, 1}));
+  c.tile_size = 64;
+  EXPECT_EQ(c.StageStrides(), (std::vector<int>{2, 2, 2, 2, 4}));
+  c.tile_size = 8;
+  EXPECT_EQ(c.StageStrides(), (std::vector<int>{2, 2, 2, 1, 1}));
+}
+
+}  // namespace
+}  // namespace ffd::detector
