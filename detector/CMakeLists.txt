@@ -36,6 +36,11 @@ add_library(ffd_detector_core STATIC
   box_codec.cc
   config.cc
   json_lite.cc
+  model.cc
+  matcher.cc
+  safetensors.cc
+  dataset.cc
+  trainer.cc
 )
 target_include_directories(ffd_detector_core PUBLIC ${FFD_REPO_ROOT})
 # Torch's headers as SYSTEM so our warning flags do not apply to them.
@@ -44,6 +49,10 @@ if(FFD_TORCH_INCLUDES)
   target_include_directories(ffd_detector_core SYSTEM PUBLIC ${FFD_TORCH_INCLUDES})
 endif()
 target_link_libraries(ffd_detector_core PUBLIC ${TORCH_LIBRARIES} PRIVATE ffdtb_warnings)
+
+# Command-line tool of the core: train, summary, bench (works on the bare GPU machine).
+add_executable(ffd_train tools/ffd_train.cc)
+target_link_libraries(ffd_train PRIVATE ffd_detector_core ffdtb_warnings)
 
 # The Detector-facing library (data tools with OpenCV come here later); tests link against it.
 add_library(ffd_detector INTERFACE)

@@ -1,0 +1,296 @@
+#include "detector/trainer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "detector/safetensors.h"
+
+namespace ffd::detector {
+namespace {
+
+constexpr uint64_t kShuffleStream = 2;
+constexpr uint64_t kAugmentStream = 3;
+constexpr double kPi = 3.14159265358979323846;
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Epoch's sample order: Fisher-Yates with our own generator (portable, reproducible on resume).
+std::vector<int64_t> EpochOrder(int64_t n, uint64_t seed, int64_t epoch) {
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) order[i] = i;
+  std::mt19937_64 rng(DeriveSeed(seed, kShuffleStream, static_cast<uint64_t>(epoch)));
+  for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
+  return order;
+}
+
+std::string Hms(double seconds) {
+  const long s = static_cast<long>(std::max(0.0, seconds));
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+Trainer::Trainer(const ModelConfig& model, const TrainConfig& train)
+    : model_config_(model), train_(train), device_(train.device) {
+  model_config_.Validate();
+  train_.Validate();
+  if (train_.threads > 0) torch::set_num_threads(train_.threads);
+  torch::manual_seed(static_cast<uint64_t>(train_.seed));
+  model_ = FfdModel(model_config_);
+  model_->to(device_);
+  optimizer_ = std::make_unique<torch::optim::Adam>(
+      model_->parameters(), torch::optim::AdamOptions(train_.lr)
+                                .betas(std::make_tuple(train_.adam_beta1, train_.adam_beta2))
+                                .weight_decay(train_.weight_decay));
+}
+
+double Trainer::LrAt(int64_t iteration, int64_t total) const {
+  if (total <= 1) return train_.lr;
+  const double t = static_cast<double>(std::min(iteration, total)) / static_cast<double>(total);
+  return train_.min_lr + 0.5 * (train_.lr - train_.min_lr) * (1.0 + std::cos(kPi * t));
+}
+
+void Trainer::SetLr(double lr) {
+  for (auto& group : optimizer_->param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
+}
+
+int64_t Trainer::IterationsPerEpoch(int64_t dataset_size) const {
+  // Full batches only (constant batch statistics); a dataset smaller than a batch is one batch.
+  return std::max<int64_t>(1, dataset_size / train_.batch_size);
+}
+
+int64_t Trainer::TotalIterations(int64_t dataset_size) const {
+  if (train_.max_iterations > 0) return train_.max_iterations;
+  return IterationsPerEpoch(dataset_size) * train_.epochs;
+}
+
+StepStats Trainer::Step(const Batch& batch) {
+  const auto t0 = Clock::now();
+  const QueryLayout layout = model_config_.Layout();
+  model_->train();
+  const ModelOutput out = model_->forward(PreprocessImages(batch.images.to(device_)));
+  const MatchCostConfig cost{train_.box_weight, train_.smooth_l1_beta};
+  const auto tm = Clock::now();
+  const std::vector<ImageMatch> matches = train_.matcher == "global"
+                                              ? MatchGlobal(out, batch.boxes, layout, cost)
+                                              : MatchTiled(out, batch.boxes, layout, cost);
+  StepStats stats;
+  stats.match_ms = MsSince(tm);
+  const LossConfig loss_config{train_.background_weight, train_.box_weight, train_.smooth_l1_beta};
+  const LossTerms loss = ComputeLoss(out, matches, batch.boxes, layout, loss_config);
+  optimizer_->zero_grad();
+  loss.total.backward();
+  optimizer_->step();
+  stats.loss = loss.total.item<double>();
+  stats.classification = loss.classification.item<double>();
+  stats.box = loss.box.item<double>();
+  stats.matched = loss.matched;
+  stats.unmatched_gt = loss.unmatched_gt;
+  stats.lr = static_cast<torch::optim::AdamOptions&>(optimizer_->param_groups()[0].options()).lr();
+  stats.step_ms = MsSince(t0);
+  return stats;
+}
+
+double Trainer::EvaluateAp50(const PackedDataset& data, int batch_size) {
+  TORCH_CHECK(
+      data.Width() == model_config_.image_width && data.Height() == model_config_.image_height,
+      "EvaluateAp50: dataset images are ", data.Width(), "x", data.Height(), ", the model expects ",
+      model_config_.image_width, "x", model_config_.image_height);
+  torch::NoGradGuard no_grad;
+  model_->eval();
+  std::vector<std::vector<Detection>> detections;
+  std::vector<std::vector<Box>> truth;
+  for (int64_t start = 0; start < data.size(); start += batch_size) {
+    std::vector<int64_t> idx;
+    for (int64_t i = start; i < std::min<int64_t>(data.size(), start + batch_size); ++i)
+      idx.push_back(i);
+    const Batch batch = MakeBatch(data, idx);
+    const ModelOutput out = model_->forward(PreprocessImages(batch.images.to(device_)));
+    for (auto& d : DecodeDetections(out, model_config_.Layout(), 0.01f)) detections.push_back(d);
+    for (const auto& b : batch.boxes) truth.push_back(b);
+  }
+  model_->train();
+  return AveragePrecision50(detections, truth);
+}
+
+void Trainer::SaveCheckpoint() const {
+  std::filesystem::create_directories(train_.out_dir);
+  FfdModel model = model_;
+  KeyValues extra{{"iteration", std::to_string(iteration_)}};
+  for (const auto& [k, v] : ToKeyValues(train_)) extra.emplace_back("train." + k, v);
+  SaveModel(train_.out_dir + "/checkpoint.safetensors", model, extra);
+  const std::string optim = train_.out_dir + "/checkpoint_optim.pt";
+  torch::save(*optimizer_, optim + ".tmp");
+  std::filesystem::rename(optim + ".tmp", optim);
+}
+
+bool Trainer::TryResume() {
+  const std::string weights = train_.out_dir + "/checkpoint.safetensors";
+  const std::string optim = train_.out_dir + "/checkpoint_optim.pt";
+  if (!std::filesystem::exists(weights) || !std::filesystem::exists(optim)) return false;
+  LoadWeights(weights, model_);  // checks config and shapes
+  const TensorFile file = ReadSafetensors(weights);
+  const std::string* it = file.FindMetadata("iteration");
+  if (it == nullptr) throw std::runtime_error("checkpoint '" + weights + "' lacks 'iteration'");
+  torch::load(*optimizer_, optim);
+  iteration_ = std::stoll(*it);
+  return true;
+}
+
+double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_data) {
+  train_data.Validate();
+  TORCH_CHECK(train_data.Width() == model_config_.image_width &&
+                  train_data.Height() == model_config_.image_height,
+              "Fit: training images are ", train_data.Width(), "x", train_data.Height(),
+              ", the model expects ", model_config_.image_width, "x", model_config_.image_height,
+              " (resize when packing)");
+  std::filesystem::create_directories(train_.out_dir);
+  if (TryResume()) {
+    std::fprintf(stderr, "resumed from %s at iteration %lld\n", train_.out_dir.c_str(),
+                 static_cast<long long>(iteration_));
+  }
+  const int64_t n = train_data.size();
+  const int64_t per_epoch = IterationsPerEpoch(n);
+  const int64_t total = TotalIterations(n);
+  const int64_t batch = std::min<int64_t>(train_.batch_size, n);
+  const bool tty = isatty(fileno(stderr)) != 0;
+  std::ofstream log(train_.out_dir + "/train_log.jsonl", std::ios::app);
+  double last_ap = -1.0;
+  const auto start = Clock::now();
+  const int64_t start_iteration = iteration_;
+  auto last_print = Clock::now() - std::chrono::hours(1);
+  double smoothed = -1.0;
+  while (iteration_ < total) {
+    const int64_t epoch = iteration_ / per_epoch;
+    const int64_t pos = iteration_ % per_epoch;
+    const std::vector<int64_t> order = EpochOrder(n, static_cast<uint64_t>(train_.seed), epoch);
+    std::vector<int64_t> idx(order.begin() + pos * batch, order.begin() + (pos + 1) * batch);
+    std::vector<bool> mirror(idx.size(), false);
+    if (train_.mirror) {
+      std::mt19937_64 rng(
+          DeriveSeed(train_.seed, kAugmentStream, static_cast<uint64_t>(iteration_)));
+      for (size_t k = 0; k < mirror.size(); ++k) mirror[k] = (rng() & 1) != 0;
+    }
+    SetLr(LrAt(iteration_, total));
+    const StepStats s = Step(MakeBatch(train_data, idx, mirror));
+    ++iteration_;
+    smoothed = smoothed < 0 ? s.loss : 0.9 * smoothed + 0.1 * s.loss;
+    const bool epoch_end = iteration_ % per_epoch == 0;
+    const int64_t epoch_done = iteration_ / per_epoch;
+    if (train_.progress && (tty || MsSince(last_print) > 10000 || iteration_ == total)) {
+      const double elapsed = MsSince(start) / 1000.0;
+      const double done = static_cast<double>(iteration_ - start_iteration);
+      const double rate = done * static_cast<double>(batch) / std::max(elapsed, 1e-9);
+      const double eta = elapsed / std::max(done, 1.0) * static_cast<double>(total - iteration_);
+      const int width = 24;
+      const int filled = static_cast<int>(width * iteration_ / total);
+      std::string bar(static_cast<size_t>(filled), '=');
+      bar.resize(width, ' ');
+      std::fprintf(
+          stderr,
+          "%s[%s] %lld/%lld ep %lld loss %.4f (cls %.4f box %.4f) lr %.2e %.1f img/s ETA %s%s",
+          tty ? "\r" : "", bar.c_str(), static_cast<long long>(iteration_),
+          static_cast<long long>(total), static_cast<long long>(epoch_done), smoothed,
+          s.classification, s.box, s.lr, rate, Hms(eta).c_str(), tty ? "  " : "\n");
+      std::fflush(stderr);
+      last_print = Clock::now();
+    }
+    const bool last = iteration_ == total;
+    if (val_data != nullptr &&
+        ((epoch_end && train_.val_every > 0 && epoch_done % train_.val_every == 0) || last)) {
+      last_ap = EvaluateAp50(*val_data);
+      if (train_.progress)
+        std::fprintf(stderr, "%sval AP50 %.4f at iteration %lld\n", tty ? "\n" : "", last_ap,
+                     static_cast<long long>(iteration_));
+    }
+    log << "{\"iteration\":" << iteration_ << ",\"epoch\":" << epoch_done << ",\"loss\":" << s.loss
+        << ",\"cls\":" << s.classification << ",\"box\":" << s.box << ",\"lr\":" << s.lr
+        << ",\"step_ms\":" << s.step_ms << ",\"match_ms\":" << s.match_ms
+        << ",\"unmatched_gt\":" << s.unmatched_gt;
+    if (val_data != nullptr && last_ap >= 0 && (epoch_end || last))
+      log << ",\"val_ap50\":" << last_ap;
+    log << "}\n";
+    log.flush();
+    if ((epoch_end && train_.checkpoint_every > 0 && epoch_done % train_.checkpoint_every == 0) ||
+        last) {
+      SaveCheckpoint();
+    }
+  }
+  if (train_.progress && tty) std::fprintf(stderr, "\n");
+  KeyValues extra{{"iteration", std::to_string(iteration_)}};
+  for (const auto& [k, v] : ToKeyValues(train_)) extra.emplace_back("train." + k, v);
+  if (last_ap >= 0) extra.emplace_back("val_ap50", std::to_string(last_ap));
+  SaveModel(train_.out_dir + "/ffd.safetensors", model_, extra);
+  return last_ap;
+}
+
+double AveragePrecision50(const std::vector<std::vector<Detection>>& detections,
+                          const std::vector<std::vector<Box>>& ground_truth) {
+  TORCH_CHECK(detections.size() == ground_truth.size(), "AveragePrecision50: ", detections.size(),
+              " detection lists, ", ground_truth.size(), " ground-truth lists");
+  struct Scored {
+    float score;
+    size_t image;
+    Box box;
+  };
+  std::vector<Scored> all;
+  size_t num_gt = 0;
+  for (size_t i = 0; i < detections.size(); ++i) {
+    num_gt += ground_truth[i].size();
+    for (const Detection& d : detections[i]) all.push_back({d.score, i, d.box});
+  }
+  if (num_gt == 0) return all.empty() ? 1.0 : 0.0;
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  std::vector<std::vector<char>> taken(ground_truth.size());
+  for (size_t i = 0; i < ground_truth.size(); ++i) taken[i].assign(ground_truth[i].size(), 0);
+  std::vector<double> precision, recall;
+  double tp = 0, fp = 0;
+  for (const Scored& d : all) {
+    float best = 0.5f;
+    int best_g = -1;
+    for (size_t g = 0; g < ground_truth[d.image].size(); ++g) {
+      if (taken[d.image][g]) continue;
+      const float iou = IoU(d.box, ground_truth[d.image][g]);
+      if (iou >= best) {
+        best = iou;
+        best_g = static_cast<int>(g);
+      }
+    }
+    if (best_g >= 0) {
+      taken[d.image][best_g] = 1;
+      tp += 1;
+    } else {
+      fp += 1;
+    }
+    precision.push_back(tp / (tp + fp));
+    recall.push_back(tp / static_cast<double>(num_gt));
+  }
+  // Precision envelope, then the area under the step curve.
+  for (int k = static_cast<int>(precision.size()) - 2; k >= 0; --k) {
+    precision[k] = std::max(precision[k], precision[k + 1]);
+  }
+  double ap = 0.0, prev_recall = 0.0;
+  for (size_t k = 0; k < precision.size(); ++k) {
+    ap += (recall[k] - prev_recall) * precision[k];
+    prev_recall = recall[k];
+  }
+  return ap;
+}
+
+}  // namespace ffd::detector
