@@ -15,7 +15,9 @@ if(NOT PROJECT_NAME)
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
   endif()
   add_library(ffdtb_warnings INTERFACE)
-  target_compile_options(ffdtb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+  # The top level's flags, so ccache serves both builds.
+  target_compile_options(ffdtb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                                  -Wcast-align -Wunused -Woverloaded-virtual)
   find_package(Torch REQUIRED)
   set(FFD_DETECTOR_STANDALONE ON)
   # Sources include "detector/..." relative to the repository root.
@@ -40,6 +42,7 @@ add_library(ffd_detector_core STATIC
   matcher.cc
   safetensors.cc
   dataset.cc
+  synthesis.cc
   trainer.cc
 )
 target_include_directories(ffd_detector_core PUBLIC ${FFD_REPO_ROOT})
