@@ -207,6 +207,9 @@ void TrainConfig::Validate() const {
   Require(box_weight >= 0, "box_weight", ">= 0", Format(box_weight));
   Require(smooth_l1_beta > 0, "smooth_l1_beta", "> 0", Format(smooth_l1_beta));
   Require(matcher == "tiled" || matcher == "global", "matcher", "tiled or global", matcher);
+  Require(synthesis_p >= 0 && synthesis_p <= 1, "synthesis_p", "in [0, 1]", Format(synthesis_p));
+  Require(synthesis_max_instances >= 1, "synthesis_max_instances", ">= 1",
+          std::to_string(synthesis_max_instances));
   Require(val_every >= 0, "val_every", ">= 0", std::to_string(val_every));
   Require(checkpoint_every >= 0, "checkpoint_every", ">= 0", std::to_string(checkpoint_every));
   Require(threads >= 0, "threads", ">= 0", std::to_string(threads));

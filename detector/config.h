@@ -73,11 +73,14 @@ struct TrainConfig {
   double smooth_l1_beta = 1.0;     // beta of the smooth L1 loss
   std::string matcher = "tiled";   // tiled | global (DETR-style, for the timing comparison)
   bool mirror = true;              // horizontal flip with p = 0.5
-  int val_every = 10;              // epochs between validations (0: never)
-  int checkpoint_every = 10;       // epochs between checkpoints (0: only at the end)
-  bool progress = true;            // progress bar on stderr
-  std::string device = "cpu";      // cpu | cuda | cuda:N
-  int threads = 0;                 // torch intra-op threads; 0 keeps torch's default
+  std::string synthesis_bases;     // packed fruit-free images: on-the-fly scene synthesis when set
+  double synthesis_p = 0.5;        // probability a training sample is a synthesized scene
+  int synthesis_max_instances = 100;  // N_max
+  int val_every = 10;                 // epochs between validations (0: never)
+  int checkpoint_every = 10;          // epochs between checkpoints (0: only at the end)
+  bool progress = true;               // progress bar on stderr
+  std::string device = "cpu";         // cpu | cuda | cuda:N
+  int threads = 0;                    // torch intra-op threads; 0 keeps torch's default
 
   void Validate() const;
 
@@ -101,6 +104,9 @@ struct TrainConfig {
     v("smooth_l1_beta", smooth_l1_beta);
     v("matcher", matcher);
     v("mirror", mirror);
+    v("synthesis_bases", synthesis_bases);
+    v("synthesis_p", synthesis_p);
+    v("synthesis_max_instances", synthesis_max_instances);
     v("val_every", val_every);
     v("checkpoint_every", checkpoint_every);
     v("progress", progress);

@@ -11,12 +11,14 @@
 #include <random>
 
 #include "detector/safetensors.h"
+#include "detector/synthesis.h"
 
 namespace ffd::detector {
 namespace {
 
 constexpr uint64_t kShuffleStream = 2;
 constexpr uint64_t kAugmentStream = 3;
+constexpr uint64_t kSynthesisStream = 5;
 constexpr double kPi = 3.14159265358979323846;
 
 using Clock = std::chrono::steady_clock;
@@ -152,8 +154,17 @@ bool Trainer::TryResume() {
   return true;
 }
 
-double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_data) {
+double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_data,
+                    const PackedDataset* synthesis_bases) {
   train_data.Validate();
+  if (synthesis_bases != nullptr) {
+    synthesis_bases->Validate();
+    TORCH_CHECK(
+        synthesis_bases->size() > 0 && train_data.instance_map.defined() &&
+            synthesis_bases->Width() == train_data.Width() &&
+            synthesis_bases->Height() == train_data.Height(),
+        "Fit: synthesis needs base images of the training size and training instance masks");
+  }
   TORCH_CHECK(train_data.Width() == model_config_.image_width &&
                   train_data.Height() == model_config_.image_height,
               "Fit: training images are ", train_data.Width(), "x", train_data.Height(),
@@ -186,8 +197,23 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
           DeriveSeed(train_.seed, kAugmentStream, static_cast<uint64_t>(iteration_)));
       for (size_t k = 0; k < mirror.size(); ++k) mirror[k] = (rng() & 1) != 0;
     }
+    Batch b = MakeBatch(train_data, idx, mirror);
+    if (synthesis_bases != nullptr && train_.synthesis_p > 0) {
+      std::mt19937_64 rng(
+          DeriveSeed(train_.seed, kSynthesisStream, static_cast<uint64_t>(iteration_)));
+      SynthesisOptions options;
+      options.max_instances = train_.synthesis_max_instances;
+      for (size_t k = 0; k < idx.size(); ++k) {
+        if (static_cast<double>(rng() >> 11) * 0x1.0p-53 >= train_.synthesis_p) continue;
+        const int64_t base = static_cast<int64_t>(rng() % synthesis_bases->size());
+        SynthesizedScene scene =
+            SynthesizeScene(synthesis_bases->images[base], train_data, options, rng);
+        b.images[static_cast<int64_t>(k)].copy_(scene.image);
+        b.boxes[k] = std::move(scene.boxes);
+      }
+    }
     SetLr(LrAt(iteration_, total));
-    const StepStats s = Step(MakeBatch(train_data, idx, mirror));
+    const StepStats s = Step(b);
     ++iteration_;
     smoothed = smoothed < 0 ? s.loss : 0.9 * smoothed + 0.1 * s.loss;
     const bool epoch_end = iteration_ % per_epoch == 0;

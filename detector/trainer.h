@@ -45,8 +45,12 @@ class Trainer {
 
   // The whole run: resumes from out_dir/checkpoint.* when present, trains to TotalIterations,
   // validates every val_every epochs, checkpoints every checkpoint_every epochs, and writes
-  // out_dir/ffd.safetensors. Returns the last validation AP50 (-1 without validation data).
-  double Fit(const PackedDataset& train_data, const PackedDataset* val_data);
+  // out_dir/ffd.safetensors. With `synthesis_bases` (fruit-free images), each training sample is
+  // replaced with probability synthesis_p by a scene synthesized on the fly from a random base and
+  // the training set's instances (synthesis.h). Returns the last validation AP50 (-1 without
+  // validation data).
+  double Fit(const PackedDataset& train_data, const PackedDataset* val_data,
+             const PackedDataset* synthesis_bases = nullptr);
 
   // AP at IoU 0.5 of the model (eval mode) on `data`.
   double EvaluateAp50(const PackedDataset& data, int batch_size = 8);

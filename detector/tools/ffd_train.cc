@@ -5,11 +5,15 @@
 //   iteration, tiled vs global matching ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]
 //   synthetic packed dataset (smoke tests) ffd_train config                            print the
 //   default configuration
+#include <malloc.h>
+#include <sys/resource.h>
 #include <torch/torch.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -18,6 +22,7 @@
 #include "detector/dataset.h"
 #include "detector/matcher.h"
 #include "detector/model.h"
+#include "detector/synthesis.h"
 #include "detector/trainer.h"
 
 namespace {
@@ -30,6 +35,7 @@ int Usage() {
                "       ffd_train summary [CONFIG] [key=value ...]\n"
                "       ffd_train bench [CONFIG] [key=value ...]\n"
                "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
+               "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
                "       ffd_train config\n");
   return 2;
 }
@@ -49,8 +55,55 @@ double Median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double LoadAverage() {
+  double load[1] = {0.0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+}
+
+// Matching alone on random predictions, for growing numbers of ground truth per image.
+void BenchMatching(const ModelConfig& model, int batch_size) {
+  const QueryLayout layout = model.Layout();
+  torch::manual_seed(0);
+  ModelOutput out{torch::randn({batch_size, layout.NumQueries(), 2}),
+                  torch::randn({batch_size, layout.NumQueries(), 4}) * 0.5};
+  std::printf("matching alone, batch %d, N_q %d, median of 5 (ms per batch):\n", batch_size,
+              layout.NumQueries());
+  for (int per_image : {10, 30, 100}) {
+    DiscDatasetOptions o;
+    o.count = batch_size;
+    o.width = model.image_width;
+    o.height = model.image_height;
+    o.min_discs = o.max_discs = per_image;
+    o.min_radius = 2.f;
+    o.max_radius = 6.f;
+    const PackedDataset data = MakeDiscDataset(o);
+    std::vector<double> tiled, global;
+    for (int k = 0; k < 5; ++k) {
+      auto t0 = std::chrono::steady_clock::now();
+      MatchTiled(out, data.boxes, layout, {});
+      auto t1 = std::chrono::steady_clock::now();
+      MatchGlobal(out, data.boxes, layout, {});
+      auto t2 = std::chrono::steady_clock::now();
+      tiled.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      global.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+    size_t gt = 0;
+    for (const auto& b : data.boxes) gt += b.size();
+    std::printf("  %3d GT/image (%zu placed): tiled %8.3f ms, global %9.3f ms (x%.0f)\n", per_image,
+                gt, Median(tiled), Median(global), Median(global) / Median(tiled));
+  }
+}
+
 int Bench(ModelConfig model, TrainConfig train) {
   const int repeats = 6;
+  if (train.threads > 0) torch::set_num_threads(train.threads);
   DiscDatasetOptions discs;
   discs.count = train.batch_size;
   discs.width = model.image_width;
@@ -63,25 +116,33 @@ int Bench(ModelConfig model, TrainConfig train) {
   const Batch batch = MakeBatch(data, idx);
   size_t gt = 0;
   for (const auto& b : batch.boxes) gt += b.size();
+  char host[256] = "?";
+  gethostname(host, sizeof(host) - 1);
   std::printf(
-      "bench: torch %s, device %s, threads %d, input %dx%d, batch %d, %zu GT boxes, "
-      "median of %d iterations after 2 warm-up\n",
-      TORCH_VERSION, train.device.c_str(), torch::get_num_threads(), model.image_width,
-      model.image_height, train.batch_size, gt, repeats);
+      "bench: host %s, %ld online CPUs, load average %.2f, torch %s, device %s, "
+      "%d torch threads, input %dx%d, batch %d, %zu GT boxes, median of %d iterations "
+      "after 2 warm-up\n",
+      host, sysconf(_SC_NPROCESSORS_ONLN), LoadAverage(), TORCH_VERSION, train.device.c_str(),
+      torch::get_num_threads(), model.image_width, model.image_height, train.batch_size, gt,
+      repeats);
   for (const std::string matcher : {"tiled", "global"}) {
     train.matcher = matcher;
     Trainer trainer(model, train);
-    std::vector<double> step, match;
+    std::vector<double> step, match, cpu;
     for (int k = 0; k < repeats + 2; ++k) {
+      const double c0 = CpuSeconds();
       const StepStats s = trainer.Step(batch);
       if (k >= 2) {
         step.push_back(s.step_ms);
         match.push_back(s.match_ms);
+        cpu.push_back(1e3 * (CpuSeconds() - c0));
       }
     }
-    std::printf("  %-6s matching: iteration %8.1f ms, matching %8.3f ms\n", matcher.c_str(),
-                Median(step), Median(match));
+    std::printf("  %-6s matching: iteration %8.1f ms wall, %8.1f ms CPU; matching %8.3f ms\n",
+                matcher.c_str(), Median(step), Median(cpu), Median(match));
   }
+  BenchMatching(model, train.batch_size);
+  std::printf("load average after: %.2f\n", LoadAverage());
   return 0;
 }
 
@@ -120,6 +181,18 @@ int Run(int argc, char** argv) {
     std::printf("wrote %d images to %s\n", count, out.c_str());
     return 0;
   }
+  if (cmd == "synthesize") {
+    if (args.size() < 4) return Usage();
+    ApplyArgs({args.begin() + 4, args.end()}, &model, &train);
+    SynthesisOptions options;
+    options.max_instances = train.synthesis_max_instances;
+    const PackedDataset scenes =
+        SynthesizeDataset(LoadPackedDataset(args[0]), LoadPackedDataset(args[1]),
+                          std::stoi(args[3]), options, static_cast<uint64_t>(train.seed));
+    SavePackedDataset(args[2], scenes);
+    std::printf("wrote %s scenes to %s\n", args[3].c_str(), args[2].c_str());
+    return 0;
+  }
   if (cmd == "train") {
     if (args.empty()) return Usage();
     ApplyArgs(args, &model, &train);
@@ -127,10 +200,13 @@ int Run(int argc, char** argv) {
     const PackedDataset data = LoadPackedDataset(train.train_data);
     PackedDataset val;
     if (!train.val_data.empty()) val = LoadPackedDataset(train.val_data);
+    PackedDataset bases;
+    if (!train.synthesis_bases.empty()) bases = LoadPackedDataset(train.synthesis_bases);
     Trainer trainer(model, train);
     FfdModel m = trainer.model();
     std::fprintf(stderr, "%s", ModelSummary(m).c_str());
-    const double ap = trainer.Fit(data, train.val_data.empty() ? nullptr : &val);
+    const double ap = trainer.Fit(data, train.val_data.empty() ? nullptr : &val,
+                                  train.synthesis_bases.empty() ? nullptr : &bases);
     std::printf("done: %lld iterations, val AP50 %.4f, weights %s/ffd.safetensors\n",
                 static_cast<long long>(trainer.iteration()), ap, train.out_dir.c_str());
     return 0;
@@ -141,6 +217,16 @@ int Run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // Keep freed activations in the heap instead of returning them to the kernel each iteration:
+  // on the 2-core CI machine this cut a 320x256 batch-8 CPU step from ~4 s to ~1.1 s of CPU time
+  // (system time from page faults fell tenfold). The environment (MALLOC_*_) still overrides.
+  if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 512 << 20);
+  }
+#endif
   try {
     return Run(argc, argv);
   } catch (const std::exception& e) {

@@ -389,6 +389,17 @@ TEST(TrainerTest, CosineScheduleAndResumeContinueTheRun) {
   EXPECT_EQ(resumed.iteration(), 3);
   resumed.Fit(data, nullptr);
   EXPECT_EQ(resumed.iteration(), 5);
+  // On-the-fly synthesis from fruit-free bases runs inside the loop.
+  DiscDatasetOptions empty = o;
+  empty.min_discs = empty.max_discs = 0;
+  const PackedDataset bases = MakeDiscDataset(empty);
+  tc.max_iterations = 2;
+  tc.synthesis_p = 1.0;
+  tc.out_dir = TempPath("synthesis_run");
+  std::filesystem::remove_all(tc.out_dir);
+  Trainer synth(mc, tc);
+  synth.Fit(data, nullptr, &bases);
+  EXPECT_EQ(synth.iteration(), 2);
   // A checkpoint of another model config is refused with the key named.
   ModelConfig other = mc;
   other.queries_per_tile = 4;

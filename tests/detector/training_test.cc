@@ -2,6 +2,7 @@
 // For this test only, images are 128x96 (12 tiles of 32 px) and the backbone is narrower than the
 // paper's ({8,16,32,64,128} channels), to stay well inside CI time on 2 cores.
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <torch/torch.h>
 
 #include <chrono>
@@ -14,6 +15,11 @@ namespace ffd::detector {
 namespace {
 
 TEST(TrainingTest, OverfitsSyntheticDiscsToHighAp50) {
+#ifdef __GLIBC__
+  // As ffd_train does: keep freed activations in the heap (far fewer page faults per step).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   ModelConfig mc;
   mc.image_width = 128;
   mc.image_height = 96;
