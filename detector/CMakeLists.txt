@@ -35,6 +35,7 @@ endif()
 # translation units (each LibTorch TU costs ~20 s to compile here).
 add_library(ffd_detector_core STATIC
   assignment.cc
+  augment.cc
   box_codec.cc
   config.cc
   json_lite.cc

@@ -207,6 +207,13 @@ void TrainConfig::Validate() const {
   Require(box_weight >= 0, "box_weight", ">= 0", Format(box_weight));
   Require(smooth_l1_beta > 0, "smooth_l1_beta", "> 0", Format(smooth_l1_beta));
   Require(matcher == "tiled" || matcher == "global", "matcher", "tiled or global", matcher);
+  Require(augment_colour_p >= 0 && augment_colour_p <= 1, "augment_colour_p", "in [0, 1]",
+          Format(augment_colour_p));
+  Require(augment_rotate_deg >= 0 && augment_rotate_deg <= 180, "augment_rotate_deg", "in [0, 180]",
+          Format(augment_rotate_deg));
+  Require(augment_translate_px >= 0, "augment_translate_px", ">= 0", Format(augment_translate_px));
+  Require(augment_scale >= 0 && augment_scale < 1, "augment_scale", "in [0, 1)",
+          Format(augment_scale));
   Require(synthesis_p >= 0 && synthesis_p <= 1, "synthesis_p", "in [0, 1]", Format(synthesis_p));
   Require(synthesis_max_instances >= 1, "synthesis_max_instances", ">= 1",
           std::to_string(synthesis_max_instances));

@@ -68,13 +68,17 @@ struct TrainConfig {
   double adam_beta1 = 0.9;
   double adam_beta2 = 0.99;
   int seed = 1;
-  double background_weight = 0.1;  // CE weight of the background class (fruit has weight 1)
-  double box_weight = 1.0;         // lambda in L = L_c + lambda * L_b, and in the matching cost
-  double smooth_l1_beta = 1.0;     // beta of the smooth L1 loss
-  std::string matcher = "tiled";   // tiled | global (DETR-style, for the timing comparison)
-  bool mirror = true;              // horizontal flip with p = 0.5
-  std::string synthesis_bases;     // packed fruit-free images: on-the-fly scene synthesis when set
-  double synthesis_p = 0.5;        // probability a training sample is a synthesized scene
+  double background_weight = 0.1;    // CE weight of the background class (fruit has weight 1)
+  double box_weight = 1.0;           // lambda in L = L_c + lambda * L_b, and in the matching cost
+  double smooth_l1_beta = 1.0;       // beta of the smooth L1 loss
+  std::string matcher = "tiled";     // tiled | global (DETR-style, for the timing comparison)
+  bool mirror = true;                // horizontal flip with p = 0.5
+  double augment_colour_p = 0.4;     // hue/saturation/brightness/contrast perturbation probability
+  double augment_rotate_deg = 10;    // rotation in [-r, r] deg, boxes recomputed from masks
+  double augment_translate_px = 50;  // translation in [-t, t] px
+  double augment_scale = 0.2;        // scale in [1 - s, 1 + s]
+  std::string synthesis_bases;  // packed fruit-free images: on-the-fly scene synthesis when set
+  double synthesis_p = 0.5;     // probability a training sample is a synthesized scene
   int synthesis_max_instances = 100;  // N_max
   int val_every = 10;                 // epochs between validations (0: never)
   int checkpoint_every = 10;          // epochs between checkpoints (0: only at the end)
@@ -104,6 +108,10 @@ struct TrainConfig {
     v("smooth_l1_beta", smooth_l1_beta);
     v("matcher", matcher);
     v("mirror", mirror);
+    v("augment_colour_p", augment_colour_p);
+    v("augment_rotate_deg", augment_rotate_deg);
+    v("augment_translate_px", augment_translate_px);
+    v("augment_scale", augment_scale);
     v("synthesis_bases", synthesis_bases);
     v("synthesis_p", synthesis_p);
     v("synthesis_max_instances", synthesis_max_instances);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <random>
 
+#include "detector/augment.h"
 #include "detector/safetensors.h"
 #include "detector/synthesis.h"
 
@@ -191,27 +192,41 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
     const int64_t pos = iteration_ % per_epoch;
     const std::vector<int64_t> order = EpochOrder(n, static_cast<uint64_t>(train_.seed), epoch);
     std::vector<int64_t> idx(order.begin() + pos * batch, order.begin() + (pos + 1) * batch);
-    std::vector<bool> mirror(idx.size(), false);
-    if (train_.mirror) {
-      std::mt19937_64 rng(
-          DeriveSeed(train_.seed, kAugmentStream, static_cast<uint64_t>(iteration_)));
-      for (size_t k = 0; k < mirror.size(); ++k) mirror[k] = (rng() & 1) != 0;
-    }
-    Batch b = MakeBatch(train_data, idx, mirror);
-    if (synthesis_bases != nullptr && train_.synthesis_p > 0) {
-      std::mt19937_64 rng(
-          DeriveSeed(train_.seed, kSynthesisStream, static_cast<uint64_t>(iteration_)));
-      SynthesisOptions options;
-      options.max_instances = train_.synthesis_max_instances;
-      for (size_t k = 0; k < idx.size(); ++k) {
-        if (static_cast<double>(rng() >> 11) * 0x1.0p-53 >= train_.synthesis_p) continue;
-        const int64_t base = static_cast<int64_t>(rng() % synthesis_bases->size());
+    // Each sample: a synthesized scene with probability synthesis_p (when bases are given), else
+    // the dataset's; then the augmentation (synthesis and augmentation draw from their own
+    // streams).
+    std::mt19937_64 synth_rng(
+        DeriveSeed(train_.seed, kSynthesisStream, static_cast<uint64_t>(iteration_)));
+    std::mt19937_64 augment_rng(
+        DeriveSeed(train_.seed, kAugmentStream, static_cast<uint64_t>(iteration_)));
+    SynthesisOptions synthesis;
+    synthesis.max_instances = train_.synthesis_max_instances;
+    AugmentOptions augment;
+    augment.mirror = train_.mirror;
+    augment.colour_p = train_.augment_colour_p;
+    augment.rotate_deg = train_.augment_rotate_deg;
+    augment.translate_px = train_.augment_translate_px;
+    augment.scale = train_.augment_scale;
+    Batch b;
+    std::vector<torch::Tensor> images;
+    for (const int64_t i : idx) {
+      Sample sample{
+          train_data.images[i],
+          train_data.instance_map.defined() ? train_data.instance_map[i] : torch::Tensor(),
+          train_data.boxes[i], train_data.instance_ids[i]};
+      if (synthesis_bases != nullptr && train_.synthesis_p > 0 &&
+          static_cast<double>(synth_rng() >> 11) * 0x1.0p-53 < train_.synthesis_p) {
+        const int64_t base = static_cast<int64_t>(synth_rng() % synthesis_bases->size());
         SynthesizedScene scene =
-            SynthesizeScene(synthesis_bases->images[base], train_data, options, rng);
-        b.images[static_cast<int64_t>(k)].copy_(scene.image);
-        b.boxes[k] = std::move(scene.boxes);
+            SynthesizeScene(synthesis_bases->images[base], train_data, synthesis, synth_rng);
+        sample = {scene.image, scene.instance_map, std::move(scene.boxes),
+                  std::move(scene.instance_ids)};
       }
+      Sample augmented = Augment(sample, augment, augment_rng);
+      images.push_back(augmented.image);
+      b.boxes.push_back(std::move(augmented.boxes));
     }
+    b.images = torch::stack(images);
     SetLr(LrAt(iteration_, total));
     const StepStats s = Step(b);
     ++iteration_;

@@ -45,7 +45,8 @@ class Trainer {
 
   // The whole run: resumes from out_dir/checkpoint.* when present, trains to TotalIterations,
   // validates every val_every epochs, checkpoints every checkpoint_every epochs, and writes
-  // out_dir/ffd.safetensors. With `synthesis_bases` (fruit-free images), each training sample is
+  // out_dir/ffd.safetensors. Every training sample is augmented (augment.h, the augment_* keys).
+  // With `synthesis_bases` (fruit-free images), each training sample is
   // replaced with probability synthesis_p by a scene synthesized on the fly from a random base and
   // the training set's instances (synthesis.h). Returns the last validation AP50 (-1 without
   // validation data).

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "detector/augment.h"
 #include "detector/dataset.h"
 #include "detector/matcher.h"
 #include "detector/model.h"
@@ -348,6 +349,52 @@ TEST(DatasetTest, DiscMasksMatchBoxesAndPackingRoundTrips) {
   const Batch flipped = MakeBatch(data, {0}, {true});
   EXPECT_FLOAT_EQ(flipped.boxes[0][0].x1, 128.f - data.boxes[0][0].x0);
   EXPECT_TRUE(torch::equal(flipped.images[0], data.images[0].flip({1})));
+}
+
+Sample FirstDiscSample(int max_discs) {
+  DiscDatasetOptions o;
+  o.count = 1;
+  o.max_discs = max_discs;
+  o.min_discs = max_discs;
+  o.seed = 17;
+  const PackedDataset d = MakeDiscDataset(o);
+  return {d.images[0], d.instance_map[0], d.boxes[0], d.instance_ids[0]};
+}
+
+TEST(AugmentTest, WarpedMirrorAndIntegerShiftAreExact) {
+  const Sample s = FirstDiscSample(4);
+  const int w = 128, h = 96;
+  const Sample m = WarpSample(s, MakeAffine(w, h, true, 0.0, 1.0, 0.0, 0.0));
+  EXPECT_TRUE(torch::equal(m.image, s.image.flip({1})));
+  EXPECT_TRUE(torch::equal(m.instance_map, s.instance_map.flip({1})));
+  ASSERT_EQ(m.boxes.size(), s.boxes.size());
+  EXPECT_FLOAT_EQ(m.boxes[0].x0, w - s.boxes[0].x1);
+  const Sample t = WarpSample(s, MakeAffine(w, h, false, 0.0, 1.0, 5.0, -3.0));
+  // Output pixel (x, y) comes from input (x - 5, y + 3).
+  EXPECT_TRUE(torch::equal(t.image.slice(0, 0, h - 3).slice(1, 5, w),
+                           s.image.slice(0, 3, h).slice(1, 0, w - 5)));
+}
+
+TEST(AugmentTest, RandomAugmentationKeepsBoxesOnTheirMasks) {
+  const Sample s = FirstDiscSample(6);
+  AugmentOptions o;
+  o.colour_p = 1.0;
+  std::mt19937_64 rng(3);
+  size_t kept = 0;
+  for (int k = 0; k < 10; ++k) {
+    const Sample a = Augment(s, o, rng);
+    ASSERT_EQ(a.image.sizes(), s.image.sizes());
+    for (size_t i = 0; i < a.boxes.size(); ++i) {
+      const torch::Tensor mask = a.instance_map.eq(a.instance_ids[i]);
+      const torch::Tensor ys = mask.any(1).nonzero(), xs = mask.any(0).nonzero();
+      EXPECT_EQ(xs.min().item<int64_t>(), static_cast<int64_t>(a.boxes[i].x0));
+      EXPECT_EQ(ys.max().item<int64_t>() + 1, static_cast<int64_t>(a.boxes[i].y1));
+      EXPECT_GE(a.boxes[i].x0, 0.f);
+      EXPECT_LE(a.boxes[i].x1, 128.f);
+    }
+    kept += a.boxes.size();
+  }
+  EXPECT_GT(kept, 30u);  // most of the 60 discs stay in view after a <= 50 px shift
 }
 
 TEST(ApTest, PerfectAndPartialDetections) {
