@@ -9,17 +9,17 @@ namespace ffd::eval {
 
 std::vector<CommandEntry> Commands() {
   std::vector<CommandEntry> commands = {
-      {"bench", AddBenchCommand},
-      {"eval-detections", AddEvalDetectionsCommand},
+    {"bench", AddBenchCommand},
+    {"eval-detections", AddEvalDetectionsCommand},
 #ifdef FFDTB_HAVE_OPENCV
-      {"render", AddRenderCommand},
+    {"render", AddRenderCommand},
 #endif
 #ifdef FFDTB_HAVE_SCENES
-      {"scene", AddSceneCommand},
+    {"scene", AddSceneCommand},
 #endif
 #if defined(FFDTB_HAVE_SCENES) && defined(FFDTB_HAVE_OPENCV)
-      {"dataset-stats", AddDatasetStatsCommand},
-      {"render-dataset", AddRenderDatasetCommand},
+    {"dataset-stats", AddDatasetStatsCommand},
+    {"render-dataset", AddRenderDatasetCommand},
 #endif
   };
   std::sort(commands.begin(), commands.end(),

@@ -28,9 +28,9 @@ void AddBenchCommand(CLI::App& app);
 void AddEvalDetectionsCommand(CLI::App& app);
 // Benchmarks under `ffdtb bench`, one per file (bench_<name>.cc).
 void AddMetricsBench(CLI::App& bench);
-void AddSceneCommand(CLI::App& app);           // with scenes/
-void AddRenderDatasetCommand(CLI::App& app);   // with scenes/ and OpenCV
-void AddDatasetStatsCommand(CLI::App& app);    // with scenes/ and OpenCV
+void AddSceneCommand(CLI::App& app);          // with scenes/
+void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
+void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
 
 // The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
 // from any directory without an install step.
