@@ -25,9 +25,9 @@ const std::vector<DatasetPreset>& DatasetPresets() {
     p[1].description = "one orchard tree seen from around it: fruit ~20x20 px, ~6 per image (D_t)";
     p[1].scene_type = "orchard";
     // Like the paper's D_t: one tree (with the orchard's grass, sky and far trees behind it).
-    p[1].overrides = {"orchard.rows=1", "orchard.trees_per_row=1", "orchard.fruit_per_tree=30"};
-    p[1].viewpoints.standoff_min = -0.15;  // camera 0.3-0.55 m beyond the crown's extent
-    p[1].viewpoints.standoff_max = 0.1;
+    p[1].overrides = {"orchard.rows=1", "orchard.trees_per_row=1", "orchard.fruit_per_tree=40"};
+    p[1].viewpoints.standoff_min = -0.25;  // camera 0.2-0.45 m beyond the crown's extent
+    p[1].viewpoints.standoff_max = 0.0;
     p[1].viewpoints.height_jitter = 0.35;
     p[1].viewpoints.lateral_jitter = 0.6;
     p[1].views_per_scene = 8;
