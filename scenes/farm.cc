@@ -305,20 +305,7 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
                 crate ? "crate" : "tray");
   }
   // Collection bin in the origin aisle, beyond the rack end.
-  {
-    const double bx = rl + 0.5, by = 0, half = 0.3, height = 0.45;
-    w.AddStatic("bin", StaticShape::Kind::kBox, Vector3d(bx, by, 0.01), id,
-                Vector3d(half, half, 0.01), "bin", "catcher");
-    for (int s = 0; s < 4; ++s) {
-      const double sx = s == 0 ? 1 : s == 1 ? -1 : 0, sy = s == 2 ? 1 : s == 3 ? -1 : 0;
-      const Vector3d pos(bx + sx * half, by + sy * half, 0.5 * height);
-      const Vector3d size =
-          sx != 0 ? Vector3d(0.01, half, 0.5 * height) : Vector3d(half, 0.01, 0.5 * height);
-      w.AddStatic("bin", StaticShape::Kind::kBox, pos, id, size, "bin", "catcher");
-    }
-    info.bins.push_back(
-        {"bin", Vector3d(bx, by, height), Vector3d(half - 0.01, half - 0.01, 0.5 * height)});
-  }
+  w.AddCollectionBin(rl + 0.5, 0, 0.3, 0.45, "bin");
 
   // Spawn poses: in the aisle facing each work face at 1 m, nearest the origin first.
   for (const WorkFace& face : info.faces) {

@@ -112,6 +112,23 @@ void SceneWriter::AddStatic(const std::string& role, StaticShape::Kind kind,
   info_->structure.push_back(shape);
 }
 
+void SceneWriter::AddCollectionBin(double x, double y, double half_width, double height,
+                                   const std::string& material) {
+  const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
+  const double half = half_width;
+  AddStatic("bin", StaticShape::Kind::kBox, Eigen::Vector3d(x, y, 0.01), id,
+            Eigen::Vector3d(half, half, 0.01), material, "catcher");
+  for (int s = 0; s < 4; ++s) {
+    const double sx = s == 0 ? 1 : s == 1 ? -1 : 0, sy = s == 2 ? 1 : s == 3 ? -1 : 0;
+    const Eigen::Vector3d pos(x + sx * half, y + sy * half, 0.5 * height);
+    const Eigen::Vector3d size = sx != 0 ? Eigen::Vector3d(0.01, half, 0.5 * height)
+                                         : Eigen::Vector3d(half, 0.01, 0.5 * height);
+    AddStatic("bin", StaticShape::Kind::kBox, pos, id, size, material, "catcher");
+  }
+  info_->bins.push_back({"bin", Eigen::Vector3d(x, y, height),
+                         Eigen::Vector3d(half - 0.01, half - 0.01, 0.5 * height)});
+}
+
 void SceneWriter::AddStaticSegment(const std::string& role, StaticShape::Kind kind,
                                    const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                    double radius, const std::string& material) {

@@ -42,6 +42,10 @@ class SceneWriter {
   // A capsule or cylinder from a to b, static (recorded).
   void AddStaticSegment(const std::string& role, StaticShape::Kind kind, const Eigen::Vector3d& a,
                         const Eigen::Vector3d& b, double radius, const std::string& material);
+  // An open-topped collection bin standing on the ground at (x, y): a floor and four walls
+  // (static, recorded), and its opening in SceneInfo::bins.
+  void AddCollectionBin(double x, double y, double half_width, double height,
+                        const std::string& material);
   // A merged decor mesh (no contacts) in world coordinates; empty builders are skipped.
   void AddDecorMesh(const std::string& name, const MeshBuilder& mesh, const std::string& material);
   // A fruit: hanging or lying on the ground. Returns its index in SceneInfo::fruit. Its MJCF is

@@ -274,22 +274,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
   }
 
   // Collection bin at the near end of the first aisle.
-  {
-    const double bx = -0.5 * (o.trees_per_row - 1) * o.tree_spacing - 1.6, by = 0, half = 0.3,
-                 height = 0.4;
-    const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
-    w.AddStatic("bin", StaticShape::Kind::kBox, Vector3d(bx, by, 0.01), id,
-                Vector3d(half, half, 0.01), "bark", "catcher");
-    for (int s = 0; s < 4; ++s) {
-      const double sx = s == 0 ? 1 : s == 1 ? -1 : 0, sy = s == 2 ? 1 : s == 3 ? -1 : 0;
-      const Vector3d pos(bx + sx * half, by + sy * half, 0.5 * height);
-      const Vector3d size =
-          sx != 0 ? Vector3d(0.01, half, 0.5 * height) : Vector3d(half, 0.01, 0.5 * height);
-      w.AddStatic("bin", StaticShape::Kind::kBox, pos, id, size, "bark", "catcher");
-    }
-    info.bins.push_back(
-        {"bin", Vector3d(bx, by, height), Vector3d(half - 0.01, half - 0.01, 0.5 * height)});
-  }
+  w.AddCollectionBin(-0.5 * (o.trees_per_row - 1) * o.tree_spacing - 1.6, 0, 0.3, 0.4, "bark");
 
   // Spawn poses: in the aisle at the origin facing the nearest tree of each adjacent row, then
   // facing every face.
