@@ -27,6 +27,15 @@ std::vector<CommandEntry> Commands() {
   return commands;
 }
 
+void AddImageSizeOptions(CLI::App* cmd, int* width, int* height) {
+  cmd->add_option("--width", *width, "Image width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", *height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
+}
+
 std::string AssetsDir() {
   if (const char* env = std::getenv("FFDTB_ASSETS")) return env;
   return FFDTB_SOURCE_DIR "/assets";

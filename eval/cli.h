@@ -32,6 +32,9 @@ void AddSceneCommand(CLI::App& app);          // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
 
+// --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
+void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
+
 // The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
 // from any directory without an install step.
 std::string AssetsDir();

@@ -173,12 +173,7 @@ void AddRenderBench(CLI::App& bench) {
   cmd->add_option("--backend", args->backends, "Backends to measure: all, osmesa, egl")
       ->capture_default_str();
   cmd->add_option("--camera", args->camera, "Model camera to render from")->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width in pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 8192));
-  cmd->add_option("--height", args->height, "Image height in pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 8192));
+  AddImageSizeOptions(cmd, &args->width, &args->height);
   cmd->add_option("--frames", args->frames, "Timed frames per mode")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

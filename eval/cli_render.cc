@@ -65,12 +65,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--backend", args->backend,
                   "Renderer backend: osmesa (CPU) or egl (GPU or surfaceless)")
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width in pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 8192));
-  cmd->add_option("--height", args->height, "Image height in pixels")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 8192));
+  AddImageSizeOptions(cmd, &args->width, &args->height);
   cmd->add_option("--out", args->out,
                   "Output folder; writes CAMERA_rgb.png, CAMERA_depth.png, CAMERA_seg.png")
       ->capture_default_str();
