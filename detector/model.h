@@ -12,6 +12,7 @@
 
 #include "detector/box_codec.h"
 #include "detector/config.h"
+#include "detector/detection.h"
 
 namespace ffd::detector {
 
@@ -61,11 +62,6 @@ torch::Tensor QueryTileOrigins(const QueryLayout& layout);
 
 // Tensor form of DecodeBox: [B, Nq, 4] cx cy log_w log_h -> [B, Nq, 4] x0 y0 x1 y1 px.
 torch::Tensor DecodeBoxes(const torch::Tensor& encoded, const QueryLayout& layout);
-
-struct Detection {
-  Box box;
-  float score = 0;  // fruit probability
-};
 
 // All queries whose fruit probability reaches min_score, per image, decoded (no NMS).
 std::vector<std::vector<Detection>> DecodeDetections(const ModelOutput& output,
