@@ -58,9 +58,27 @@ target_link_libraries(ffd_detector_core PUBLIC ${TORCH_LIBRARIES} PRIVATE ffdtb_
 add_executable(ffd_train tools/ffd_train.cc)
 target_link_libraries(ffd_train PRIVATE ffd_detector_core ffdtb_warnings)
 
-# The Detector-facing library (data tools with OpenCV come here later); tests link against it.
-add_library(ffd_detector INTERFACE)
-target_link_libraries(ffd_detector INTERFACE ffd_detector_core)
+# The Detector-facing library: the Detector interface, its registry and the detectors (FFD in
+# LibTorch eager, the colour baseline in OpenCV, the oracle); tests link against it. Standalone
+# (the GPU box) it needs OpenCV too and falls back to the bare core when there is none.
+if(FFD_DETECTOR_STANDALONE)
+  find_package(OpenCV QUIET COMPONENTS core imgproc)
+endif()
+if(OpenCV_FOUND)
+  add_library(ffd_detector STATIC
+    color_detector.cc
+    detector.cc
+    ffd_detector.cc
+    oracle_detector.cc
+    registry.cc
+  )
+  target_include_directories(ffd_detector SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(ffd_detector PUBLIC ffd_detector_core PRIVATE ${OpenCV_LIBS} ffdtb_warnings)
+else()
+  message(STATUS "detector: OpenCV not found, ffd_detector is the core only (no Detector registry)")
+  add_library(ffd_detector INTERFACE)
+  target_link_libraries(ffd_detector INTERFACE ffd_detector_core)
+endif()
 
 if(FFD_DETECTOR_STANDALONE)
   find_package(GTest QUIET)

@@ -7,3 +7,10 @@ ffdtb_add_gtest(ffd_detector_slow_test
   SOURCES training_test.cc
   LIBS ffd_detector
   LABELS slow)
+# The Detector interface, registry and detectors (ffd_detector is a real library only with OpenCV).
+if(TARGET ffd_detector AND OpenCV_FOUND)
+  ffdtb_add_gtest(detector_interface_test
+    SOURCES detector_interface_test.cc
+    LIBS ffd_detector
+    LABELS unit)
+endif()

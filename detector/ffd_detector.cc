@@ -1,0 +1,66 @@
+#include "detector/ffd_detector.h"
+
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "detector/model.h"
+#include "detector/safetensors.h"
+
+namespace ffd::detector {
+
+struct FfdDetector::Impl {
+  FfdModel model{nullptr};
+  QueryLayout layout;
+};
+
+FfdDetector::FfdDetector(const std::string& weights_path, float score_threshold)
+    : impl_(std::make_unique<Impl>()), score_threshold_(score_threshold) {
+  if (weights_path.empty()) {
+    throw std::invalid_argument("detector 'ffd': needs a weights file (*.safetensors), none given");
+  }
+  if (!std::filesystem::is_regular_file(weights_path)) {
+    throw std::invalid_argument("detector 'ffd': weights file '" + weights_path +
+                                "' does not exist or is not a file");
+  }
+  impl_->model = LoadModel(weights_path);
+  impl_->model->eval();
+  impl_->layout = impl_->model->config().Layout();
+}
+
+FfdDetector::~FfdDetector() = default;
+
+std::vector<Detection> FfdDetector::DetectImpl(const Image& image) {
+  torch::NoGradGuard no_grad;
+  const QueryLayout& layout = impl_->layout;
+  // [1, H, W, 3] uint8 view of the caller's pixels (not written).
+  const torch::Tensor rgb = torch::from_blob(
+      const_cast<uint8_t*>(image.rgb), {1, image.height, image.width, 3},
+      {static_cast<int64_t>(image.height) * image.RowBytes(), image.RowBytes(), 3, 1},
+      torch::kUInt8);
+  torch::Tensor input = PreprocessImages(rgb);  // [1, 3, H, W] float, a copy
+  const bool resize = image.width != layout.image_width || image.height != layout.image_height;
+  if (resize) {
+    input = torch::nn::functional::interpolate(
+        input, torch::nn::functional::InterpolateFuncOptions()
+                   .size(std::vector<int64_t>{layout.image_height, layout.image_width})
+                   .mode(torch::kBilinear)
+                   .align_corners(false));
+  }
+  const ModelOutput output = impl_->model->forward(input);
+  std::vector<Detection> detections = DecodeDetections(output, layout, score_threshold_).at(0);
+  if (resize) {
+    const float sx = static_cast<float>(image.width) / static_cast<float>(layout.image_width);
+    const float sy = static_cast<float>(image.height) / static_cast<float>(layout.image_height);
+    for (Detection& d : detections) {
+      d.box.x0 *= sx;
+      d.box.x1 *= sx;
+      d.box.y0 *= sy;
+      d.box.y1 *= sy;
+    }
+  }
+  return ClipToImage(std::move(detections), image.width, image.height);
+}
+
+}  // namespace ffd::detector
