@@ -45,6 +45,7 @@ add_library(ffd_detector_core STATIC
   dataset.cc
   synthesis.cc
   trainer.cc
+  train_command.cc
 )
 target_include_directories(ffd_detector_core PUBLIC ${FFD_REPO_ROOT})
 # Torch's headers as SYSTEM so our warning flags do not apply to them.

@@ -26,12 +26,19 @@ if(OpenCV_FOUND)
 endif()
 
 if(TARGET ffd_scenes)
-  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc)
+  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc cli_render_dataset.cc packed_dataset_writer.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENES)
   target_link_libraries(ffd_eval PUBLIC ffd_scenes)
   if(OpenCV_FOUND)
-    target_sources(ffd_eval PRIVATE cli_render_dataset.cc cli_dataset_stats.cc)
+    target_sources(ffd_eval PRIVATE cli_dataset_stats.cc)
   endif()
+endif()
+
+# FFD training commands (LibTorch stays inside detector/'s translation units).
+if(TARGET ffd_detector_core)
+  target_sources(ffd_eval PRIVATE cli_train.cc)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTOR)
+  target_link_libraries(ffd_eval PUBLIC ffd_detector_core)
 endif()
 
 add_executable(ffdtb ffdtb_main.cc)

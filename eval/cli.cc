@@ -15,11 +15,14 @@ std::vector<CommandEntry> Commands() {
     {"render", AddRenderCommand},
 #endif
 #ifdef FFDTB_HAVE_SCENES
+    {"render-dataset", AddRenderDatasetCommand},
     {"scene", AddSceneCommand},
 #endif
 #if defined(FFDTB_HAVE_SCENES) && defined(FFDTB_HAVE_OPENCV)
     {"dataset-stats", AddDatasetStatsCommand},
-    {"render-dataset", AddRenderDatasetCommand},
+#endif
+#ifdef FFDTB_HAVE_DETECTOR
+    {"train", AddTrainCommands},  // also synthesize and predict
 #endif
   };
   std::sort(commands.begin(), commands.end(),

@@ -29,8 +29,9 @@ void AddEvalDetectionsCommand(CLI::App& app);
 // Benchmarks under `ffdtb bench`, one per file (bench_<name>.cc).
 void AddMetricsBench(CLI::App& bench);
 void AddSceneCommand(CLI::App& app);          // with scenes/
-void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
+void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ (PNG output needs OpenCV)
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
+void AddTrainCommands(CLI::App& app);  // train, synthesize, predict: with detector/ (LibTorch)
 
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);

@@ -1,9 +1,15 @@
 // ffdtb render-dataset: renders a COCO detection dataset from generated scenes (presets like the
 // paper's D_t and D_h), with fruit-free base images and instance masks for scene synthesis.
-// Layout of DIR: annotations.json (COCO), images/NNNNNN.png, base/NNNNNN.png (the same view with
-// the fruit hidden), masks/NNNNNN.png (16-bit: value k = the image's k-th annotation), spec.yaml,
-// and previews/ (boxes drawn) with --previews. Written under DIR.partial and renamed when complete.
+// Layout of DIR: annotations.json (COCO) and spec.yaml, then by --format
+//   coco:   images/NNNNNN.png, base/NNNNNN.png (the same view with the fruit hidden),
+//           masks/NNNNNN.png (16-bit: value k = the image's k-th annotation), previews/ (boxes
+//           drawn) with --previews;
+//   packed: data.safetensors (FFD's packed training format: images, non-ignored boxes, instance
+//           maps) and base.safetensors (the fruit-free views), which ffdtb train reads directly.
+// Written under DIR.partial and renamed when complete. Without OpenCV only packed is built.
+#ifdef FFDTB_HAVE_OPENCV
 #include <opencv2/imgproc.hpp>
+#endif
 
 #include <chrono>
 #include <cstdio>
@@ -12,8 +18,11 @@
 #include <iostream>
 
 #include "eval/cli.h"
+#ifdef FFDTB_HAVE_OPENCV
 #include "eval/image_io.h"
+#endif
 #include "eval/machine_info.h"
+#include "eval/packed_dataset_writer.h"
 #include "scenes/coco.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"
@@ -35,6 +44,7 @@ struct RenderDatasetArgs {
   std::vector<std::string> overrides;
   std::string backend = "osmesa";
   std::string out;
+  std::string format = "coco";
   bool overwrite = false;
   int previews = 0;
 };
@@ -68,6 +78,29 @@ nlohmann::json CameraJson(const sim::Frame& frame, const scenes::Viewpoint& v) {
           {"face", v.face}};
 }
 
+// The packed format's instance map (value k = the image's k-th annotation, as masks/ PNGs) and its
+// non-ignored boxes: ignored slivers stay in the map (synthesis may not paste over them) but are
+// not training targets.
+void AddPacked(const sim::Frame& frame, const sim::Frame& base, const scenes::GroundTruth& gt,
+               PackedDatasetWriter* data, PackedDatasetWriter* bases) {
+  std::vector<std::int16_t> map(static_cast<std::size_t>(gt.width) * gt.height, 0);
+  std::vector<std::array<float, 4>> boxes;
+  std::vector<int> ids;
+  int k = 0;
+  for (const auto& l : gt.fruit) {
+    if (l.visible_pixels == 0) continue;
+    ++k;
+    for (const int i : l.pixels) map[i] = static_cast<std::int16_t>(k);
+    if (l.ignore) continue;
+    boxes.push_back({static_cast<float>(l.box[0]), static_cast<float>(l.box[1]),
+                     static_cast<float>(l.box[2]), static_cast<float>(l.box[3])});
+    ids.push_back(k);
+  }
+  data->AddImage(frame.rgb.data(), boxes, ids, map.data());
+  bases->AddImage(base.rgb.data(), {}, {}, nullptr);
+}
+
+#ifdef FFDTB_HAVE_OPENCV
 cv::Mat InstanceMask(const scenes::GroundTruth& gt) {
   cv::Mat mask(gt.height, gt.width, CV_16UC1, cv::Scalar(0));
   int k = 0;
@@ -94,6 +127,7 @@ cv::Mat Preview(const cv::Mat& bgr, const scenes::GroundTruth& gt) {
   }
   return big;
 }
+#endif
 
 void RunRenderDataset(const RenderDatasetArgs& args) {
   const scenes::DatasetPreset& preset = scenes::FindDatasetPreset(args.preset);
@@ -106,8 +140,18 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     throw std::invalid_argument("render-dataset: " + out.string() +
                                 " exists (pass --overwrite to replace it)");
   }
+  const bool packed = args.format == "packed";
+#ifndef FFDTB_HAVE_OPENCV
+  if (!packed)
+    throw std::invalid_argument("render-dataset: --format " + args.format +
+                                " needs OpenCV, which this build lacks; use --format packed");
+#endif
+  if (packed && args.previews > 0)
+    throw std::invalid_argument("render-dataset: --previews needs --format coco");
   fs::remove_all(partial);
-  for (const char* sub : {"images", "base", "masks"}) fs::create_directories(partial / sub);
+  fs::create_directories(partial);
+  if (!packed)
+    for (const char* sub : {"images", "base", "masks"}) fs::create_directories(partial / sub);
   if (args.previews > 0) fs::create_directories(partial / "previews");
   std::ofstream(partial / "spec.yaml") << scenes::SceneSpecToYaml(spec);
 
@@ -126,6 +170,8 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
   options.backend = args.backend;
   options.width = preset.width;
   options.height = preset.height;
+  PackedDatasetWriter packed_data(preset.width, preset.height, true),
+      packed_bases(preset.width, preset.height, false);
 
   const auto t0 = Clock::now();
   int done = 0;
@@ -158,16 +204,30 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
       image.scene_seed = seed;
       image.view = view;
       image.camera = CameraJson(frame, v);
-      const cv::Mat bgr = RgbToBgrMat(frame);
-      WriteImageAtomic((partial / image.file_name).string(), bgr);
-      WriteImageAtomic((partial / image.base_file_name).string(), RgbToBgrMat(base));
-      WriteImageAtomic((partial / image.mask_file_name).string(), InstanceMask(gt));
-      if (done < args.previews)
-        WriteImageAtomic((partial / "previews" / name).string(), Preview(bgr, gt));
+      if (packed) {
+        // The COCO file names say where each image lives: index k of the packed tensors.
+        image.file_name = "data.safetensors#" + std::to_string(done);
+        image.base_file_name = "base.safetensors#" + std::to_string(done);
+        image.mask_file_name = image.file_name;
+        AddPacked(frame, base, gt, &packed_data, &packed_bases);
+      } else {
+#ifdef FFDTB_HAVE_OPENCV
+        const cv::Mat bgr = RgbToBgrMat(frame);
+        WriteImageAtomic((partial / image.file_name).string(), bgr);
+        WriteImageAtomic((partial / image.base_file_name).string(), RgbToBgrMat(base));
+        WriteImageAtomic((partial / image.mask_file_name).string(), InstanceMask(gt));
+        if (done < args.previews)
+          WriteImageAtomic((partial / "previews" / name).string(), Preview(bgr, gt));
+#endif
+      }
       coco.AddImage(image, gt);
       ++done;
       Progress(done, args.images, std::chrono::duration<double>(Clock::now() - t0).count());
     }
+  }
+  if (packed) {
+    packed_data.Write((partial / "data.safetensors").string());
+    packed_bases.Write((partial / "base.safetensors").string());
   }
   coco.Write((partial / "annotations.json").string());
   if (fs::exists(out)) fs::remove_all(out);
@@ -205,6 +265,10 @@ void AddRenderDatasetCommand(CLI::App& app) {
   cmd->add_option("--out", args->out,
                   "Output folder (written as OUT.partial, renamed when complete)")
       ->required();
+  cmd->add_option("--format", args->format,
+                  "coco (PNG images, base images and masks) or packed (FFD training files)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"coco", "packed"}));
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output folder");
   cmd->add_option("--previews", args->previews,
                   "Also write this many previews with boxes drawn (2x size)")

@@ -1,11 +1,12 @@
-// ffd_train: the LibTorch-only command line of the FFD core (runs on the bare GPU machine).
-//   ffd_train train CONFIG [key=value ...]   train (resumes from out_dir), writes
-//   out_dir/ffd.safetensors ffd_train summary [CONFIG] [key=value ...]  model summary: layers,
-//   shapes, parameter count ffd_train bench [CONFIG] [key=value ...]    time per training
-//   iteration, tiled vs global matching ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]
-//   synthetic packed dataset (smoke tests) ffd_train config                            print the
-//   default configuration
-#include <malloc.h>
+// ffd_train: the LibTorch-only command line of the FFD core (runs on the bare GPU machine); train,
+// synthesize and predict are the same code as `ffdtb train / synthesize` (train_command.h).
+//   train CONFIG [key=value ...]          train (resumes from out_dir), writes
+//   out_dir/ffd.safetensors summary [CONFIG] [key=value ...]      model summary: layers, shapes,
+//   parameter count bench [CONFIG] [key=value ...]        time per training iteration, tiled vs
+//   global matching make-discs OUT COUNT [CONFIG] [...]   synthetic packed dataset (smoke tests)
+//   synthesize BASES SOURCES OUT COUNT    occlusion-aware synthesis into a packed file
+//   predict WEIGHTS DATA OUT.json [...]   COCO results list for a packed dataset
+//   config                                print the default configuration
 #include <sys/resource.h>
 #include <torch/torch.h>
 #include <unistd.h>
@@ -22,7 +23,7 @@
 #include "detector/dataset.h"
 #include "detector/matcher.h"
 #include "detector/model.h"
-#include "detector/synthesis.h"
+#include "detector/train_command.h"
 #include "detector/trainer.h"
 
 namespace {
@@ -30,24 +31,17 @@ namespace {
 using namespace ffd::detector;
 
 int Usage() {
-  std::fprintf(stderr,
-               "usage: ffd_train train CONFIG [key=value ...]\n"
-               "       ffd_train summary [CONFIG] [key=value ...]\n"
-               "       ffd_train bench [CONFIG] [key=value ...]\n"
-               "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
-               "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
-               "       ffd_train config\n");
+  std::fprintf(
+      stderr,
+      "usage: ffd_train train CONFIG [key=value ...]\n"
+      "       ffd_train summary [CONFIG] [key=value ...]\n"
+      "       ffd_train bench [CONFIG] [key=value ...]\n"
+      "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
+      "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
+      "       ffd_train predict WEIGHTS DATA OUT.json [score_threshold=0.05] [max_dets=100]"
+      " [device=cuda] [batch=16]\n"
+      "       ffd_train config\n");
   return 2;
-}
-
-void ApplyArgs(const std::vector<std::string>& args, ModelConfig* model, TrainConfig* train) {
-  for (const std::string& a : args) {
-    if (a.find('=') != std::string::npos) {
-      ApplyOverride(a, model, train);
-    } else {
-      LoadConfigFile(a, model, train);
-    }
-  }
 }
 
 double Median(std::vector<double> v) {
@@ -157,20 +151,20 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (cmd == "summary") {
-    ApplyArgs(args, &model, &train);
+    ApplyConfigArgs(args, &model, &train);
     FfdModel m(model);
     std::printf("%s", ModelSummary(m).c_str());
     return 0;
   }
   if (cmd == "bench") {
-    ApplyArgs(args, &model, &train);
+    ApplyConfigArgs(args, &model, &train);
     return Bench(model, train);
   }
   if (cmd == "make-discs") {
     if (args.size() < 2) return Usage();
     const std::string out = args[0];
     const int count = std::stoi(args[1]);
-    ApplyArgs({args.begin() + 2, args.end()}, &model, &train);
+    ApplyConfigArgs({args.begin() + 2, args.end()}, &model, &train);
     DiscDatasetOptions o;
     o.count = count;
     o.width = model.image_width;
@@ -183,32 +177,18 @@ int Run(int argc, char** argv) {
   }
   if (cmd == "synthesize") {
     if (args.size() < 4) return Usage();
-    ApplyArgs({args.begin() + 4, args.end()}, &model, &train);
-    SynthesisOptions options;
-    options.max_instances = train.synthesis_max_instances;
-    const PackedDataset scenes =
-        SynthesizeDataset(LoadPackedDataset(args[0]), LoadPackedDataset(args[1]),
-                          std::stoi(args[3]), options, static_cast<uint64_t>(train.seed));
-    SavePackedDataset(args[2], scenes);
-    std::printf("wrote %s scenes to %s\n", args[3].c_str(), args[2].c_str());
+    RunSynthesizeCommand(args[0], args[1], args[2], std::stoi(args[3]),
+                         {args.begin() + 4, args.end()});
+    return 0;
+  }
+  if (cmd == "predict") {
+    if (args.size() < 3) return Usage();
+    RunPredictCommand(args[0], args[1], args[2], {args.begin() + 3, args.end()});
     return 0;
   }
   if (cmd == "train") {
     if (args.empty()) return Usage();
-    ApplyArgs(args, &model, &train);
-    if (train.train_data.empty()) throw std::invalid_argument("train: train_data is not set");
-    const PackedDataset data = LoadPackedDataset(train.train_data);
-    PackedDataset val;
-    if (!train.val_data.empty()) val = LoadPackedDataset(train.val_data);
-    PackedDataset bases;
-    if (!train.synthesis_bases.empty()) bases = LoadPackedDataset(train.synthesis_bases);
-    Trainer trainer(model, train);
-    FfdModel m = trainer.model();
-    std::fprintf(stderr, "%s", ModelSummary(m).c_str());
-    const double ap = trainer.Fit(data, train.val_data.empty() ? nullptr : &val,
-                                  train.synthesis_bases.empty() ? nullptr : &bases);
-    std::printf("done: %lld iterations, val AP50 %.4f, weights %s/ffd.safetensors\n",
-                static_cast<long long>(trainer.iteration()), ap, train.out_dir.c_str());
+    RunTrainCommand(args);
     return 0;
   }
   return Usage();
@@ -217,16 +197,7 @@ int Run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef __GLIBC__
-  // Keep freed activations in the heap instead of returning them to the kernel each iteration:
-  // on the 2-core CI machine this cut a 320x256 batch-8 CPU step from ~4 s to ~1.1 s of CPU time
-  // (system time from page faults fell tenfold). The environment (MALLOC_*_) still overrides.
-  if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_TOP_PAD, 512 << 20);
-  }
-#endif
+  TuneAllocatorForTraining();
   try {
     return Run(argc, argv);
   } catch (const std::exception& e) {

@@ -18,3 +18,12 @@ if(Python3_Interpreter_FOUND AND TARGET ffdtb)
                    $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/cocoeval_reference)
   set_tests_properties(eval_cocoeval_reference PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+if(TARGET ffd_detector_core AND TARGET ffd_scenes)
+  ffdtb_add_gtest(eval_packed_dataset_test
+    SOURCES packed_dataset_test.cc
+    LIBS ffd_eval ffd_detector_core nlohmann_json::nlohmann_json
+    LABELS render)
+  target_compile_definitions(eval_packed_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_packed_dataset_test ffdtb)
+endif()

@@ -1,0 +1,96 @@
+#include "eval/packed_dataset_writer.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace ffd::eval {
+namespace {
+
+struct TensorBytes {
+  const char* name;
+  const char* dtype;
+  std::vector<std::int64_t> shape;
+  const void* data;
+  std::size_t bytes;
+};
+
+}  // namespace
+
+PackedDatasetWriter::PackedDatasetWriter(int width, int height, bool instance_maps)
+    : width_(width), height_(height), instance_maps_(instance_maps) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("packed dataset: bad image size");
+}
+
+void PackedDatasetWriter::AddImage(const unsigned char* rgb,
+                                   const std::vector<std::array<float, 4>>& boxes,
+                                   const std::vector<int>& instance_ids,
+                                   const std::int16_t* instance_map) {
+  if (boxes.size() != instance_ids.size())
+    throw std::invalid_argument("packed dataset: one instance id per box is needed");
+  if (instance_maps_ && instance_map == nullptr)
+    throw std::invalid_argument("packed dataset: this writer needs an instance map per image");
+  const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+  images_.insert(images_.end(), rgb, rgb + 3 * pixels);
+  if (instance_maps_)
+    instance_map_.insert(instance_map_.end(), instance_map, instance_map + pixels);
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    boxes_.insert(boxes_.end(), boxes[k].begin(), boxes[k].end());
+    box_image_.push_back(num_images_);
+    box_instance_.push_back(instance_ids[k]);
+  }
+  ++num_images_;
+}
+
+void PackedDatasetWriter::Write(const std::string& path) const {
+  const std::int64_t n = num_images_, m = num_boxes();
+  std::vector<TensorBytes> tensors = {
+      {"images", "U8", {n, height_, width_, 3}, images_.data(), images_.size()},
+      {"boxes", "F32", {m, 4}, boxes_.data(), boxes_.size() * sizeof(float)},
+      {"box_image", "I32", {m}, box_image_.data(), box_image_.size() * sizeof(std::int32_t)},
+      {"box_instance",
+       "I32",
+       {m},
+       box_instance_.data(),
+       box_instance_.size() * sizeof(std::int32_t)}};
+  if (instance_maps_) {
+    tensors.push_back({"instance_map",
+                       "I16",
+                       {n, height_, width_},
+                       instance_map_.data(),
+                       instance_map_.size() * sizeof(std::int16_t)});
+  }
+  // safetensors: u64 little-endian header length, JSON header, then the tensors' bytes.
+  nlohmann::json header = {{"__metadata__", {{"format", "ffd-dataset"}, {"format_version", "1"}}}};
+  std::uint64_t offset = 0;
+  for (const TensorBytes& t : tensors) {
+    header[t.name] = {
+        {"dtype", t.dtype}, {"shape", t.shape}, {"data_offsets", {offset, offset + t.bytes}}};
+    offset += t.bytes;
+  }
+  std::string text = header.dump();
+  while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("packed dataset: cannot write '" + tmp + "'");
+    const std::uint64_t length = text.size();
+    unsigned char le[8];
+    for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(length >> (8 * i));
+    out.write(reinterpret_cast<const char*>(le), 8);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    for (const TensorBytes& t : tensors)
+      out.write(static_cast<const char*>(t.data), static_cast<std::streamsize>(t.bytes));
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("packed dataset: write failed for '" + tmp + "'");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("packed dataset: cannot rename '" + tmp + "' to '" + path + "'");
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Trains the shipped FFD and the results tables' runs on the bare GPU machine (CUDA, LibTorch,
+# CMake; none of our Debian packages): docs/results.md says which run made which number.
+#   bash scripts/device_train.sh prepare   build ffdtb (renders) and ffd_train, render datasets
+#   bash scripts/device_train.sh launch    start every training run in the background (setsid)
+#   bash scripts/device_train.sh status    progress of each run
+#   bash scripts/device_train.sh finish    predict + COCO AP on the test sets, bundle into $OUT
+# The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
+# `ffdtb train` (device=cpu), only slower. Datasets, runs and logs live under $FFDTB_WORK.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work="${FFDTB_WORK:-/tmp/ffdtb-train}"
+data="$work/data"
+runs="$work/runs"
+deps=/tmp/ffdtb-deps/usr/lib/x86_64-linux-gnu
+egl=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
+mkdir -p "$data" "$runs"
+
+ffdtb() { LD_LIBRARY_PATH="$deps" __EGL_VENDOR_LIBRARY_FILENAMES="$egl" "$work/b/bin/ffdtb" "$@"; }
+ffd_train() { "$work/det/ffd_train" "$@"; }
+
+# name preset split images
+DATASETS=(
+  "tree_train tree train 1500" "harvest_train harvest train 1500"
+  "tree_val tree val 100" "harvest_val harvest val 100"
+  "tree_test tree test 300" "harvest_test harvest test 300"
+  "harvest_small harvest train 150" "harvest_bases25 harvest train 25"
+)
+
+# name iterations batch key=value... (assets/models/ffd_train.cfg holds the recipe)
+d="$data"
+MAIN="batch_size=32 val_every=5 checkpoint_every=5"
+SMALL="train_data=$d/harvest_small/data.safetensors val_data=$d/harvest_val/data.safetensors batch_size=16 val_every=50 checkpoint_every=50"
+SS="synthesis_bases=$d/harvest_bases25/base.safetensors"
+NOAUG="augment_colour_p=0 mirror=false augment_rotate_deg=0 augment_translate_px=0 augment_scale=0"
+RUNS=(
+  "both ${MAIN_ITERS:-6000} $MAIN train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
+  "tree ${MAIN_ITERS:-6000} $MAIN train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
+  "harvest ${MAIN_ITERS:-6000} $MAIN train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
+  "abl_colour_scale ${SMALL_ITERS:-3000} $SMALL mirror=false augment_rotate_deg=0"
+  "abl_mirror ${SMALL_ITERS:-3000} $SMALL augment_rotate_deg=0"
+  "abl_rotate ${SMALL_ITERS:-3000} $SMALL"
+  "abl_synthesis ${SMALL_ITERS:-3000} $SMALL $SS"
+  "abl_synthesis_only ${SMALL_ITERS:-3000} $SMALL $SS $NOAUG"
+  "tile16 ${SMALL_ITERS:-3000} $SMALL $SS model.tile_size=16"
+  "tile64 ${SMALL_ITERS:-3000} $SMALL $SS model.tile_size=64"
+  "softmax ${SMALL_ITERS:-3000} $SMALL $SS model.ccgc_gate=softmax"
+)
+
+prepare() {
+  bash scripts/device_build.sh "$work/b" >"$work/build_ffdtb.log" 2>&1 || { tail -30 "$work/build_ffdtb.log"; exit 1; }
+  local tp
+  tp=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')
+  cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tp" \
+    >"$work/build_det.log" 2>&1 && ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1 ||
+    { tail -30 "$work/build_det.log"; exit 1; }
+  echo "built ffdtb and ffd_train"
+  local pids=()
+  for spec in "${DATASETS[@]}"; do
+    read -r name preset split images <<<"$spec"
+    [ -f "$data/$name/data.safetensors" ] && continue
+    ffdtb render-dataset --preset "$preset" --split "$split" --images "$images" --format packed \
+      --backend egl --out "$data/$name" --overwrite >"$data/$name.log" 2>&1 &
+    pids+=($!)
+  done
+  for p in "${pids[@]}"; do wait "$p"; done
+  for spec in "${DATASETS[@]}"; do
+    read -r name _ <<<"$spec"
+    grep -E "^wrote" "$data/$name.log" || { tail -5 "$data/$name.log"; exit 1; }
+  done
+  ffd_train bench device=cuda | tee "$work/bench_train_step.txt"
+}
+
+launch() {
+  for spec in "${RUNS[@]}"; do
+    read -r name iters rest <<<"$spec"
+    # shellcheck disable=SC2086
+    setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg device=cuda \
+      max_iterations="$iters" out_dir="$runs/$name" $rest >"$runs/$name.log" 2>&1 </dev/null &
+  done
+  sleep 2
+  echo "launched ${#RUNS[@]} runs"
+}
+
+status() {
+  for spec in "${RUNS[@]}"; do
+    read -r name _ <<<"$spec"
+    printf '%-20s %s\n' "$name" "$(tail -c 400 "$runs/$name.log" | tr '\r' '\n' | grep -v '^$' | tail -1)"
+  done
+  nvidia-smi --query-gpu=utilization.gpu,memory.used --format=csv,noheader || true
+}
+
+finish() {
+  local out="${OUT:-$work/out}" r="$work/results"
+  mkdir -p "$out" "$r"
+  for spec in "${RUNS[@]}"; do
+    read -r name _ <<<"$spec"
+    [ -f "$runs/$name/ffd.safetensors" ] || { echo "$name: no weights (still training?)"; continue; }
+    local tests="tree_test harvest_test"
+    [[ $name == abl_* || $name == tile* || $name == softmax ]] && tests="harvest_test"
+    for t in $tests; do
+      ffd_train predict "$runs/$name/ffd.safetensors" "$data/$t/data.safetensors" "$r/${name}_$t.dt.json" device=cuda >/dev/null
+      ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$r/${name}_$t.dt.json" \
+        --out "$r/${name}_$t.eval.json" >"$r/${name}_$t.eval.txt"
+      printf '%-20s %-13s %s\n' "$name" "$t" "$(sed -n 4p "$r/${name}_$t.eval.txt")"
+    done
+    cp "$runs/$name/train_log.jsonl" "$r/${name}.train_log.jsonl"
+    cp "$runs/$name.log" "$r/${name}.log"
+  done
+  cp "$work"/bench_train_step.txt "$data"/*.log "$r/" 2>/dev/null || true
+  tar -C "$work" -czf "$out/results.tgz" results
+  [ -f "$runs/both/ffd.safetensors" ] && cp "$runs/both/ffd.safetensors" "$out/ffd_default.safetensors"
+  ls -la "$out"
+}
+
+"${1:?usage: device_train.sh prepare|launch|status|finish}"
