@@ -26,7 +26,7 @@ if(OpenCV_FOUND)
 endif()
 
 if(TARGET ffd_scenes)
-  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc cli_render_dataset.cc packed_dataset_writer.cc)
+  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc cli_render_dataset.cc packed_dataset.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENES)
   target_link_libraries(ffd_eval PUBLIC ffd_scenes)
   if(OpenCV_FOUND)
@@ -39,6 +39,13 @@ if(TARGET ffd_detector_core)
   target_sources(ffd_eval PRIVATE cli_train.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTOR)
   target_link_libraries(ffd_eval PUBLIC ffd_detector_core)
+endif()
+
+# Detectors over datasets (the Detector registry needs OpenCV and LibTorch).
+if(TARGET ffd_detector AND OpenCV_FOUND)
+  target_sources(ffd_eval PRIVATE cli_detect.cc)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTORS)
+  target_link_libraries(ffd_eval PUBLIC ffd_detector)
 endif()
 
 add_executable(ffdtb ffdtb_main.cc)

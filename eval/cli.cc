@@ -21,6 +21,9 @@ std::vector<CommandEntry> Commands() {
 #if defined(FFDTB_HAVE_SCENES) && defined(FFDTB_HAVE_OPENCV)
     {"dataset-stats", AddDatasetStatsCommand},
 #endif
+#ifdef FFDTB_HAVE_DETECTORS
+    {"detect", AddDetectCommand},
+#endif
 #ifdef FFDTB_HAVE_DETECTOR
     {"train", AddTrainCommands},  // also synthesize and predict
 #endif

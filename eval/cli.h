@@ -31,6 +31,7 @@ void AddMetricsBench(CLI::App& bench);
 void AddSceneCommand(CLI::App& app);          // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ (PNG output needs OpenCV)
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
+void AddDetectCommand(CLI::App& app);  // with the Detector registry (OpenCV + LibTorch)
 void AddTrainCommands(CLI::App& app);  // train, synthesize, predict: with detector/ (LibTorch)
 
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.

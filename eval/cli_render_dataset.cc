@@ -22,7 +22,7 @@
 #include "eval/image_io.h"
 #endif
 #include "eval/machine_info.h"
-#include "eval/packed_dataset_writer.h"
+#include "eval/packed_dataset.h"
 #include "scenes/coco.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"

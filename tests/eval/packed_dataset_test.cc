@@ -10,7 +10,7 @@
 #include <string>
 
 #include "detector/dataset.h"
-#include "eval/packed_dataset_writer.h"
+#include "eval/packed_dataset.h"
 
 namespace ffd::eval {
 namespace {

@@ -1,6 +1,7 @@
-// Writes FFD's packed training-data format (detector/dataset.h, docs/detector.md) without LibTorch,
-// so datasets can be rendered straight into training files where OpenCV is absent (the bare GPU
-// machine) and no PNG round trip is needed. detector::LoadPackedDataset reads what this writes.
+// FFD's packed training-data format (detector/dataset.h, docs/detector.md) without LibTorch: the
+// writer renders datasets straight into training files where OpenCV is absent (the bare GPU
+// machine), the reader gives eval/ the images to run detectors on. detector::LoadPackedDataset
+// reads what the writer writes.
 #pragma once
 
 #include <array>
@@ -35,5 +36,16 @@ class PackedDatasetWriter {
   std::vector<float> boxes_;
   std::vector<std::int32_t> box_image_, box_instance_;
 };
+
+// The images of a packed file (its other tensors are the trainer's business).
+struct PackedImages {
+  int count = 0, width = 0, height = 0;
+  std::vector<unsigned char> rgb;  // count x height x width x 3
+  const unsigned char* Image(int i) const {
+    return rgb.data() + static_cast<std::size_t>(i) * width * height * 3;
+  }
+};
+// Throws std::runtime_error naming `path` when it is not a packed file or is truncated.
+PackedImages ReadPackedImages(const std::string& path);
 
 }  // namespace ffd::eval

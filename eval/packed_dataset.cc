@@ -1,4 +1,4 @@
-#include "eval/packed_dataset_writer.h"
+#include "eval/packed_dataset.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -91,6 +91,46 @@ void PackedDatasetWriter::Write(const std::string& path) const {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw std::runtime_error("packed dataset: cannot rename '" + tmp + "' to '" + path + "'");
+}
+
+PackedImages ReadPackedImages(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("packed dataset: cannot open '" + path + "'");
+  unsigned char le[8];
+  in.read(reinterpret_cast<char*>(le), 8);
+  std::uint64_t length = 0;
+  for (int i = 0; i < 8; ++i) length |= static_cast<std::uint64_t>(le[i]) << (8 * i);
+  const auto size = std::filesystem::file_size(path);
+  if (!in || length > size - 8) throw std::runtime_error("packed dataset: '" + path + "' is truncated or not safetensors");
+  std::string text(length, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(length));
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("packed dataset: '" + path + "' header: " + e.what());
+  }
+  if (header.value("__metadata__", nlohmann::json::object()).value("format", "") != "ffd-dataset" ||
+      !header.contains("images")) {
+    throw std::runtime_error("packed dataset: '" + path + "' is not an FFD packed dataset");
+  }
+  const nlohmann::json& images = header["images"];
+  const auto shape = images.at("shape").get<std::vector<std::int64_t>>();
+  const auto offsets = images.at("data_offsets").get<std::vector<std::uint64_t>>();
+  if (images.at("dtype") != "U8" || shape.size() != 4 || shape[3] != 3 || offsets.size() != 2 ||
+      offsets[1] - offsets[0] != static_cast<std::uint64_t>(shape[0] * shape[1] * shape[2] * 3) ||
+      8 + length + offsets[1] > size) {
+    throw std::runtime_error("packed dataset: '" + path + "': images must be U8 [N, H, W, 3] inside the file");
+  }
+  PackedImages out;
+  out.count = static_cast<int>(shape[0]);
+  out.height = static_cast<int>(shape[1]);
+  out.width = static_cast<int>(shape[2]);
+  out.rgb.resize(offsets[1] - offsets[0]);
+  in.seekg(static_cast<std::streamoff>(8 + length + offsets[0]));
+  in.read(reinterpret_cast<char*>(out.rgb.data()), static_cast<std::streamsize>(out.rgb.size()));
+  if (!in) throw std::runtime_error("packed dataset: '" + path + "': read failed");
+  return out;
 }
 
 }  // namespace ffd::eval
