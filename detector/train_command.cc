@@ -96,9 +96,11 @@ void RunTrainCommand(const std::vector<std::string>& args) {
       stderr, "train: %lld training images%s%s\n", static_cast<long long>(data.size()),
       val.size() ? (", " + std::to_string(val.size()) + " validation").c_str() : "",
       bases.size() ? (", " + std::to_string(bases.size()) + " synthesis bases").c_str() : "");
+  {
+    FfdModel cpu_copy(model);  // the summary runs a CPU forward pass; the trainer may be on a GPU
+    std::fprintf(stderr, "%s", ModelSummary(cpu_copy).c_str());
+  }
   Trainer trainer(model, train);
-  FfdModel m = trainer.model();
-  std::fprintf(stderr, "%s", ModelSummary(m).c_str());
   const double ap = trainer.Fit(data, train.val_data.empty() ? nullptr : &val,
                                 train.synthesis_bases.empty() ? nullptr : &bases);
   std::printf("done: %lld iterations, val AP50 %.4f, weights %s/ffd.safetensors\n",

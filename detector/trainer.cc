@@ -252,8 +252,10 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
       last_print = Clock::now();
     }
     const bool last = iteration_ == total;
-    if (val_data != nullptr &&
-        ((epoch_end && train_.val_every > 0 && epoch_done % train_.val_every == 0) || last)) {
+    const bool validate =
+        val_data != nullptr &&
+        ((epoch_end && train_.val_every > 0 && epoch_done % train_.val_every == 0) || last);
+    if (validate) {
       last_ap = EvaluateAp50(*val_data);
       if (train_.progress)
         std::fprintf(stderr, "%sval AP50 %.4f at iteration %lld\n", tty ? "\n" : "", last_ap,
@@ -263,8 +265,7 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
         << ",\"cls\":" << s.classification << ",\"box\":" << s.box << ",\"lr\":" << s.lr
         << ",\"step_ms\":" << s.step_ms << ",\"match_ms\":" << s.match_ms
         << ",\"unmatched_gt\":" << s.unmatched_gt;
-    if (val_data != nullptr && last_ap >= 0 && (epoch_end || last))
-      log << ",\"val_ap50\":" << last_ap;
+    if (validate) log << ",\"val_ap50\":" << last_ap;  // only where it was measured
     log << "}\n";
     log.flush();
     if ((epoch_end && train_.checkpoint_every > 0 && epoch_done % train_.checkpoint_every == 0) ||

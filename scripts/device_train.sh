@@ -34,17 +34,17 @@ SMALL="train_data=$d/harvest_small/data.safetensors val_data=$d/harvest_val/data
 SS="synthesis_bases=$d/harvest_bases25/base.safetensors"
 NOAUG="augment_colour_p=0 mirror=false augment_rotate_deg=0 augment_translate_px=0 augment_scale=0"
 RUNS=(
-  "both ${MAIN_ITERS:-6000} $MAIN train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
-  "tree ${MAIN_ITERS:-6000} $MAIN train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
-  "harvest ${MAIN_ITERS:-6000} $MAIN train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
-  "abl_colour_scale ${SMALL_ITERS:-3000} $SMALL mirror=false augment_rotate_deg=0"
-  "abl_mirror ${SMALL_ITERS:-3000} $SMALL augment_rotate_deg=0"
-  "abl_rotate ${SMALL_ITERS:-3000} $SMALL"
-  "abl_synthesis ${SMALL_ITERS:-3000} $SMALL $SS"
-  "abl_synthesis_only ${SMALL_ITERS:-3000} $SMALL $SS $NOAUG"
-  "tile16 ${SMALL_ITERS:-3000} $SMALL $SS model.tile_size=16"
-  "tile64 ${SMALL_ITERS:-3000} $SMALL $SS model.tile_size=64"
-  "softmax ${SMALL_ITERS:-3000} $SMALL $SS model.ccgc_gate=softmax"
+  "both ${BOTH_ITERS:-1500} $MAIN train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
+  "tree ${MAIN_ITERS:-1000} $MAIN train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
+  "harvest ${MAIN_ITERS:-1000} $MAIN train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
+  "abl_colour_scale ${SMALL_ITERS:-600} $SMALL mirror=false augment_rotate_deg=0"
+  "abl_mirror ${SMALL_ITERS:-600} $SMALL augment_rotate_deg=0"
+  "abl_rotate ${SMALL_ITERS:-600} $SMALL"
+  "abl_synthesis ${SMALL_ITERS:-600} $SMALL $SS"
+  "abl_synthesis_only ${SMALL_ITERS:-600} $SMALL $SS $NOAUG"
+  "tile16 ${SMALL_ITERS:-600} $SMALL $SS model.tile_size=16"
+  "tile64 ${SMALL_ITERS:-600} $SMALL $SS model.tile_size=64"
+  "softmax ${SMALL_ITERS:-600} $SMALL $SS model.ccgc_gate=softmax"
 )
 
 prepare() {
@@ -75,7 +75,7 @@ launch() {
   for spec in "${RUNS[@]}"; do
     read -r name iters rest <<<"$spec"
     # shellcheck disable=SC2086
-    setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg device=cuda \
+    setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg device=cuda threads=1 \
       max_iterations="$iters" out_dir="$runs/$name" $rest >"$runs/$name.log" 2>&1 </dev/null &
   done
   sleep 2
@@ -88,6 +88,20 @@ status() {
     printf '%-20s %s\n' "$name" "$(tail -c 400 "$runs/$name.log" | tr '\r' '\n' | grep -v '^$' | tail -1)"
   done
   nvidia-smi --query-gpu=utilization.gpu,memory.used --format=csv,noheader || true
+}
+
+wait_all() {  # until every run wrote its weights, at most $1 seconds
+  local deadline=$((SECONDS + ${1:-600}))
+  while [ $SECONDS -lt $deadline ]; do
+    local left=0
+    for spec in "${RUNS[@]}"; do
+      read -r name _ <<<"$spec"
+      [ -f "$runs/$name/ffd.safetensors" ] || left=$((left + 1))
+    done
+    [ $left -eq 0 ] && return 0
+    sleep 10
+  done
+  echo "wait_all: $left runs still training"
 }
 
 finish() {
@@ -109,8 +123,10 @@ finish() {
   done
   cp "$work"/bench_train_step.txt "$data"/*.log "$r/" 2>/dev/null || true
   tar -C "$work" -czf "$out/results.tgz" results
-  [ -f "$runs/both/ffd.safetensors" ] && cp "$runs/both/ffd.safetensors" "$out/ffd_default.safetensors"
+  for name in both tree harvest; do
+    [ -f "$runs/$name/ffd.safetensors" ] && cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
+  done
   ls -la "$out"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|finish}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|finish}" "${@:2}"
