@@ -220,6 +220,8 @@ void TrainConfig::Validate() const {
   Require(val_every >= 0, "val_every", ">= 0", std::to_string(val_every));
   Require(checkpoint_every >= 0, "checkpoint_every", ">= 0", std::to_string(checkpoint_every));
   Require(threads >= 0, "threads", ">= 0", std::to_string(threads));
+  Require(data_threads >= 0 && data_threads <= 256, "data_threads", "0 to 256",
+          std::to_string(data_threads));
 }
 
 KeyValues ToKeyValues(const ModelConfig& config) {

@@ -85,6 +85,7 @@ struct TrainConfig {
   bool progress = true;               // progress bar on stderr
   std::string device = "cpu";         // cpu | cuda | cuda:N
   int threads = 0;                    // torch intra-op threads; 0 keeps torch's default
+  int data_threads = 0;  // threads preparing samples (synthesis, augmentation); 0: cores, at most 8
 
   void Validate() const;
 
@@ -120,6 +121,7 @@ struct TrainConfig {
     v("progress", progress);
     v("device", device);
     v("threads", threads);
+    v("data_threads", data_threads);
   }
 };
 

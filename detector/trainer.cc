@@ -3,12 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "detector/augment.h"
 #include "detector/safetensors.h"
@@ -20,6 +24,29 @@ namespace {
 constexpr uint64_t kShuffleStream = 2;
 constexpr uint64_t kAugmentStream = 3;
 constexpr uint64_t kSynthesisStream = 5;
+
+// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling one included); the first
+// exception is rethrown after all threads joined.
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    for (size_t k = next++; k < n; k = next++) {
+      try {
+        fn(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
 constexpr double kPi = 3.14159265358979323846;
 
 using Clock = std::chrono::steady_clock;
@@ -181,6 +208,10 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
   const int64_t total = TotalIterations(n);
   const int64_t batch = std::min<int64_t>(train_.batch_size, n);
   const bool tty = isatty(fileno(stderr)) != 0;
+  const int data_threads = train_.data_threads > 0
+                               ? train_.data_threads
+                               : static_cast<int>(std::min<unsigned>(
+                                     8, std::max(1u, std::thread::hardware_concurrency())));
   std::ofstream log(train_.out_dir + "/train_log.jsonl", std::ios::app);
   double last_ap = -1.0;
   const auto start = Clock::now();
@@ -193,12 +224,9 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
     const std::vector<int64_t> order = EpochOrder(n, static_cast<uint64_t>(train_.seed), epoch);
     std::vector<int64_t> idx(order.begin() + pos * batch, order.begin() + (pos + 1) * batch);
     // Each sample: a synthesized scene with probability synthesis_p (when bases are given), else
-    // the dataset's; then the augmentation (synthesis and augmentation draw from their own
-    // streams).
-    std::mt19937_64 synth_rng(
-        DeriveSeed(train_.seed, kSynthesisStream, static_cast<uint64_t>(iteration_)));
-    std::mt19937_64 augment_rng(
-        DeriveSeed(train_.seed, kAugmentStream, static_cast<uint64_t>(iteration_)));
+    // the dataset's; then the augmentation. Every sample draws from its own streams (derived from
+    // the iteration and its place in the batch), so samples are prepared in parallel on
+    // data_threads threads and the batch does not depend on the thread count.
     SynthesisOptions synthesis;
     synthesis.max_instances = train_.synthesis_max_instances;
     AugmentOptions augment;
@@ -207,9 +235,13 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
     augment.rotate_deg = train_.augment_rotate_deg;
     augment.translate_px = train_.augment_translate_px;
     augment.scale = train_.augment_scale;
-    Batch b;
-    std::vector<torch::Tensor> images;
-    for (const int64_t i : idx) {
+    std::vector<Sample> prepared(idx.size());
+    auto prepare = [&](size_t k) {
+      const int64_t i = idx[k];
+      const uint64_t synth_seed = DeriveSeed(train_.seed, kSynthesisStream, iteration_);
+      const uint64_t augment_seed = DeriveSeed(train_.seed, kAugmentStream, iteration_);
+      std::mt19937_64 synth_rng(DeriveSeed(synth_seed, k, 0));
+      std::mt19937_64 augment_rng(DeriveSeed(augment_seed, k, 0));
       Sample sample{
           train_data.images[i],
           train_data.instance_map.defined() ? train_data.instance_map[i] : torch::Tensor(),
@@ -222,9 +254,14 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
         sample = {scene.image, scene.instance_map, std::move(scene.boxes),
                   std::move(scene.instance_ids)};
       }
-      Sample augmented = Augment(sample, augment, augment_rng);
-      images.push_back(augmented.image);
-      b.boxes.push_back(std::move(augmented.boxes));
+      prepared[k] = Augment(sample, augment, augment_rng);
+    };
+    ParallelFor(prepared.size(), data_threads, prepare);
+    Batch b;
+    std::vector<torch::Tensor> images;
+    for (Sample& sample : prepared) {
+      images.push_back(sample.image);
+      b.boxes.push_back(std::move(sample.boxes));
     }
     b.images = torch::stack(images);
     SetLr(LrAt(iteration_, total));
