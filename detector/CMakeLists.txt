@@ -41,6 +41,8 @@ add_library(ffd_detector_core STATIC
   json_lite.cc
   model.cc
   matcher.cc
+  onnx_export.cc
+  onnx_proto.cc
   safetensors.cc
   dataset.cc
   synthesis.cc
@@ -59,16 +61,19 @@ add_executable(ffd_train tools/ffd_train.cc)
 target_link_libraries(ffd_train PRIVATE ffd_detector_core ffdtb_warnings)
 
 # The Detector-facing library: the Detector interface, its registry and the detectors (FFD in
-# LibTorch eager, the colour baseline in OpenCV, the oracle); tests link against it. Standalone
+# OpenCV dnn or LibTorch eager, any ONNX detector, the colour baseline in OpenCV, the oracle); tests link against it. Standalone
 # (the GPU box) it needs OpenCV too and falls back to the bare core when there is none.
 if(FFD_DETECTOR_STANDALONE)
-  find_package(OpenCV QUIET COMPONENTS core imgproc)
+  find_package(OpenCV QUIET COMPONENTS core imgproc dnn)
 endif()
 if(OpenCV_FOUND)
   add_library(ffd_detector STATIC
     color_detector.cc
     detector.cc
+    detector_config.cc
     ffd_detector.cc
+    onnx_detector.cc
+    onnx_layouts.cc
     oracle_detector.cc
     registry.cc
   )

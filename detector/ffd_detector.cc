@@ -5,18 +5,38 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "detector/detector_config.h"
 #include "detector/model.h"
+#include "detector/onnx_detector.h"
+#include "detector/onnx_export.h"
 #include "detector/safetensors.h"
 
 namespace ffd::detector {
 
+FfdDetectorOptions ParseFfdDetectorConfig(const std::string& config) {
+  FfdDetectorOptions options;
+  for (const ConfigEntry& e : ReadDetectorConfig(config)) {
+    if (e.key == "backend") {
+      options.backend =
+          ConfigChoice(e, {"dnn", "libtorch"}) == "dnn" ? FfdBackend::kDnn : FfdBackend::kLibTorch;
+    } else if (e.key == "threads") {
+      options.threads = ConfigInt(e, 0, 1024);
+    } else {
+      ThrowUnknownKey(e, "ffd", {"backend", "threads"});
+    }
+  }
+  return options;
+}
+
 struct FfdDetector::Impl {
-  FfdModel model{nullptr};
+  FfdModel model{nullptr};            // libtorch backend
+  std::unique_ptr<OnnxDetector> dnn;  // dnn backend
   QueryLayout layout;
 };
 
-FfdDetector::FfdDetector(const std::string& weights_path, float score_threshold)
-    : impl_(std::make_unique<Impl>()), score_threshold_(score_threshold) {
+FfdDetector::FfdDetector(const std::string& weights_path, float score_threshold,
+                         const FfdDetectorOptions& options)
+    : impl_(std::make_unique<Impl>()), score_threshold_(score_threshold), options_(options) {
   if (weights_path.empty()) {
     throw std::invalid_argument("detector 'ffd': needs a weights file (*.safetensors), none given");
   }
@@ -24,6 +44,15 @@ FfdDetector::FfdDetector(const std::string& weights_path, float score_threshold)
     throw std::invalid_argument("detector 'ffd': weights file '" + weights_path +
                                 "' does not exist or is not a file");
   }
+  if (options.backend == FfdBackend::kDnn) {
+    OnnxDetectorConfig config;  // layout ffd, input 0..255 RGB, size as exported
+    config.threads = options.threads;
+    impl_->dnn = std::make_unique<OnnxDetector>(ExportFfdOnnx(weights_path),
+                                                "ONNX export of '" + weights_path + "'", config,
+                                                score_threshold, "ffd");
+    return;
+  }
+  if (options.threads > 0) torch::set_num_threads(options.threads);
   impl_->model = LoadModel(weights_path);
   impl_->model->eval();
   impl_->layout = impl_->model->config().Layout();
@@ -32,6 +61,7 @@ FfdDetector::FfdDetector(const std::string& weights_path, float score_threshold)
 FfdDetector::~FfdDetector() = default;
 
 std::vector<Detection> FfdDetector::DetectImpl(const Image& image) {
+  if (impl_->dnn) return impl_->dnn->Detect(image);
   torch::NoGradGuard no_grad;
   const QueryLayout& layout = impl_->layout;
   // [1, H, W, 3] uint8 view of the caller's pixels (not written).
@@ -61,6 +91,12 @@ std::vector<Detection> FfdDetector::DetectImpl(const Image& image) {
     }
   }
   return ClipToImage(std::move(detections), image.width, image.height);
+}
+
+void WriteUntrainedFfdWeights(const std::string& path, uint64_t seed, const ModelConfig& config) {
+  torch::manual_seed(seed);
+  FfdModel model(config);
+  SaveModel(path, model, {{"note", "untrained, torch seed " + std::to_string(seed)}});
 }
 
 }  // namespace ffd::detector

@@ -7,6 +7,7 @@
 
 #include "detector/color_detector.h"
 #include "detector/ffd_detector.h"
+#include "detector/onnx_detector.h"
 #include "detector/oracle_detector.h"
 
 namespace ffd::detector {
@@ -32,8 +33,14 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
        }},
       {"ffd",
        [](const DetectorSpec& spec) -> std::unique_ptr<Detector> {
-         RequireNoConfig(spec);
-         return std::make_unique<FfdDetector>(spec.weights, spec.score_threshold);
+         return std::make_unique<FfdDetector>(spec.weights, spec.score_threshold,
+                                              ParseFfdDetectorConfig(spec.config));
+       }},
+      {"onnx",
+       [](const DetectorSpec& spec) -> std::unique_ptr<Detector> {
+         const OnnxDetectorConfig config = ParseOnnxDetectorConfig(spec.config);
+         return std::make_unique<OnnxDetector>(config.model.empty() ? spec.weights : config.model,
+                                               config, spec.score_threshold);
        }},
       {"oracle",
        [](const DetectorSpec& spec) -> std::unique_ptr<Detector> {

@@ -1,10 +1,15 @@
 // ffd_train: the LibTorch-only command line of the FFD core (runs on the bare GPU machine).
-//   ffd_train train CONFIG [key=value ...]   train (resumes from out_dir), writes
-//   out_dir/ffd.safetensors ffd_train summary [CONFIG] [key=value ...]  model summary: layers,
-//   shapes, parameter count ffd_train bench [CONFIG] [key=value ...]    time per training
-//   iteration, tiled vs global matching ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]
-//   synthetic packed dataset (smoke tests) ffd_train config                            print the
-//   default configuration
+//   ffd_train train CONFIG [key=value ...]        train (resumes from out_dir), writes
+//                                                 out_dir/ffd.safetensors
+//   ffd_train summary [CONFIG] [key=value ...]    model summary: layers, shapes, parameter count
+//   ffd_train bench [CONFIG] [key=value ...]      time per training iteration, tiled vs global
+//   ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] [iterations=N]
+//                                                 inference forward time per batch size
+//   ffd_train init-weights OUT [CONFIG] [key=value ...]   untrained weights (seed = `seed`)
+//   ffd_train reference WEIGHTS OUT [batch=N]     one forward's inputs and outputs, for
+//                                                 scripts/ffd_pytorch_eager.py to check against
+//   ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]   synthetic packed dataset
+//   ffd_train config                              print the default configuration
 #include <malloc.h>
 #include <sys/resource.h>
 #include <torch/torch.h>
@@ -22,6 +27,7 @@
 #include "detector/dataset.h"
 #include "detector/matcher.h"
 #include "detector/model.h"
+#include "detector/safetensors.h"
 #include "detector/synthesis.h"
 #include "detector/trainer.h"
 
@@ -34,6 +40,10 @@ int Usage() {
                "usage: ffd_train train CONFIG [key=value ...]\n"
                "       ffd_train summary [CONFIG] [key=value ...]\n"
                "       ffd_train bench [CONFIG] [key=value ...]\n"
+               "       ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] "
+               "[iterations=N]\n"
+               "       ffd_train init-weights OUT [CONFIG] [key=value ...]\n"
+               "       ffd_train reference WEIGHTS OUT [batch=N]\n"
                "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
                "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
                "       ffd_train config\n");
@@ -146,6 +156,119 @@ int Bench(ModelConfig model, TrainConfig train) {
   return 0;
 }
 
+// Takes `key=` out of args (the keys bench-infer and reference add to the config's); "" if absent.
+std::string TakeArg(std::vector<std::string>* args, const std::string& key) {
+  for (auto it = args->begin(); it != args->end(); ++it) {
+    if (it->rfind(key + "=", 0) == 0) {
+      const std::string value = it->substr(key.size() + 1);
+      args->erase(it);
+      return value;
+    }
+  }
+  return "";
+}
+
+std::vector<int> ParseIntList(const std::string& text, const std::string& key) {
+  std::vector<int> values;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v < 1 || v > 65536) {
+      throw std::invalid_argument(key + " = '" + text +
+                                  "': expected comma-separated integers in [1, 65536]");
+    }
+    values.push_back(static_cast<int>(v));
+    pos = comma + 1;
+  }
+  return values;
+}
+
+// Inference forward time per batch size: eval mode, no grad, the device synchronised after each
+// forward by reading one output value back (works on every LibTorch version and device).
+int BenchInfer(std::vector<std::string> args) {
+  const std::string weights = TakeArg(&args, "weights");
+  const std::string batches_text = TakeArg(&args, "batches");
+  const std::string iterations_text = TakeArg(&args, "iterations");
+  const std::vector<int> batches =
+      ParseIntList(batches_text.empty() ? "1,64" : batches_text, "batches");
+  const int iterations =
+      ParseIntList(iterations_text.empty() ? "50" : iterations_text, "iterations")[0];
+  ModelConfig model;
+  TrainConfig train;
+  ApplyArgs(args, &model, &train);
+  if (train.threads > 0) torch::set_num_threads(train.threads);
+  torch::manual_seed(static_cast<uint64_t>(train.seed));
+  FfdModel m = weights.empty() ? FfdModel(model) : LoadModel(weights);
+  const ModelConfig& c = m->config();
+  const torch::Device device(train.device);
+  m->to(device);
+  m->eval();
+  torch::NoGradGuard no_grad;
+  char host[256] = "?";
+  gethostname(host, sizeof(host) - 1);
+  std::printf(
+      "bench-infer: host %s, %ld online CPUs, load average %.2f, torch %s, device %s, %d torch "
+      "threads, input %dx%d, weights %s, median of %d forwards after 5 warm-up\n",
+      host, sysconf(_SC_NPROCESSORS_ONLN), LoadAverage(), TORCH_VERSION, train.device.c_str(),
+      torch::get_num_threads(), c.image_width, c.image_height,
+      weights.empty() ? ("untrained, seed " + std::to_string(train.seed)).c_str() : weights.c_str(),
+      iterations);
+  for (const int batch : batches) {
+    const torch::Tensor images =
+        PreprocessImages(
+            torch::randint(0, 256, {batch, c.image_height, c.image_width, 3}, torch::kUInt8))
+            .to(device);
+    std::vector<double> ms;
+    for (int k = 0; k < iterations + 5; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const ModelOutput out = m->forward(images);
+      (void)out.boxes.select(0, 0)[0][0].item<float>();  // waits for the device
+      const double dt =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (k >= 5) ms.push_back(dt);
+    }
+    std::vector<double> sorted = ms;
+    std::sort(sorted.begin(), sorted.end());
+    std::printf("  batch %4d: median %9.3f ms, p90 %9.3f ms per forward, %10.1f frames/s\n", batch,
+                Median(ms), sorted[sorted.size() * 9 / 10], 1e3 * batch / Median(ms));
+  }
+  return 0;
+}
+
+// One eval-mode forward on seeded images, saved with its outputs (safetensors): images U8
+// [B, H, W, 3], logits [B, Nq, 2], boxes [B, Nq, 4] (encoded), scores [B, Nq], decoded [B, Nq, 4].
+int Reference(std::vector<std::string> args) {
+  if (args.size() < 2) return Usage();
+  const std::string weights = args[0], out_path = args[1];
+  args.erase(args.begin(), args.begin() + 2);
+  const std::string batch_text = TakeArg(&args, "batch");
+  const int batch = ParseIntList(batch_text.empty() ? "2" : batch_text, "batch")[0];
+  if (!args.empty())
+    throw std::invalid_argument("reference: unexpected argument '" + args[0] + "'");
+  FfdModel m = LoadModel(weights);
+  m->eval();
+  torch::NoGradGuard no_grad;
+  const ModelConfig& c = m->config();
+  torch::manual_seed(1234);
+  const torch::Tensor images =
+      torch::randint(0, 256, {batch, c.image_height, c.image_width, 3}, torch::kUInt8);
+  const ModelOutput out = m->forward(PreprocessImages(images));
+  TensorFile file;
+  file.tensors = {{"images", images},
+                  {"logits", out.logits.contiguous()},
+                  {"boxes", out.boxes.contiguous()},
+                  {"scores", torch::softmax(out.logits, 2).select(2, kFruitClass).contiguous()},
+                  {"decoded", DecodeBoxes(out.boxes, c.Layout()).contiguous()}};
+  file.metadata = {{"format", "ffd-reference"}, {"weights", weights}};
+  WriteSafetensors(out_path, file);
+  std::printf("wrote %s: %d images %dx%d and their outputs (N_q %d)\n", out_path.c_str(), batch,
+              c.image_width, c.image_height, c.Layout().NumQueries());
+  return 0;
+}
+
 int Run(int argc, char** argv) {
   if (argc < 2) return Usage();
   const std::string cmd = argv[1];
@@ -165,6 +288,17 @@ int Run(int argc, char** argv) {
   if (cmd == "bench") {
     ApplyArgs(args, &model, &train);
     return Bench(model, train);
+  }
+  if (cmd == "bench-infer") return BenchInfer(args);
+  if (cmd == "reference") return Reference(args);
+  if (cmd == "init-weights") {
+    if (args.empty()) return Usage();
+    ApplyArgs({args.begin() + 1, args.end()}, &model, &train);
+    torch::manual_seed(static_cast<uint64_t>(train.seed));
+    FfdModel m(model);
+    SaveModel(args[0], m, {{"note", "untrained, torch seed " + std::to_string(train.seed)}});
+    std::printf("wrote untrained weights (seed %d) to %s\n", train.seed, args[0].c_str());
+    return 0;
   }
   if (cmd == "make-discs") {
     if (args.size() < 2) return Usage();

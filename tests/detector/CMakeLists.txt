@@ -14,3 +14,11 @@ if(TARGET ffd_detector AND OpenCV_FOUND)
     LIBS ffd_detector
     LABELS unit)
 endif()
+# ONNX export (read back through OpenCV dnn), the onnx detector, the protobuf reader, layouts.
+if(TARGET ffd_detector AND OpenCV_FOUND)
+  ffdtb_add_gtest(onnx_test
+    SOURCES onnx_test.cc
+    LIBS ffd_detector ${OpenCV_LIBS}
+    LABELS unit)
+  target_include_directories(onnx_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()

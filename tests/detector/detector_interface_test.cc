@@ -15,6 +15,7 @@
 #include "detector/color_detector.h"
 #include "detector/detector.h"
 #include "detector/model.h"
+#include "detector/onnx_export.h"
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
 #include "detector/safetensors.h"
@@ -82,19 +83,30 @@ bool Inside(const Box& b, int width, int height) {
 
 TEST(DetectorRegistryTest, ListsTheBaselinesSorted) {
   const std::vector<std::string> names = RegisteredDetectors();
-  EXPECT_EQ(names, (std::vector<std::string>{"color", "ffd", "oracle"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"color", "ffd", "onnx", "oracle"}));
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
 }
 
 TEST(DetectorRegistryTest, EveryDetectorReturnsBoxesInsideTheImage) {
   const std::vector<Disc> discs = {{100, 120, 20}, {230, 80, 14}};
   const Frame frame = DrawFrame(discs);
-  DetectorSpec spec;
-  spec.weights = WriteFreshFfdWeights();
-  spec.score_threshold = 0.0f;  // an untrained FFD scores ~0.05: keep every query
-  for (const std::string& name : RegisteredDetectors()) {
-    SCOPED_TRACE(name);
-    spec.name = name;
+  const std::string weights = WriteFreshFfdWeights();
+  const std::string onnx_path = TempPath("fresh_ffd.onnx");
+  WriteFfdOnnx(weights, onnx_path);
+  // ffd runs through both backends; onnx runs FFD's export.
+  const std::vector<DetectorSpec> specs = {
+      {"color", "", 0.0f, ""},
+      {"ffd", weights, 0.0f, ""},  // an untrained FFD scores ~0.05: threshold 0 keeps every query
+      {"ffd", weights, 0.0f, "backend=libtorch"},
+      {"onnx", onnx_path, 0.0f, "layout=ffd"},
+      {"oracle", "", 0.0f, ""}};
+  std::vector<std::string> covered;
+  for (const DetectorSpec& spec : specs) covered.push_back(spec.name);
+  covered.erase(std::unique(covered.begin(), covered.end()), covered.end());
+  EXPECT_EQ(covered, RegisteredDetectors());
+  for (const DetectorSpec& spec : specs) {
+    const std::string& name = spec.name;
+    SCOPED_TRACE(name + " " + spec.config);
     std::unique_ptr<Detector> detector = MakeDetector(spec);
     ASSERT_NE(detector, nullptr);
     EXPECT_EQ(detector->name(), name);
@@ -113,14 +125,15 @@ TEST(DetectorRegistryTest, EveryDetectorReturnsBoxesInsideTheImage) {
     }
     EXPECT_GT(detector->last_latency_ms(), 0.0);
   }
-  std::filesystem::remove(spec.weights);
+  std::filesystem::remove(weights);
+  std::filesystem::remove(onnx_path);
 }
 
 TEST(FfdDetectorTest, ReturnsEveryQueryAboveTheThresholdWithoutNms) {
   const std::string path = WriteFreshFfdWeights();
   const Frame frame = DrawFrame({{30, 30, 10}}, 64, 64);  // the model's input size: no resize
   const float threshold = 0.04f;  // about half of an untrained model's queries (scores ~0.05)
-  std::unique_ptr<Detector> detector = MakeDetector({"ffd", path, threshold, ""});
+  std::unique_ptr<Detector> detector = MakeDetector({"ffd", path, threshold, "backend=libtorch"});
   const std::vector<Detection> got = detector->Detect(frame.View());
 
   FfdModel model = LoadModel(path);
@@ -146,7 +159,7 @@ TEST(DetectorRegistryTest, UnknownNameListsTheRegisteredOnes) {
     MakeDetector({"yolo", "", 0.5f, ""});
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown detector 'yolo'; registered: color, ffd, oracle");
+    EXPECT_STREQ(e.what(), "unknown detector 'yolo'; registered: color, ffd, onnx, oracle");
   }
 }
 
@@ -163,6 +176,26 @@ TEST(DetectorRegistryTest, MissingFfdWeightsNameThePath) {
 
 TEST(DetectorRegistryTest, UnsupportedConfigFileIsAnError) {
   EXPECT_THROW(MakeDetector({"color", "", 0.5f, "color.cfg"}), std::invalid_argument);
+}
+
+TEST(DetectorRegistryTest, FfdConfigErrorsNameKeyAndValue) {
+  const std::string path = WriteFreshFfdWeights();
+  try {
+    MakeDetector({"ffd", path, 0.5f, "backend=cuda"});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "config 'backend=cuda': backend = 'cuda': expected one of dnn, libtorch");
+  }
+  try {
+    MakeDetector({"ffd", path, 0.5f, "backend=dnn;thread=2"});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "config 'backend=dnn;thread=2': unknown key 'thread' for detector 'ffd'; valid "
+                 "keys: backend, threads");
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(OracleDetectorTest, ReproducesGroundTruthExactly) {
