@@ -34,6 +34,13 @@ if(TARGET ffd_scenes)
   endif()
 endif()
 
+# Detectors: ONNX export and the detector benchmark (ffd_detector needs LibTorch and OpenCV dnn).
+if(TARGET ffd_detector AND OpenCV_FOUND)
+  target_sources(ffd_eval PRIVATE bench_detector.cc cli_export_onnx.cc)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTOR)
+  target_link_libraries(ffd_eval PRIVATE ffd_detector)
+endif()
+
 add_executable(ffdtb ffdtb_main.cc)
 target_link_libraries(ffdtb PRIVATE ffd_eval ffdtb_warnings)
 set_target_properties(ffdtb PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -31,6 +31,9 @@ void AddMetricsBench(CLI::App& bench);
 void AddSceneCommand(CLI::App& app);          // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
+// With detector/ (ffd_detector: LibTorch and OpenCV dnn).
+void AddExportOnnxCommand(CLI::App& app);
+void AddDetectorBench(CLI::App& bench);
 
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);

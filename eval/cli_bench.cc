@@ -195,6 +195,9 @@ void AddBenchCommand(CLI::App& app) {
   bench->require_subcommand(1);
   AddRenderBench(*bench);
   AddMetricsBench(*bench);
+#ifdef FFDTB_HAVE_DETECTOR
+  AddDetectorBench(*bench);
+#endif
 }
 
 }  // namespace ffd::eval
