@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
-#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
