@@ -41,9 +41,10 @@ if(TARGET ffd_detector_core)
   target_link_libraries(ffd_eval PUBLIC ffd_detector_core)
 endif()
 
-# Detectors over datasets (the Detector registry needs OpenCV and LibTorch).
+# The Detector registry (ffd_detector: LibTorch and OpenCV dnn): detectors over datasets, ONNX
+# export and the detector benchmark.
 if(TARGET ffd_detector AND OpenCV_FOUND)
-  target_sources(ffd_eval PRIVATE cli_detect.cc)
+  target_sources(ffd_eval PRIVATE bench_detector.cc cli_detect.cc cli_export_onnx.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTORS)
   target_link_libraries(ffd_eval PUBLIC ffd_detector)
 endif()

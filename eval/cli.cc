@@ -27,6 +27,9 @@ std::vector<CommandEntry> Commands() {
 #ifdef FFDTB_HAVE_DETECTOR
     {"train", AddTrainCommands},  // also synthesize and predict
 #endif
+#ifdef FFDTB_HAVE_DETECTORS
+    {"export-onnx", AddExportOnnxCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
