@@ -1,0 +1,148 @@
+// The episode runner: one scene, one vehicle, one detector and the controller in a closed loop
+// (ARCHITECTURE.md: eval/ is the only module that wires sim + scenes + detector + controller).
+// Physics steps at `physics_hz`; every camera tick (exactly `camera_hz`, never slowed) renders the
+// onboard RGB-D frame, labels it (when ground truth is needed), runs the detector and hands the
+// controller a frame; the controller's Command drives the actuators every physics tick. The
+// vehicle moves only through its rotor thrusts; fruit are held only by finger contact (checked).
+// Attempts are judged from sim truth at the end. Same config and seed: the same attempts.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controller/odometry_error_model.h"
+#include "controller/outcome.h"
+#include "detector/registry.h"
+#include "sim/world_state.h"
+
+namespace ffd::eval {
+
+// Controller settings an episode may change; unset fields keep the values eval derives from the
+// scene (scan, bin, fruit size) or the controller's defaults. The scenario layer maps keys here.
+struct ControllerOverrides {
+  std::optional<double> min_detection_score;  // detections below this are not localised
+  std::optional<double> min_track_score;      // tracks below this mean score are not picked
+  std::optional<double> servo_speed;          // m/s, visual-servo approach speed
+  std::optional<double> max_pull_force;       // N, sustained pull above this aborts
+  std::optional<double> attempt_timeout;      // s, select to drop
+  std::optional<double> drop_height;          // m, grasp centre above the bin's rim at release
+};
+
+struct EpisodeConfig {
+  // Scene: a registered type ("orchard", "farm": its default spec) or a scene spec YAML file,
+  // generated with `seed`, then `scene_overrides` ("key.sub=value", as `ffdtb scene spec --set`).
+  std::string scene = "orchard";
+  std::vector<std::string> scene_overrides;
+  std::uint64_t seed = 0;  // scene seed; odometry and every other stream derive from it
+  int spawn = 0;           // index into SceneInfo::spawn: where the vehicle starts, hovering
+
+  // Detector (detector/registry.h); "oracle" is fed each frame's ground truth by eval.
+  detector::DetectorSpec detector{"oracle", "", 0.5f, ""};
+
+  // Onboard odometry: truth through this error model, seeded from `seed` (controller/README.md).
+  controller::OdometryErrorParams odometry;
+  ControllerOverrides controller;
+
+  int targets = 1;          // the episode ends once this many attempts ended (any outcome)
+  double time_limit = 120;  // s, simulated; the episode ends here at the latest
+  double settle_time = 2;   // s, simulated after the last attempt, so dropped fruit come to rest
+
+  double physics_hz = 500;  // physics rate (overrides the MJCF's timestep)
+  double camera_hz = 30;    // onboard camera rate, exact: a frame every 1/camera_hz s of sim time
+  int width = 320;          // px, onboard camera
+  int height = 256;         // px
+  std::string backend = "osmesa";  // renderer: osmesa (CPU) or egl
+  // Label every frame (a segmentation render) and log ground truth next to the detections, for
+  // AP in the loop. Always on for the oracle, which needs the labels as its input.
+  bool ground_truth = true;
+
+  // Output folder for frames.jsonl, attempts.jsonl, episode.json and the videos; empty: nothing
+  // is written. Nothing is written outside it.
+  std::string out_dir;
+  bool log_frames = true;  // frames.jsonl: detections and ground truth of every camera frame
+  bool video = false;      // onboard.mp4 (boxes drawn) beside a chase camera, one file
+};
+
+// One grasp attempt: the mission's own verdict and eval's judgement from sim truth.
+struct AttemptRecord {
+  int index = 0;                             // 0, 1, ... in the order attempts ended
+  controller::Outcome outcome = controller::Outcome::kTimeout;  // the mission's verdict
+  int track_id = -1;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, world, the tracked target when chosen
+  double start_time = 0, end_time = 0;               // s, sim time
+  // Truth: the fruit the attempt went for (SceneInfo::fruit index; -1: none within 10 cm).
+  int fruit = -1;
+  double target_error = 0;     // m, tracked target to that fruit's true position at selection
+  bool fruit_pickable = false;  // a free body on a stem (static fruit cannot be picked)
+  bool stem_released = false;   // its stem weld broke during the episode
+  bool picked = false;          // detached and held between both pads for >= 2 s
+  bool in_bin = false;          // at rest inside the bin's volume at the end of the episode
+  bool success = false;         // truth: stem released and the fruit at rest in the bin
+};
+
+// Wall-clock seconds per stage of the loop.
+struct StageTimes {
+  double physics = 0;  // sim::Step
+  double render = 0;   // onboard RGB + depth (+ segmentation when labelling)
+  double label = 0;    // scenes::Labeler
+  double detect = 0;   // Detector::Detect
+  double control = 0;  // odometry model, Observation, Controller::Update, actuators
+  double video = 0;    // chase-camera render, drawing, encoding
+  double log = 0;      // JSON Lines
+  double judge = 0;    // per-step truth checks (held, attachment)
+  double Total() const { return physics + render + label + detect + control + video + log + judge; }
+};
+
+enum class EpisodeEnd { kTargetsDone, kMissionDone, kTimeLimit, kDiverged };
+const char* EpisodeEndName(EpisodeEnd end);
+
+struct EpisodeResult {
+  std::string scene;  // type name
+  std::uint64_t seed = 0;
+  std::string detector;
+  bool detector_uses_ground_truth = false;
+  std::vector<AttemptRecord> attempts;
+  int successes = 0;  // judged from truth
+  int picked = 0;
+  std::map<std::string, int> outcome_counts;  // mission outcome name -> attempts
+  EpisodeEnd end = EpisodeEnd::kTimeLimit;
+  sim::SimHealth health;
+  // Attachment violations found in the model (must be empty: fruit held by contact only).
+  std::vector<std::string> attachment_violations;
+
+  double sim_time = 0;   // s
+  double wall_time = 0;  // s, the whole loop (scene generation and compilation excluded)
+  double setup_time = 0;  // s, scene generation, compilation, renderer and detector start
+  long physics_steps = 0;
+  int frames = 0;                  // camera frames
+  StageTimes stages;               // s, wall
+  double detector_latency_ms = 0;  // mean of Detector::last_latency_ms over frames
+  double detector_latency_max_ms = 0;
+  // Real-time factor of the stage: sim_time / stage wall time (> 1: faster than real time).
+  double RealTimeFactor(double stage_seconds) const;
+};
+
+// What a caller can watch while an episode runs (progress lines, tests). Never changes results.
+struct EpisodeProgress {
+  double sim_time = 0, wall_time = 0;  // s
+  int frames = 0;
+  int attempts = 0, successes_so_far = 0;  // successes: the mission's own verdicts
+  std::string phase;                       // mission phase name
+};
+struct EpisodeCallbacks {
+  std::function<void(const EpisodeProgress&)> progress;  // about once per simulated second
+  std::function<void(const AttemptRecord&)> attempt;     // as each attempt ends (not yet judged)
+};
+
+// Runs one episode. Throws std::invalid_argument / scenes::SpecError / sim::ModelError for bad
+// configuration (naming the field and value); simulator anomalies end the episode with
+// EpisodeEnd::kDiverged instead.
+EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks = nullptr);
+
+}  // namespace ffd::eval
