@@ -122,6 +122,9 @@ class Mission {
   MissionPhase phase() const { return phase_; }
   const std::vector<Attempt>& attempts() const { return attempts_; }
   int target_id() const { return target_id_; }
+  const Eigen::Vector3d& target() const { return target_; }  // m, world, as last tracked
+  bool attempt_open() const { return attempt_open_; }        // an attempt under way
+  double attempt_start() const { return attempt_start_; }    // s, of the one under way
   const ApproachPlan& plan() const { return plan_; }
 
  private:

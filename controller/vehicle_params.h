@@ -1,7 +1,6 @@
 // The vehicle as the controller knows it: mass properties, rotors, arm and camera. Defaults are the
-// nominal values of assets/vehicle/aerial_manipulator.xml; eval/ (and tests, through
-// tests/controller/vehicle_params_from_sim.h) fill it from the MJCF, and a test checks the two
-// agree.
+// nominal values of assets/vehicle/aerial_manipulator.xml; eval/ (and the controller's sim tests,
+// through eval/vehicle_io.h) fill it from the MJCF, and a test checks the two agree.
 #pragma once
 
 #include <Eigen/Geometry>

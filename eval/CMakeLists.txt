@@ -37,3 +37,18 @@ endif()
 add_executable(ffdtb ffdtb_main.cc)
 target_link_libraries(ffdtb PRIVATE ffd_eval ffdtb_warnings)
 set_target_properties(ffdtb PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Episode runner (issue 7): the one place that joins sim + scenes + detector + controller.
+# ffd_vehicle_io (the vehicle's parameters, sensors and actuators in MuJoCo) is also what the
+# controller's sim tests use.
+if(TARGET ffd_controller)
+  add_library(ffd_vehicle_io STATIC vehicle_io.cc)
+  target_include_directories(ffd_vehicle_io PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ffd_vehicle_io PUBLIC ffd_controller ffd_sim PRIVATE ffdtb_warnings)
+  if(TARGET ffd_scenes AND TARGET ffd_detector AND OpenCV_FOUND)
+    target_sources(ffd_eval PRIVATE cli_episode.cc episode.cc episode_judge.cc episode_log.cc
+                                    episode_setup.cc episode_video.cc)
+    target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_EPISODE)
+    target_link_libraries(ffd_eval PUBLIC ffd_vehicle_io ffd_detector)
+  endif()
+endif()

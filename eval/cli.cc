@@ -21,6 +21,9 @@ std::vector<CommandEntry> Commands() {
     {"dataset-stats", AddDatasetStatsCommand},
     {"render-dataset", AddRenderDatasetCommand},
 #endif
+#ifdef FFDTB_HAVE_EPISODE
+    {"episode", AddEpisodeCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });

@@ -32,6 +32,9 @@ void AddSceneCommand(CLI::App& app);          // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
 
+// Episode runner (issue 7): with scenes/, detector/, controller/ and OpenCV.
+void AddEpisodeCommand(CLI::App& app);
+
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
 

@@ -71,14 +71,14 @@ struct EpisodeConfig {
 
 // One grasp attempt: the mission's own verdict and eval's judgement from sim truth.
 struct AttemptRecord {
-  int index = 0;                             // 0, 1, ... in the order attempts ended
+  int index = 0;  // 0, 1, ... in the order attempts ended
   controller::Outcome outcome = controller::Outcome::kTimeout;  // the mission's verdict
   int track_id = -1;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, world, the tracked target when chosen
   double start_time = 0, end_time = 0;               // s, sim time
   // Truth: the fruit the attempt went for (SceneInfo::fruit index; -1: none within 10 cm).
   int fruit = -1;
-  double target_error = 0;     // m, tracked target to that fruit's true position at selection
+  double target_error = 0;      // m, tracked target to that fruit's true position at selection
   bool fruit_pickable = false;  // a free body on a stem (static fruit cannot be picked)
   bool stem_released = false;   // its stem weld broke during the episode
   bool picked = false;          // detached and held between both pads for >= 2 s
@@ -116,8 +116,10 @@ struct EpisodeResult {
   // Attachment violations found in the model (must be empty: fruit held by contact only).
   std::vector<std::string> attachment_violations;
 
-  double sim_time = 0;   // s
-  double wall_time = 0;  // s, the whole loop (scene generation and compilation excluded)
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();  // m, vehicle body origin at the end
+
+  double sim_time = 0;    // s
+  double wall_time = 0;   // s, the whole loop (scene generation and compilation excluded)
   double setup_time = 0;  // s, scene generation, compilation, renderer and detector start
   long physics_steps = 0;
   int frames = 0;                  // camera frames

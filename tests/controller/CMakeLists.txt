@@ -1,7 +1,7 @@
 # Controller suites. Unit tests use the controller alone; the closed-loop tests link ffd_sim to fly
-# the vehicle in MuJoCo (the library itself never sees MuJoCo).
-add_library(ffd_controller_test_support STATIC sim_harness.cc vehicle_params_from_sim.cc)
-target_link_libraries(ffd_controller_test_support PUBLIC ffd_controller ffd_sim PRIVATE ffdtb_warnings)
+# the vehicle in MuJoCo through eval/vehicle_io (the library itself never sees MuJoCo).
+add_library(ffd_controller_test_support STATIC sim_harness.cc)
+target_link_libraries(ffd_controller_test_support PUBLIC ffd_vehicle_io PRIVATE ffdtb_warnings)
 target_include_directories(ffd_controller_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ffd_controller_test_support PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

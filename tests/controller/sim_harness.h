@@ -1,5 +1,6 @@
-// The vehicle in MuJoCo as the controller sees it: truth and sensors read out of sim/ into
-// controller types, commands written to the actuators. Tests only; eval/ grows the real runner.
+// The vehicle in MuJoCo as the controller sees it, for the controller's closed-loop tests: a model,
+// its state and the vehicle binding, with truth, sensors and commands through eval/vehicle_io.h
+// (the same code the episode runner uses).
 #pragma once
 
 #include <string>
@@ -47,5 +48,8 @@ class SimHarness {
 // Whole-model MJCF text for the vehicle with `body_xml` added to the world body and `extra_xml`
 // after it (equality, contact, ...).
 std::string VehicleScene(const std::string& body_xml, const std::string& extra_xml = "");
+
+// Path of assets/vehicle/aerial_manipulator.xml.
+std::string VehicleMjcfPath();
 
 }  // namespace ffd::controller::testing

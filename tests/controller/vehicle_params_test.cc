@@ -2,7 +2,6 @@
 
 #include "controller/centre_of_mass.h"
 #include "tests/controller/sim_harness.h"
-#include "tests/controller/vehicle_params_from_sim.h"
 
 namespace ffd::controller {
 namespace {

@@ -18,3 +18,15 @@ if(Python3_Interpreter_FOUND AND TARGET ffdtb)
                    $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/cocoeval_reference)
   set_tests_properties(eval_cocoeval_reference PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+# Episode runner (issue 7): setup pieces (fast), then whole episodes (rendering, a minute each).
+if(TARGET ffd_vehicle_io AND TARGET ffd_scenes AND TARGET ffd_detector)
+  ffdtb_add_gtest(eval_episode_setup_test
+    SOURCES episode_setup_test.cc
+    LIBS ffd_eval
+    LABELS unit)
+  ffdtb_add_gtest(eval_episode_test
+    SOURCES episode_test.cc
+    LIBS ffd_eval
+    LABELS render slow)
+endif()

@@ -1,11 +1,17 @@
-#include "tests/controller/vehicle_params_from_sim.h"
+#include "eval/vehicle_io.h"
 
 #include <cmath>
 #include <string>
 
 #include "sim/world_state.h"
 
-namespace ffd::controller::testing {
+namespace ffd::eval {
+
+using controller::ArmLinkParams;
+using controller::kNumArmJoints;
+using controller::kNumRotors;
+using controller::VehicleParams;
+
 namespace {
 
 using RowMatrix3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -18,8 +24,6 @@ bool InSubtree(const mjModel* m, int body, int root) {
 }
 
 }  // namespace
-
-std::string VehicleMjcfPath() { return FFDTB_SOURCE_DIR "/assets/vehicle/aerial_manipulator.xml"; }
 
 VehicleParams VehicleParamsFromSim(const sim::WorldModel& model, const sim::Vehicle& vehicle) {
   const mjModel* m = model.mj();
@@ -113,4 +117,59 @@ VehicleParams VehicleParamsFromSim(const sim::WorldModel& model, const sim::Vehi
   return p;
 }
 
-}  // namespace ffd::controller::testing
+controller::RigidState ReadTruth(const sim::Vehicle& vehicle, const sim::WorldState& state) {
+  const mjData* d = state.mj_data();
+  const mjtNum* q = d->qpos + vehicle.root_qpos;
+  const mjtNum* v = d->qvel + vehicle.root_dof;
+  controller::RigidState s;
+  s.position = Eigen::Vector3d(q[0], q[1], q[2]);
+  s.orientation = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized();
+  s.velocity = Eigen::Vector3d(v[0], v[1], v[2]);          // world axes
+  s.angular_velocity = Eigen::Vector3d(v[3], v[4], v[5]);  // body axes (MuJoCo's free joint)
+  return s;
+}
+
+controller::ImuSample ReadImu(const sim::Vehicle& vehicle, const sim::WorldState& state) {
+  const mjtNum* s = state.mj_data()->sensordata;
+  controller::ImuSample imu;
+  imu.gyro = Eigen::Vector3d(s + vehicle.gyro_adr);
+  imu.accel = Eigen::Vector3d(s + vehicle.accel_adr);
+  return imu;
+}
+
+controller::ArmAngles ReadArm(const sim::Vehicle& vehicle, const sim::WorldState& state) {
+  const mjModel* m = state.mj_model();
+  controller::ArmAngles q{};
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    q[i] = state.mj_data()->qpos[m->jnt_qposadr[vehicle.arm_joints[i]]];
+  }
+  return q;
+}
+
+controller::GripperSensors ReadGripper(const sim::Vehicle& vehicle, const sim::WorldState& state) {
+  const mjModel* m = state.mj_model();
+  const mjData* d = state.mj_data();
+  controller::GripperSensors g;
+  g.touch_left = d->sensordata[vehicle.touch_left_adr];
+  g.touch_right = d->sensordata[vehicle.touch_right_adr];
+  g.finger_travel = d->qpos[m->jnt_qposadr[m->actuator_trnid[2 * vehicle.gripper_actuator]]];
+  return g;
+}
+
+void ApplyCommand(const sim::Vehicle& vehicle, const controller::Command& command,
+                  sim::WorldState* state) {
+  mjData* d = state->mj_data();
+  for (int i = 0; i < kNumRotors; ++i)
+    d->ctrl[vehicle.rotor_actuators[i]] = command.rotor_thrust[i];
+  for (int i = 0; i < kNumArmJoints; ++i)
+    d->ctrl[vehicle.arm_actuators[i]] = command.arm_targets[i];
+  d->ctrl[vehicle.gripper_actuator] = command.gripper;
+}
+
+void SetHoverStart(const sim::Vehicle& vehicle, const controller::VehicleParams& params,
+                   sim::WorldState* state) {
+  vehicle.SetHomePose(state);
+  vehicle.SetRotorThrust(state, params.mass * params.gravity / kNumRotors, true);
+}
+
+}  // namespace ffd::eval

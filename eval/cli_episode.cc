@@ -1,0 +1,148 @@
+// ffdtb episode: runs grasp episodes (scene + detector + controller in MuJoCo) for one or more
+// seeds, prints each attempt and the real-time factor of every stage, and a total over the seeds.
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller/outcome.h"
+#include "eval/cli.h"
+#include "eval/episode.h"
+#include "eval/machine_info.h"
+
+namespace ffd::eval {
+namespace {
+
+struct EpisodeArgs {
+  EpisodeConfig config;
+  std::vector<std::uint64_t> seeds = {0};
+  bool no_ground_truth = false;
+  bool quiet = false;
+};
+
+void PrintEpisode(const EpisodeResult& r) {
+  std::printf("%-7s %-16s %5s %7s %5s %6s %6s %7s %8s %8s\n", "attempt", "outcome", "fruit",
+              "err_mm", "stem", "picked", "in_bin", "success", "start_s", "end_s");
+  for (const AttemptRecord& a : r.attempts) {
+    std::printf("%-7d %-16s %5d %7.1f %5s %6s %6s %7s %8.2f %8.2f\n", a.index,
+                controller::OutcomeName(a.outcome), a.fruit, 1000 * a.target_error,
+                a.stem_released ? "yes" : "no", a.picked ? "yes" : "no", a.in_bin ? "yes" : "no",
+                a.success ? "YES" : "no", a.start_time, a.end_time);
+  }
+  const StageTimes& s = r.stages;
+  std::printf(
+      "%s seed %llu: %zu attempts, %d successes (truth), %d picked; end %s; %.1f s "
+      "simulated in %.1f s (real-time factor %.2f; setup %.1f s)\n",
+      r.scene.c_str(), static_cast<unsigned long long>(r.seed), r.attempts.size(), r.successes,
+      r.picked, EpisodeEndName(r.end), r.sim_time, r.wall_time, r.RealTimeFactor(r.wall_time),
+      r.setup_time);
+  std::printf("%-8s %9s %10s %12s\n", "stage", "wall_s", "share", "real-time x");
+  const std::pair<const char*, double> stages[] = {
+      {"physics", s.physics}, {"render", s.render}, {"label", s.label}, {"detect", s.detect},
+      {"control", s.control}, {"video", s.video},   {"log", s.log},     {"judge", s.judge}};
+  for (const auto& [name, seconds] : stages) {
+    std::printf("%-8s %9.2f %9.1f%% %12.2f\n", name, seconds,
+                r.wall_time > 0 ? 100 * seconds / r.wall_time : 0.0, r.RealTimeFactor(seconds));
+  }
+  std::printf(
+      "frames %d (%.1f Hz), physics steps %ld, detector %s latency mean %.2f ms, max "
+      "%.2f ms; health: %d unstable, %d bad state, %d contact overflow\n",
+      r.frames, r.sim_time > 0 ? r.frames / r.sim_time : 0.0, r.physics_steps, r.detector.c_str(),
+      r.detector_latency_ms, r.detector_latency_max_ms, r.health.unstable_steps,
+      r.health.bad_state_steps, r.health.contact_overflow);
+  for (const std::string& v : r.attachment_violations) std::printf("ATTACHMENT: %s\n", v.c_str());
+}
+
+void RunEpisodes(const EpisodeArgs& args) {
+  const bool tty = isatty(STDERR_FILENO);
+  std::cout << "machine  " << Describe(CurrentMachine()) << "\n";
+  int attempts = 0, successes = 0, picked = 0;
+  double sim = 0, wall = 0;
+  std::map<std::string, int> outcomes;
+  for (const std::uint64_t seed : args.seeds) {
+    EpisodeConfig config = args.config;
+    config.seed = seed;
+    config.ground_truth = !args.no_ground_truth;
+    if (!config.out_dir.empty() && args.seeds.size() > 1) {
+      const std::string stem = std::filesystem::path(config.scene).stem().string();
+      config.out_dir =
+          (std::filesystem::path(config.out_dir) / (stem + "_seed" + std::to_string(seed)))
+              .string();
+    }
+    EpisodeCallbacks callbacks;
+    if (!args.quiet) {
+      callbacks.progress = [&](const EpisodeProgress& p) {
+        std::fprintf(stderr,
+                     "%s%s seed %llu  t %6.1f / %.0f s  frames %5d  attempts %d (%d ok)  "
+                     "%-9s  %.2fx real time%s",
+                     tty ? "\r" : "", config.scene.c_str(), static_cast<unsigned long long>(seed),
+                     p.sim_time, config.time_limit, p.frames, p.attempts, p.successes_so_far,
+                     p.phase.c_str(), p.wall_time > 0 ? p.sim_time / p.wall_time : 0.0,
+                     tty ? "" : "\n");
+      };
+    }
+    const EpisodeResult r = RunEpisode(config, &callbacks);
+    if (!args.quiet && tty) std::fprintf(stderr, "\n");
+    PrintEpisode(r);
+    if (!config.out_dir.empty()) std::cout << "wrote    " << config.out_dir << "\n";
+    std::cout << std::flush;
+    attempts += static_cast<int>(r.attempts.size());
+    successes += r.successes;
+    picked += r.picked;
+    sim += r.sim_time;
+    wall += r.wall_time;
+    for (const auto& [name, n] : r.outcome_counts) outcomes[name] += n;
+  }
+  if (args.seeds.size() > 1) {
+    std::printf(
+        "total    %zu episodes, %d attempts, %d successes (%.1f %%), %d picked; %.1f s "
+        "simulated in %.1f s\noutcomes",
+        args.seeds.size(), attempts, successes, attempts > 0 ? 100.0 * successes / attempts : 0.0,
+        picked, sim, wall);
+    for (const auto& [name, n] : outcomes) std::printf(" %s %d", name.c_str(), n);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+void AddEpisodeCommand(CLI::App& app) {
+  auto args = std::make_shared<EpisodeArgs>();
+  EpisodeConfig& c = args->config;
+  CLI::App* cmd = app.add_subcommand(
+      "episode", "Run grasp episodes: a scene, a detector and the controller in MuJoCo");
+  cmd->add_option("--scene", c.scene, "Scene type (orchard, farm) or a scene spec YAML file")
+      ->capture_default_str();
+  cmd->add_option("--set", c.scene_overrides, "Scene spec override key.sub=value (repeatable)");
+  cmd->add_option("--seed", args->seeds, "Scene seed(s); several run one episode each")
+      ->capture_default_str();
+  cmd->add_option("--spawn", c.spawn, "Index of the spawn pose the vehicle starts at")
+      ->capture_default_str();
+  cmd->add_option("--detector", c.detector.name, "Detector: color, ffd or oracle")
+      ->capture_default_str();
+  cmd->add_option("--weights", c.detector.weights, "Detector weights (ffd: *.safetensors)");
+  cmd->add_option("--score-threshold", c.detector.score_threshold, "Detector score threshold")
+      ->capture_default_str();
+  cmd->add_option("--targets", c.targets, "Attempts per episode")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--time-limit", c.time_limit, "Simulated seconds per episode at most")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
+      ->capture_default_str();
+  cmd->add_flag("--video", c.video, "Write OUT/episode.mp4 (chase camera | onboard with boxes)");
+  cmd->add_option("--out", c.out_dir,
+                  "Output folder: frames.jsonl, attempts.jsonl, episode.json (and the video); "
+                  "one subfolder per seed when several");
+  cmd->add_flag("--no-ground-truth", args->no_ground_truth,
+                "Do not label frames (no segmentation render) unless the detector is the oracle");
+  cmd->add_flag("--quiet", args->quiet, "No progress line");
+  cmd->callback([args] { RunEpisodes(*args); });
+}
+
+}  // namespace ffd::eval

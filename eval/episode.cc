@@ -1,0 +1,346 @@
+#include "eval/episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "controller/controller.h"
+#include "detector/oracle_detector.h"
+#include "eval/episode_judge.h"
+#include "eval/episode_log.h"
+#include "eval/episode_setup.h"
+#include "eval/episode_video.h"
+#include "eval/vehicle_io.h"
+#include "scenes/label.h"
+#include "scenes/registry.h"
+#include "scenes/seeds.h"
+#include "scenes/viewpoints.h"
+#include "sim/renderer.h"
+
+namespace ffd::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds the wall time of its scope to `*seconds`.
+class StageTimer {
+ public:
+  explicit StageTimer(double* seconds) : seconds_(seconds), start_(Clock::now()) {}
+  ~StageTimer() { *seconds_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  double* seconds_;
+  Clock::time_point start_;
+};
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void Validate(const EpisodeConfig& c) {
+  auto bad = [](const std::string& key, double value, const std::string& valid) {
+    std::ostringstream s;
+    s << key << ": " << value << " is out of range; valid: " << valid;
+    throw std::invalid_argument(s.str());
+  };
+  if (c.targets < 1) bad("targets", c.targets, ">= 1");
+  if (!(c.time_limit > 0)) bad("time_limit", c.time_limit, "> 0 s");
+  if (!(c.settle_time >= 0)) bad("settle_time", c.settle_time, ">= 0 s");
+  if (!(c.physics_hz >= 100 && c.physics_hz <= 10000))
+    bad("physics_hz", c.physics_hz, "[100, 10000]");
+  if (!(c.camera_hz > 0 && c.camera_hz <= c.physics_hz))
+    bad("camera_hz", c.camera_hz, "(0, physics_hz]");
+  if (c.width < 16 || c.width > 4096) bad("width", c.width, "[16, 4096] px");
+  if (c.height < 16 || c.height > 4096) bad("height", c.height, "[16, 4096] px");
+  if (c.video && c.out_dir.empty())
+    throw std::invalid_argument("video: needs out_dir (the folder the MP4 is written to)");
+}
+
+scenes::SceneSpec SpecFor(const EpisodeConfig& c) {
+  const std::string ext = std::filesystem::path(c.scene).extension().string();
+  scenes::SceneSpec spec = (ext == ".yaml" || ext == ".yml") ? scenes::LoadSceneSpec(c.scene)
+                                                             : scenes::DefaultSpec(c.scene);
+  for (const std::string& o : c.scene_overrides) scenes::ApplyOverride(&spec, o);
+  return spec;
+}
+
+// The oracle's input: the labelled hanging fruit (fallen fruit are not picking targets).
+std::vector<detector::Detection> OracleBoxes(const scenes::GroundTruth& truth) {
+  std::vector<detector::Detection> out;
+  for (const scenes::FruitLabel& l : truth.fruit) {
+    if (l.ignore || l.on_ground || l.visible_pixels == 0) continue;
+    detector::Detection d;
+    d.box = {static_cast<float>(l.box[0]), static_cast<float>(l.box[1]),
+             static_cast<float>(l.box[2]), static_cast<float>(l.box[3])};
+    d.score = 1.0f;
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::vector<controller::Detection> ToController(const std::vector<detector::Detection>& in) {
+  std::vector<controller::Detection> out;
+  out.reserve(in.size());
+  for (const detector::Detection& d : in) {
+    out.push_back({d.box.x0, d.box.y0, d.box.x1, d.box.y1, d.score});
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* EpisodeEndName(EpisodeEnd end) {
+  switch (end) {
+    case EpisodeEnd::kTargetsDone:
+      return "targets_done";
+    case EpisodeEnd::kMissionDone:
+      return "mission_done";
+    case EpisodeEnd::kTimeLimit:
+      return "time_limit";
+    case EpisodeEnd::kDiverged:
+      return "diverged";
+  }
+  return "unknown";
+}
+
+double EpisodeResult::RealTimeFactor(double stage_seconds) const {
+  return stage_seconds > 0 ? sim_time / stage_seconds : 0.0;
+}
+
+EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks) {
+  Validate(config);
+  const Clock::time_point setup_start = Clock::now();
+  EpisodeResult result;
+  result.seed = config.seed;
+
+  // Scene, model, vehicle at its spawn pose hovering.
+  const scenes::SceneSpec spec = SpecFor(config);
+  const scenes::SceneBundle bundle = scenes::Generate(spec, config.seed);
+  const scenes::SceneInfo& info = bundle.info;
+  result.scene = info.type;
+  sim::LoadOptions load;
+  load.physics_hz = config.physics_hz;
+  const sim::WorldModel model = scenes::Compile(bundle, load);
+  result.attachment_violations = FindFruitAttachments(model, info);
+  const sim::Vehicle vehicle = sim::Vehicle::Find(model);
+  const controller::VehicleParams params = VehicleParamsFromSim(model, vehicle);
+  const controller::ControllerConfig controller_config =
+      ControllerConfigForScene(info, spec, config);  // checks the spawn index
+  sim::WorldState state(model);
+  const scenes::SpawnPose& spawn = info.spawn[config.spawn];
+  scenes::SetVehiclePose(model, &state, spawn.position, spawn.yaw, 0);
+  SetHoverStart(vehicle, params, &state);
+  mj_forward(state.mj_model(), state.mj_data());  // sensors for the first observation
+
+  controller::Controller controller(params, controller_config, StaticObstaclesFromScene(info));
+  controller::OdometryErrorModel odometry(
+      config.odometry, static_cast<unsigned>(scenes::DeriveSeed(config.seed, "odometry")));
+
+  std::unique_ptr<detector::Detector> detector = detector::MakeDetector(config.detector);
+  auto* oracle = dynamic_cast<detector::OracleDetector*>(detector.get());
+  result.detector = detector->name();
+  result.detector_uses_ground_truth = detector->uses_ground_truth();
+  const bool label = config.ground_truth || oracle != nullptr;
+
+  sim::RendererOptions render_options;
+  render_options.backend = config.backend;
+  render_options.width = config.width;
+  render_options.height = config.height;
+  sim::Renderer renderer(model, render_options);
+  scenes::LabelOptions label_options;
+  label_options.keep_pixels = false;
+  const scenes::Labeler labeler(model, info, label_options);
+  EpisodeJudge judge(model, info);
+
+  EpisodeLog log(config.out_dir, config.log_frames);
+  std::unique_ptr<EpisodeVideo> video;
+  ChaseCamera chase_camera;
+  if (config.video) {
+    video = std::make_unique<EpisodeVideo>(
+        (std::filesystem::path(config.out_dir) / "episode.mp4").string(), config.width,
+        config.height, config.camera_hz);
+    std::filesystem::create_directories(std::filesystem::path(config.out_dir) / "snapshots");
+  }
+  result.setup_time = Since(setup_start);
+
+  // The loop: control every physics tick, a camera frame every 1/camera_hz s (at the first tick
+  // at or after it), physics, then the truth checks.
+  const Clock::time_point loop_start = Clock::now();
+  const double dt = model.timestep();
+  const unsigned channels =
+      sim::kRgb | sim::kDepth | (label ? static_cast<unsigned>(sim::kSegmentation) : 0u);
+  sim::Frame frame, chase;
+  scenes::GroundTruth truth;
+  std::vector<detector::Detection> detections;
+  std::vector<controller::Detection> frame_detections;
+  double latency_sum = 0;
+  double settle_until = -1;
+  long step = 0;
+  double next_progress = 0;
+  controller::MissionPhase last_phase = controller::MissionPhase::kIdle;
+  StageTimes& st = result.stages;
+  EpisodeEnd end = EpisodeEnd::kTimeLimit;
+
+  while (true) {
+    const double t = step * dt;
+    controller::Observation obs;
+    {
+      StageTimer timer(&st.control);
+      obs.time = t;
+      obs.odometry = odometry.Apply(t, ReadTruth(vehicle, state));
+      obs.imu = ReadImu(vehicle, state);
+      obs.arm_angles = ReadArm(vehicle, state);
+      obs.gripper = ReadGripper(vehicle, state);
+    }
+    if (t >= result.frames / config.camera_hz - 1e-9) {
+      {
+        StageTimer timer(&st.render);
+        renderer.Render(state, sim::CameraSpec::Named("onboard"), channels, &frame);
+      }
+      if (label) {
+        StageTimer timer(&st.label);
+        truth = labeler.Label(frame, state);
+      }
+      {
+        StageTimer timer(&st.detect);
+        if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
+        detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
+        frame_detections = ToController(detections);
+      }
+      latency_sum += detector->last_latency_ms();
+      result.detector_latency_max_ms =
+          std::max(result.detector_latency_max_ms, detector->last_latency_ms());
+      {
+        StageTimer timer(&st.log);
+        log.Frame(result.frames, t, detections, label ? &truth : nullptr,
+                  detector->last_latency_ms());
+      }
+      if (video) {
+        StageTimer timer(&st.video);
+        const controller::RigidState body = ReadTruth(vehicle, state);
+        const Eigen::Vector3d x = body.orientation * Eigen::Vector3d::UnitX();
+        renderer.Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())),
+                        sim::kRgb, &chase);
+        std::ostringstream caption;
+        caption.setf(std::ios::fixed);
+        caption.precision(2);
+        caption << result.scene << " seed " << config.seed << "  t " << t << " s  "
+                << controller::MissionPhaseName(controller.mission().phase()) << "  attempts "
+                << controller.mission().attempts().size() << "  " << result.detector;
+        video->Add(chase, frame, detections, label ? &truth : nullptr, caption.str());
+      }
+      obs.camera.time = t;
+      obs.camera.width = frame.width();
+      obs.camera.height = frame.height();
+      obs.camera.depth = frame.depth.data();
+      obs.camera.rgb = frame.rgb.data();
+      obs.camera.K = frame.intrinsics.K();
+      obs.camera.T_body_camera = params.T_body_camera;
+      obs.detections = frame_detections;
+      ++result.frames;
+    }
+    {
+      StageTimer timer(&st.control);
+      ApplyCommand(vehicle, controller.Update(obs), &state);
+    }
+    {
+      StageTimer timer(&st.physics);
+      sim::Step(model, &state);
+    }
+    ++step;
+    if (state.health().Diverged()) {
+      end = EpisodeEnd::kDiverged;
+      break;
+    }
+    {
+      StageTimer timer(&st.judge);
+      judge.AfterStep(state);
+    }
+
+    // Attempts the mission finished this tick (only the first `targets` count).
+    const controller::Mission& mission = controller.mission();
+    while (judge.num_attempts() < std::min<int>(config.targets, mission.attempts().size())) {
+      const AttemptRecord& a = judge.AddAttempt(mission.attempts()[judge.num_attempts()]);
+      if (callbacks && callbacks->attempt) callbacks->attempt(a);
+    }
+    if (video && mission.phase() != last_phase) {
+      last_phase = mission.phase();
+      if (last_phase == controller::MissionPhase::kGrasp ||
+          last_phase == controller::MissionPhase::kPull ||
+          last_phase == controller::MissionPhase::kDrop) {
+        StageTimer timer(&st.video);
+        char name[64];
+        std::snprintf(name, sizeof(name), "t%07.2f_%s.png", state.time(),
+                      controller::MissionPhaseName(last_phase));
+        video->SaveLastFrame((std::filesystem::path(config.out_dir) / "snapshots" / name).string());
+      }
+    }
+    if (callbacks && callbacks->progress && state.time() >= next_progress) {
+      next_progress += 1.0;
+      EpisodeProgress p;
+      p.sim_time = state.time();
+      p.wall_time = Since(loop_start);
+      p.frames = result.frames;
+      p.attempts = judge.num_attempts();
+      for (const controller::Attempt& a : mission.attempts()) {
+        p.successes_so_far += a.outcome == controller::Outcome::kSuccess;
+      }
+      p.phase = controller::MissionPhaseName(mission.phase());
+      callbacks->progress(p);
+    }
+
+    // The end: settle after the last attempt (or the mission's end), or the time limit.
+    const bool finished = judge.num_attempts() >= config.targets ||
+                          mission.phase() == controller::MissionPhase::kDone;
+    if (finished && settle_until < 0) {
+      settle_until = state.time() + config.settle_time;
+      end = judge.num_attempts() >= config.targets ? EpisodeEnd::kTargetsDone
+                                                   : EpisodeEnd::kMissionDone;
+    }
+    if (settle_until >= 0 && state.time() >= settle_until - 1e-9) break;
+    if (state.time() >= config.time_limit - 1e-9) {
+      if (settle_until < 0) end = EpisodeEnd::kTimeLimit;
+      break;
+    }
+  }
+
+  // An attempt still under way at the time limit counts, as a timeout.
+  const controller::Mission& mission = controller.mission();
+  if (end == EpisodeEnd::kTimeLimit && mission.attempt_open() &&
+      judge.num_attempts() < config.targets) {
+    controller::Attempt open;
+    open.track_id = mission.target_id();
+    open.target = mission.target();
+    open.start_time = mission.attempt_start();
+    open.end_time = state.time();
+    open.outcome = controller::Outcome::kTimeout;
+    judge.AddAttempt(open);
+  }
+  result.attempts = judge.Judge(state);
+  result.end = end;
+  result.health = state.health();
+  result.final_position = ReadTruth(vehicle, state).position;
+  result.sim_time = state.time();
+  result.physics_steps = step;
+  result.wall_time = Since(loop_start);
+  result.detector_latency_ms = result.frames > 0 ? latency_sum / result.frames : 0;
+  for (const AttemptRecord& a : result.attempts) {
+    result.successes += a.success;
+    result.picked += a.picked;
+    ++result.outcome_counts[controller::OutcomeName(a.outcome)];
+  }
+  {
+    StageTimer timer(&st.log);
+    for (const AttemptRecord& a : result.attempts) log.Attempt(a);
+    log.Summary(result, config);
+  }
+  return result;
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,142 @@
+#include "eval/episode_log.h"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "controller/outcome.h"
+
+namespace ffd::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::ofstream OpenTruncated(const fs::path& path) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  return out;
+}
+
+nlohmann::json Rounded(double x, double scale = 1000) { return std::round(x * scale) / scale; }
+
+}  // namespace
+
+nlohmann::json AttemptToJson(const AttemptRecord& a) {
+  return {{"index", a.index},
+          {"outcome", controller::OutcomeName(a.outcome)},
+          {"track_id", a.track_id},
+          {"target", {Rounded(a.target.x()), Rounded(a.target.y()), Rounded(a.target.z())}},
+          {"start_time", Rounded(a.start_time)},
+          {"end_time", Rounded(a.end_time)},
+          {"fruit", a.fruit},
+          {"target_error", Rounded(a.target_error, 1e4)},
+          {"fruit_pickable", a.fruit_pickable},
+          {"stem_released", a.stem_released},
+          {"picked", a.picked},
+          {"in_bin", a.in_bin},
+          {"success", a.success}};
+}
+
+nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& c) {
+  const StageTimes& s = r.stages;
+  nlohmann::json stages = nlohmann::json::object();
+  const std::pair<const char*, double> named[] = {
+      {"physics", s.physics}, {"render", s.render}, {"label", s.label}, {"detect", s.detect},
+      {"control", s.control}, {"video", s.video},   {"log", s.log},     {"judge", s.judge}};
+  for (const auto& [name, seconds] : named) {
+    stages[name] = {{"wall_s", Rounded(seconds)},
+                    {"real_time_factor", Rounded(r.RealTimeFactor(seconds), 100)}};
+  }
+  nlohmann::json attempts = nlohmann::json::array();
+  for (const AttemptRecord& a : r.attempts) attempts.push_back(AttemptToJson(a));
+  return {{"scene", r.scene},
+          {"seed", r.seed},
+          {"spawn", c.spawn},
+          {"detector", r.detector},
+          {"detector_uses_ground_truth", r.detector_uses_ground_truth},
+          {"targets", c.targets},
+          {"time_limit", c.time_limit},
+          {"physics_hz", c.physics_hz},
+          {"camera_hz", c.camera_hz},
+          {"image", {c.width, c.height}},
+          {"backend", c.backend},
+          {"end", EpisodeEndName(r.end)},
+          {"attempts", attempts},
+          {"num_attempts", r.attempts.size()},
+          {"successes", r.successes},
+          {"picked", r.picked},
+          {"outcome_counts", r.outcome_counts},
+          {"attachment_violations", r.attachment_violations},
+          {"health",
+           {{"unstable_steps", r.health.unstable_steps},
+            {"bad_state_steps", r.health.bad_state_steps},
+            {"contact_overflow", r.health.contact_overflow},
+            {"bad_ctrl_steps", r.health.bad_ctrl_steps}}},
+          {"sim_time", Rounded(r.sim_time)},
+          {"wall_time", Rounded(r.wall_time)},
+          {"setup_time", Rounded(r.setup_time)},
+          {"real_time_factor", Rounded(r.RealTimeFactor(r.wall_time), 100)},
+          {"physics_steps", r.physics_steps},
+          {"frames", r.frames},
+          {"detector_latency_ms",
+           {{"mean", Rounded(r.detector_latency_ms)}, {"max", Rounded(r.detector_latency_max_ms)}}},
+          {"stages", stages}};
+}
+
+EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_frames) : out_dir_(out_dir) {
+  if (out_dir_.empty()) return;
+  fs::create_directories(out_dir_);
+  if (log_frames) frames_ = OpenTruncated(fs::path(out_dir_) / "frames.jsonl");
+  attempts_ = OpenTruncated(fs::path(out_dir_) / "attempts.jsonl");
+}
+
+void EpisodeLog::Frame(int index, double time, const std::vector<detector::Detection>& detections,
+                       const scenes::GroundTruth* truth, double latency_ms) {
+  if (!frames_.is_open()) return;
+  nlohmann::json dets = nlohmann::json::array();
+  for (const detector::Detection& d : detections) {
+    dets.push_back({Rounded(d.box.x0, 100), Rounded(d.box.y0, 100), Rounded(d.box.x1, 100),
+                    Rounded(d.box.y1, 100), Rounded(d.score, 1e4)});
+  }
+  nlohmann::json line = {{"frame", index},
+                         {"time", Rounded(time, 1e4)},
+                         {"latency_ms", Rounded(latency_ms)},
+                         {"detections", dets}};
+  if (truth) {
+    nlohmann::json gt = nlohmann::json::array();
+    for (const scenes::FruitLabel& l : truth->fruit) {
+      if (l.visible_pixels == 0) continue;
+      gt.push_back({{"fruit", l.fruit},
+                    {"box", {l.box[0], l.box[1], l.box[2], l.box[3]}},
+                    {"visible_pixels", l.visible_pixels},
+                    {"visible_fraction", Rounded(l.visible_fraction)},
+                    {"distance", Rounded(l.distance)},
+                    {"on_ground", l.on_ground},
+                    {"truncated", l.truncated},
+                    {"ignore", l.ignore}});
+    }
+    line["ground_truth"] = gt;
+  }
+  frames_ << line.dump() << "\n";
+  frames_.flush();
+}
+
+void EpisodeLog::Attempt(const AttemptRecord& attempt) {
+  if (!attempts_.is_open()) return;
+  attempts_ << AttemptToJson(attempt).dump() << "\n";
+  attempts_.flush();
+}
+
+void EpisodeLog::Summary(const EpisodeResult& result, const EpisodeConfig& config) {
+  if (out_dir_.empty()) return;
+  const fs::path path = fs::path(out_dir_) / "episode.json";
+  const fs::path tmp = fs::path(out_dir_) / "episode.json.tmp";
+  {
+    std::ofstream out = OpenTruncated(tmp);
+    out << EpisodeResultToJson(result, config).dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,40 @@
+// An episode's files (ARCHITECTURE.md: JSON Lines appended and flushed as produced, summaries
+// written to a temporary file and renamed): frames.jsonl (detections and ground truth per camera
+// frame), attempts.jsonl (one judged attempt per line) and episode.json (the summary). Nothing is
+// written outside the output folder; an empty folder name disables the log.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "detector/detection.h"
+#include "eval/episode.h"
+#include "scenes/label.h"
+
+namespace ffd::eval {
+
+nlohmann::json AttemptToJson(const AttemptRecord& attempt);
+// The summary: config essentials, counts, stage times and real-time factors, health.
+nlohmann::json EpisodeResultToJson(const EpisodeResult& result, const EpisodeConfig& config);
+
+class EpisodeLog {
+ public:
+  // Creates `out_dir` and truncates the files of an earlier run of the same episode.
+  EpisodeLog(const std::string& out_dir, bool log_frames);
+
+  bool enabled() const { return !out_dir_.empty(); }
+  // `truth` may be null (not labelled); boxes x0 y0 x1 y1 in px.
+  void Frame(int index, double time, const std::vector<detector::Detection>& detections,
+             const scenes::GroundTruth* truth, double latency_ms);
+  void Attempt(const AttemptRecord& attempt);
+  void Summary(const EpisodeResult& result, const EpisodeConfig& config);
+
+ private:
+  std::string out_dir_;
+  std::ofstream frames_, attempts_;
+};
+
+}  // namespace ffd::eval

@@ -1,0 +1,158 @@
+#include "eval/episode_setup.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace ffd::eval {
+namespace {
+
+using controller::StaticObstacle;
+using scenes::StaticShape;
+
+// Horizontal unit vector along a work face (normal rotated 90 degrees about z).
+Eigen::Vector3d Tangent(const Eigen::Vector3d& normal) { return {-normal.y(), normal.x(), 0}; }
+
+// The work face a spawn pose looks at: facing it (normal against the heading), the nearest.
+const scenes::WorkFace* FaceOf(const scenes::SceneInfo& info, const scenes::SpawnPose& pose) {
+  const Eigen::Vector3d heading(std::cos(pose.yaw), std::sin(pose.yaw), 0);
+  const scenes::WorkFace* best = nullptr;
+  double best_d = 1e9;
+  for (const scenes::WorkFace& f : info.faces) {
+    const double d = (pose.position - f.center).head<2>().norm();
+    if (f.normal.dot(heading) < -0.9 && d < best_d) {
+      best_d = d;
+      best = &f;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& info) {
+  std::vector<StaticObstacle> out;
+  for (size_t i = 0; i < info.structure.size(); ++i) {
+    const StaticShape& s = info.structure[i];
+    if (s.role == "ground" || s.role == "floor") continue;
+    StaticObstacle o;
+    o.id = static_cast<int>(i);
+    o.pose.translation() = s.position;
+    o.pose.linear() = s.orientation.normalized().toRotationMatrix();
+    o.size = s.size;
+    switch (s.kind) {
+      case StaticShape::Kind::kBox:
+        o.shape = StaticObstacle::Shape::kBox;
+        break;
+      case StaticShape::Kind::kCapsule:
+        o.shape = StaticObstacle::Shape::kCapsule;
+        break;
+      case StaticShape::Kind::kCylinder:
+        o.shape = StaticObstacle::Shape::kCylinder;
+        break;
+      case StaticShape::Kind::kSphere:
+        o.shape = StaticObstacle::Shape::kSphere;
+        break;
+      case StaticShape::Kind::kEllipsoid:  // conservative: the sphere of the largest semi-axis
+        o.shape = StaticObstacle::Shape::kSphere;
+        o.size = {s.size.maxCoeff(), 0, 0};
+        break;
+      case StaticShape::Kind::kPlane:  // a 2 cm slab behind the plane's face (local z)
+        o.shape = StaticObstacle::Shape::kBox;
+        o.size = {s.size.x(), s.size.y(), 0.01};
+        o.pose.translation() = s.position - 0.01 * (o.pose.linear() * Eigen::Vector3d::UnitZ());
+        break;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+std::vector<controller::ScanWaypoint> ScanForScene(const scenes::SceneInfo& info, int spawn) {
+  std::vector<controller::ScanWaypoint> scan;
+  for (int k = spawn; k < std::min<int>(spawn + 2, static_cast<int>(info.spawn.size())); ++k) {
+    const scenes::SpawnPose& pose = info.spawn[k];
+    const scenes::WorkFace* face = FaceOf(info, pose);
+    const double half = face ? face->half_width : 0.5;
+    const Eigen::Vector3d t = face ? Tangent(face->normal) : Eigen::Vector3d::UnitY();
+    for (const double s : {0.0, -0.5, 0.5}) {
+      scan.push_back({pose.position + s * half * t, pose.yaw});
+    }
+  }
+  return scan;
+}
+
+controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& info,
+                                                      const scenes::SceneSpec& spec,
+                                                      const EpisodeConfig& config) {
+  if (config.spawn < 0 || config.spawn >= static_cast<int>(info.spawn.size())) {
+    throw std::invalid_argument("spawn: " + std::to_string(config.spawn) +
+                                " is out of range; the scene has " +
+                                std::to_string(info.spawn.size()) + " spawn poses");
+  }
+  if (info.bins.empty()) throw std::invalid_argument("scene '" + info.type + "' has no bin");
+  controller::ControllerConfig c;
+  c.flight.odometry_latency = config.odometry.latency;
+  c.localisation.centre_behind_surface = spec.fruit.radius_mean;
+  const double r = spec.fruit.radius_mean;
+  c.mission.fruit_mass = spec.fruit.density * 4.0 / 3.0 * M_PI * r * r * r;
+  // The vehicle starts hovering at the spawn pose: no climb, and a crash is the body origin
+  // below 0.3 m above the ground (the skids hang 0.25 m below it), not below the start.
+  c.mission.takeoff_height = 0;
+  c.mission.min_altitude = info.spawn[config.spawn].position.z() - 0.3;
+  c.mission.scan = ScanForScene(info, config.spawn);
+  c.mission.bin = info.bins.front().center;
+  c.mission.drop_height = 0.3;
+  const ControllerOverrides& o = config.controller;
+  if (o.min_detection_score) c.min_detection_score = *o.min_detection_score;
+  if (o.min_track_score) c.mission.min_score = *o.min_track_score;
+  if (o.servo_speed) c.mission.servo_speed = *o.servo_speed;
+  if (o.max_pull_force) c.mission.max_pull_force = *o.max_pull_force;
+  if (o.attempt_timeout) c.mission.attempt_timeout = *o.attempt_timeout;
+  if (o.drop_height) c.mission.drop_height = *o.drop_height;
+  return c;
+}
+
+std::vector<std::string> FindFruitAttachments(const sim::WorldModel& model,
+                                              const scenes::SceneInfo& info) {
+  const mjModel* m = model.mj();
+  std::vector<std::string> out;
+  auto name = [&](int type, int id) {
+    const char* n = mj_id2name(m, type, id);
+    return std::string(n ? n : "#" + std::to_string(id));
+  };
+  if (m->nmocap > 0) out.push_back("model has " + std::to_string(m->nmocap) + " mocap bodies");
+  std::map<int, const scenes::FruitInfo*> fruit_of_body;
+  for (const scenes::FruitInfo& f : info.fruit) {
+    if (f.body.empty()) continue;
+    const int b = mj_name2id(m, mjOBJ_BODY, f.body.c_str());
+    if (b < 0) continue;
+    fruit_of_body[b] = &f;
+    if (m->body_parentid[b] != 0) {
+      out.push_back("fruit body '" + f.body + "' is a child of '" +
+                    name(mjOBJ_BODY, m->body_parentid[b]) + "', not of the world");
+    }
+    if (m->body_mocapid[b] >= 0) out.push_back("fruit body '" + f.body + "' is a mocap body");
+  }
+  for (int e = 0; e < m->neq; ++e) {
+    const bool bodies = m->eq_type[e] == mjEQ_WELD || m->eq_type[e] == mjEQ_CONNECT;
+    if (!bodies) continue;
+    for (const int obj : {m->eq_obj1id[e], m->eq_obj2id[e]}) {
+      const auto it = fruit_of_body.find(obj);
+      if (it == fruit_of_body.end()) continue;
+      const scenes::FruitInfo& f = *it->second;
+      const int other = obj == m->eq_obj1id[e] ? m->eq_obj2id[e] : m->eq_obj1id[e];
+      const std::string eq = name(mjOBJ_EQUALITY, e);
+      if (eq != f.stem_weld || other != 0 || m->eq_type[e] != mjEQ_WELD) {
+        out.push_back("equality '" + eq + "' binds fruit '" + f.body + "' to '" +
+                      name(mjOBJ_BODY, other) + "' (only its stem weld to the world may)");
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ffd::eval

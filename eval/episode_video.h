@@ -1,0 +1,50 @@
+// The episode's video, for a person to watch what happened: a chase camera following the vehicle
+// (left) beside the onboard view with the detector's boxes (green) and the ground-truth boxes
+// (magenta, when labelled) drawn (right), each shown at 2x, one MP4 ('mp4v') at the camera rate.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "detector/detection.h"
+#include "scenes/label.h"
+#include "sim/frame.h"
+#include "sim/renderer.h"
+
+namespace ffd::eval {
+
+// A free camera behind and to the side of the vehicle, smoothed so it does not shake with it.
+class ChaseCamera {
+ public:
+  // `position`: m, vehicle body origin; `yaw`: rad, its heading.
+  sim::CameraSpec Follow(const Eigen::Vector3d& position, double yaw);
+
+ private:
+  bool started_ = false;
+  Eigen::Vector3d lookat_ = Eigen::Vector3d::Zero();
+  double azimuth_deg_ = 0;
+};
+
+class EpisodeVideo {
+ public:
+  // Opens `path` for frames of two `width` x `height` views; throws naming the path when OpenCV
+  // cannot encode MP4 here.
+  EpisodeVideo(const std::string& path, int width, int height, double fps);
+  ~EpisodeVideo();
+
+  // Adds one frame; `truth` may be null. `caption`: a line of text (time, phase).
+  void Add(const sim::Frame& chase, const sim::Frame& onboard,
+           const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth,
+           const std::string& caption);
+  // Writes the last frame added as a PNG (docs, checks).
+  void SaveLastFrame(const std::string& path) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ffd::eval
