@@ -14,6 +14,8 @@ const char* LocalisationStatusName(LocalisationStatus status) {
       return "outside_image";
     case LocalisationStatus::kNoDepth:
       return "no_depth";
+    case LocalisationStatus::kPartial:
+      return "partial";
   }
   return "unknown";
 }
@@ -52,6 +54,11 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
             v1 = static_cast<int>(std::floor(cv + hh - 0.5)) + 1;
   if (!camera.valid() || u1 <= 0 || v1 <= 0 || u0 >= camera.width || v0 >= camera.height) {
     out.status = LocalisationStatus::kOutsideImage;
+    return out;
+  }
+  const double w = std::abs(detection.x1 - detection.x0), h = std::abs(detection.y1 - detection.y0);
+  if (std::min(w, h) < params.min_box_aspect * std::max(w, h)) {
+    out.status = LocalisationStatus::kPartial;
     return out;
   }
   int count = 0;

@@ -16,12 +16,17 @@ struct LocalisationParams {
   double max_depth = 6.0;         // m, farther readings are ignored
   int min_valid_pixels = 4;       // fewer valid depth pixels: no position
   double centre_behind_surface = 0.035;  // m, fruit centre behind its visible surface (a radius)
+  // Shorter over longer box side. Fruit are round: a flatter box is a fruit partly hidden (by the
+  // vehicle's own gripper as it closes in, or by leaves) or cut by the image border, and its
+  // centre is not the fruit's (seen in MuJoCo episodes: 2-3 cm off while grasping).
+  double min_box_aspect = 0.6;
 };
 
 enum class LocalisationStatus {
   kOk,
   kOutsideImage,  // the box's central region has no pixel inside the image
   kNoDepth,       // too few valid depth readings in it
+  kPartial,       // the box is far from square (min_box_aspect): partly hidden or truncated
 };
 const char* LocalisationStatusName(LocalisationStatus status);
 

@@ -219,7 +219,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       {
         StageTimer timer(&st.log);
         log.Frame(result.frames, t, detections, label ? &truth : nullptr,
-                  detector->last_latency_ms());
+                  detector->last_latency_ms(),
+                  controller::MissionPhaseName(controller.mission().phase()));
       }
       if (video) {
         StageTimer timer(&st.video);

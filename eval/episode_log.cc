@@ -91,7 +91,8 @@ EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_frames) : out_dir_(o
 }
 
 void EpisodeLog::Frame(int index, double time, const std::vector<detector::Detection>& detections,
-                       const scenes::GroundTruth* truth, double latency_ms) {
+                       const scenes::GroundTruth* truth, double latency_ms,
+                       const std::string& phase) {
   if (!frames_.is_open()) return;
   nlohmann::json dets = nlohmann::json::array();
   for (const detector::Detection& d : detections) {
@@ -100,6 +101,7 @@ void EpisodeLog::Frame(int index, double time, const std::vector<detector::Detec
   }
   nlohmann::json line = {{"frame", index},
                          {"time", Rounded(time, 1e4)},
+                         {"phase", phase},
                          {"latency_ms", Rounded(latency_ms)},
                          {"detections", dets}};
   if (truth) {

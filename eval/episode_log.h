@@ -26,9 +26,9 @@ class EpisodeLog {
   EpisodeLog(const std::string& out_dir, bool log_frames);
 
   bool enabled() const { return !out_dir_.empty(); }
-  // `truth` may be null (not labelled); boxes x0 y0 x1 y1 in px.
+  // `truth` may be null (not labelled); boxes x0 y0 x1 y1 in px; `phase`: the mission's.
   void Frame(int index, double time, const std::vector<detector::Detection>& detections,
-             const scenes::GroundTruth* truth, double latency_ms);
+             const scenes::GroundTruth* truth, double latency_ms, const std::string& phase);
   void Attempt(const AttemptRecord& attempt);
   void Summary(const EpisodeResult& result, const EpisodeConfig& config);
 

@@ -86,5 +86,13 @@ TEST(TargetLocalisationTest, ReportsBoxesWithoutDepthOrOutsideTheImage) {
             LocalisationStatus::kOutsideImage);
 }
 
+// A fruit whose lower part the gripper hides gives a flat box whose centre is not the fruit's.
+TEST(TargetLocalisationTest, RefusesFlatBoxesOfPartlyHiddenFruit) {
+  const SphereScene scene({0, 0, 1}, 0.04, 0.0);
+  Detection flat{150, 118, 170, 126, 0.9};  // 20 x 8 px
+  EXPECT_EQ(LocaliseDetection(flat, scene.camera, scene.odometry, {}).status,
+            LocalisationStatus::kPartial);
+}
+
 }  // namespace
 }  // namespace ffd::controller
