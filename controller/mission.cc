@@ -64,10 +64,26 @@ ArmAngles Mission::ArmFor(const ArmPose& pose) const {
   return ik.ok() ? ik.angles : arm_targets_;
 }
 
-bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body) {
-  if (const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr) {
-    target_ = track->position;
+const Track* Mission::FindTarget(const MissionInput& in) {
+  if (!in.tracker) return nullptr;
+  if (const Track* track = in.tracker->Find(target_id_)) return track;
+  const Track* best = nullptr;
+  double best_d = params_.reacquire_distance;
+  for (const Track* track : in.tracker->Confirmed()) {
+    const double d = (track->position - target_).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = track;
+    }
   }
+  if (best) target_id_ = best->id;
+  return best;
+}
+
+bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body) {
+  // The target stays where the approach last saw it: from here on the gripper hides the fruit
+  // from the camera, and boxes of a half-hidden fruit moved the estimate by 2-5 cm (MuJoCo
+  // episodes). The arm still follows the vehicle's own motion through the odometry.
   // In the heading frame (yaw only), not the body frame: an arm that chased the body's pitch
   // would push the body further with its reaction torque (a loop that oscillates at ~3 Hz).
   const Eigen::Vector3d p =
@@ -117,11 +133,16 @@ void Mission::ResumeSearch(const MissionInput& in) {
   if (i >= 0) FlyTo(params_.scan[i].position, params_.scan[i].yaw, in);
 }
 
+bool Mission::Pickable(const Track& track) const {
+  return track.score >= params_.min_score && !tried_.count(track.id) &&
+         (params_.work_area.isEmpty() || params_.work_area.contains(track.position));
+}
+
 bool Mission::SelectTarget(const MissionInput& in) {
   if (!in.tracker) return false;
   std::vector<const Track*> candidates;
   for (const Track* track : in.tracker->Confirmed()) {
-    if (track->score >= params_.min_score && !tried_.count(track->id)) candidates.push_back(track);
+    if (Pickable(*track)) candidates.push_back(track);
   }
   // Confident first, then near.
   std::sort(candidates.begin(), candidates.end(), [&](const Track* a, const Track* b) {
@@ -155,6 +176,7 @@ bool Mission::SelectTarget(const MissionInput& in) {
       continue;
     }
     plan_ = plan;
+    unseen_since_ = -1;
     attempt_open_ = true;
     attempt_start_ = in.time;
     Enter(MissionPhase::kApproach, in.time);
@@ -239,7 +261,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
     case MissionPhase::kSearch:
       if (in.tracker) {
         for (const Track* track : in.tracker->Confirmed()) {
-          if (track->score >= params_.min_score && !tried_.count(track->id)) {
+          if (Pickable(*track)) {
             Enter(MissionPhase::kSelect, in.time);
             break;
           }
@@ -260,12 +282,21 @@ MissionOutput Mission::Step(const MissionInput& in) {
       break;
 
     case MissionPhase::kApproach: {
-      const Track* track = in.tracker ? in.tracker->Find(target_id_) : nullptr;
-      if (!track || in.time - track->last_seen > params_.lost_track_timeout) {
-        Abort(Outcome::kLostTrack, in);
-        break;
+      // In transit to the corridor the fruit may leave the view (the vehicle turns to the
+      // approach heading); from the corridor on it must be seen again within the timeout.
+      const Track* track = FindTarget(in);
+      const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
+      const bool in_transit = !servoing_ && !SegmentArrived(in);
+      if (seen) {
+        target_ = track->position;  // re-detected every frame: the servo follows it
+        unseen_since_ = -1;
+      } else if (!in_transit) {
+        if (unseen_since_ < 0) unseen_since_ = in.time;
+        if (in.time - unseen_since_ > params_.lost_track_timeout) {
+          Abort(Outcome::kLostTrack, in);
+          break;
+        }
       }
-      target_ = track->position;  // re-detected every frame: the servo follows it
       if (!servoing_ && SegmentArrived(in)) {
         servo_ = segment_.Sample(in.time);
         servoing_ = true;

@@ -47,8 +47,10 @@ struct ScanWaypoint {
 };
 
 struct MissionParams {
-  double takeoff_height = 1.0;              // m, climbed from the start position
-  std::vector<ScanWaypoint> scan;           // the search pattern, flown in order
+  double takeoff_height = 1.0;     // m, climbed from the start position
+  std::vector<ScanWaypoint> scan;  // the search pattern, flown in order
+  // m, world: only fruit inside it are picked (the faces being harvested); empty: anywhere.
+  Eigen::AlignedBox3d work_area;
   Eigen::Vector3d bin = {0, 0, 0.5};        // m, world, the bin's opening centre
   double drop_height = 0.5;                 // m, release above the bin's opening
   TrajectoryLimits limits;                  // transit flights
@@ -56,7 +58,8 @@ struct MissionParams {
   double min_score = 0.5;                   // tracks below this mean score are not picked
   double arrive_tolerance = 0.05;           // m, waypoint reached
   double stop_tolerance = 0.02;             // m, at the grasping stop
-  double lost_track_timeout = 1.0;          // s without re-detection during approach and reach
+  double lost_track_timeout = 1.0;          // s without re-detection once at the corridor
+  double reacquire_distance = 0.08;         // m, a new track this near the target is the target
   ArmPose grasp_pose = {0.55, -0.10, 0.0};  // body frame grasp centre at the stop (fruit there)
   double pre_grasp_standoff = 0.10;         // m, arm held this short of the fruit on approach
   double reach_time = 1.0;                  // s, arm from pre-grasp to grasp
@@ -136,10 +139,15 @@ class Mission {
   bool SegmentArrived(const MissionInput& in) const;
   ArmAngles ArmFor(const ArmPose& pose) const;  // IK, or the last good targets when infeasible
   bool SelectTarget(const MissionInput& in);
+  bool Pickable(const Track& track) const;  // confident, untried, inside the work area
+  // The target's track: by id, else a confirmed track within reacquire_distance of the last known
+  // position (the fruit left the view in transit, and its old track was deleted); may be null.
+  const Track* FindTarget(const MissionInput& in);
   Eigen::Vector3d StopFor(const Eigen::Vector3d& fruit) const;
   Eigen::Vector3d GraspCentreWorld(const MissionInput& in) const;  // m, from odometry + encoders
   // Arm targets putting the grasp centre a fraction `s` of the way from pre-grasp onto the
-  // tracked fruit (in the body frame now, returned in `fruit_body`); false when IK fails.
+  // target as last seen on approach (in the body frame now, returned in `fruit_body`); false when
+  // IK fails.
   bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
   MissionOutput Output(const MissionInput& in) const;
 
@@ -159,6 +167,7 @@ class Mission {
 
   int target_id_ = -1;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  double unseen_since_ = -1;  // s, target not seen since (at or in the corridor)
   ApproachPlan plan_;
   std::set<int> tried_;
   std::vector<Attempt> attempts_;

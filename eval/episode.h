@@ -83,7 +83,8 @@ struct AttemptRecord {
   bool stem_released = false;   // its stem weld broke during the episode
   bool picked = false;          // detached and held between both pads for >= 2 s
   bool in_bin = false;          // at rest inside the bin's volume at the end of the episode
-  bool success = false;         // truth: stem released and the fruit at rest in the bin
+  Eigen::Vector3d fruit_end = Eigen::Vector3d::Zero();  // m, world, that fruit at the end
+  bool success = false;  // truth: stem released and the fruit at rest in the bin
 };
 
 // Wall-clock seconds per stage of the loop.

@@ -65,10 +65,13 @@ void EpisodeJudge::AfterStep(const sim::WorldState& state) {
     if (f < 0 || !state.welds()[w].released) continue;
     FruitTruth& ft = fruit_[f];
     const bool held = touch_left_[f] && touch_right_[f];
-    if (held && ft.held_since < 0) ft.held_since = t;
+    if (held && ft.held_since < 0) {
+      ft.held_since = t;
+      ft.holds.push_back({t, t});
+    }
     if (held && ft.first_held < 0) ft.first_held = t;
+    if (held) ft.holds.back().second = t;
     if (!held) ft.held_since = -1;
-    if (held) ft.longest_hold = std::max(ft.longest_hold, t - ft.held_since);
   }
   for (const int f : touched) touch_left_[f] = touch_right_[f] = 0;
 }
@@ -130,7 +133,12 @@ std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state) con
     if (r.fruit < 0) continue;
     const FruitTruth& ft = fruit_[r.fruit];
     r.stem_released = ft.weld >= 0 && state.welds()[ft.weld].released;
-    r.picked = r.stem_released && ft.longest_hold >= kPickedHold;
+    for (const auto& [from, to] : ft.holds) {  // a hold that began during this attempt
+      if (from >= r.start_time && from <= r.end_time && to - from >= kPickedHold) r.picked = true;
+    }
+    const mjData* d = state.mj_data();
+    r.fruit_end =
+        ft.body >= 0 ? Eigen::Vector3d(d->xpos + 3 * ft.body) : info_.fruit[r.fruit].position;
     r.in_bin = last_on_fruit[r.fruit] == r.index && InBin(state, r.fruit);
     r.success = r.stem_released && r.in_bin;
   }

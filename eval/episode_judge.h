@@ -3,6 +3,7 @@
 // finger pads for 2 s ("picked"), and whether it came to rest inside the bin ("success").
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "controller/mission.h"
@@ -32,9 +33,10 @@ class EpisodeJudge {
  private:
   struct FruitTruth {
     int body = -1, geom = -1;
-    int weld = -1;      // index into the model's breakable welds; -1 none
-    int qvel_adr = -1;  // free joint velocity address
-    double held_since = -1, longest_hold = 0, first_held = -1;  // s
+    int weld = -1;                            // index into the model's breakable welds; -1 none
+    int qvel_adr = -1;                        // free joint velocity address
+    double held_since = -1, first_held = -1;  // s
+    std::vector<std::pair<double, double>> holds;  // s, [from, to] of each hold
   };
   bool InBin(const sim::WorldState& state, int f) const;
 

@@ -22,19 +22,21 @@ nlohmann::json Rounded(double x, double scale = 1000) { return std::round(x * sc
 }  // namespace
 
 nlohmann::json AttemptToJson(const AttemptRecord& a) {
-  return {{"index", a.index},
-          {"outcome", controller::OutcomeName(a.outcome)},
-          {"track_id", a.track_id},
-          {"target", {Rounded(a.target.x()), Rounded(a.target.y()), Rounded(a.target.z())}},
-          {"start_time", Rounded(a.start_time)},
-          {"end_time", Rounded(a.end_time)},
-          {"fruit", a.fruit},
-          {"target_error", Rounded(a.target_error, 1e4)},
-          {"fruit_pickable", a.fruit_pickable},
-          {"stem_released", a.stem_released},
-          {"picked", a.picked},
-          {"in_bin", a.in_bin},
-          {"success", a.success}};
+  return {
+      {"index", a.index},
+      {"outcome", controller::OutcomeName(a.outcome)},
+      {"track_id", a.track_id},
+      {"target", {Rounded(a.target.x()), Rounded(a.target.y()), Rounded(a.target.z())}},
+      {"start_time", Rounded(a.start_time)},
+      {"end_time", Rounded(a.end_time)},
+      {"fruit", a.fruit},
+      {"target_error", Rounded(a.target_error, 1e4)},
+      {"fruit_pickable", a.fruit_pickable},
+      {"stem_released", a.stem_released},
+      {"picked", a.picked},
+      {"in_bin", a.in_bin},
+      {"fruit_end", {Rounded(a.fruit_end.x()), Rounded(a.fruit_end.y()), Rounded(a.fruit_end.z())}},
+      {"success", a.success}};
 }
 
 nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& c) {

@@ -13,6 +13,8 @@ namespace {
 using controller::StaticObstacle;
 using scenes::StaticShape;
 
+constexpr int kScanFaces = 2;  // work faces scanned: the spawn pose's and the next spawn's
+
 // Horizontal unit vector along a work face (normal rotated 90 degrees about z).
 Eigen::Vector3d Tangent(const Eigen::Vector3d& normal) { return {-normal.y(), normal.x(), 0}; }
 
@@ -71,9 +73,29 @@ std::vector<StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& in
   return out;
 }
 
+Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn) {
+  Eigen::AlignedBox3d area;
+  for (int k = spawn; k < std::min<int>(spawn + kScanFaces, static_cast<int>(info.spawn.size()));
+       ++k) {
+    const scenes::WorkFace* face = FaceOf(info, info.spawn[k]);
+    if (!face) continue;
+    const Eigen::Vector3d t = Tangent(face->normal), up = Eigen::Vector3d::UnitZ();
+    for (const double a : {-1.0, 1.0}) {
+      for (const double b : {-1.0, 1.0}) {
+        const Eigen::Vector3d p =
+            face->center + a * face->half_width * t + b * face->half_height * up;
+        area.extend(p + 0.3 * face->normal);
+        area.extend(p - 0.8 * face->normal);  // into the canopy or rack
+      }
+    }
+  }
+  return area;
+}
+
 std::vector<controller::ScanWaypoint> ScanForScene(const scenes::SceneInfo& info, int spawn) {
   std::vector<controller::ScanWaypoint> scan;
-  for (int k = spawn; k < std::min<int>(spawn + 2, static_cast<int>(info.spawn.size())); ++k) {
+  for (int k = spawn; k < std::min<int>(spawn + kScanFaces, static_cast<int>(info.spawn.size()));
+       ++k) {
     const scenes::SpawnPose& pose = info.spawn[k];
     const scenes::WorkFace* face = FaceOf(info, pose);
     const double half = face ? face->half_width : 0.5;
@@ -104,6 +126,7 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
   c.mission.takeoff_height = 0;
   c.mission.min_altitude = info.spawn[config.spawn].position.z() - 0.3;
   c.mission.scan = ScanForScene(info, config.spawn);
+  c.mission.work_area = WorkAreaForScene(info, config.spawn);
   c.mission.bin = info.bins.front().center;
   c.mission.drop_height = 0.3;
   const ControllerOverrides& o = config.controller;

@@ -24,6 +24,11 @@ std::vector<controller::StaticObstacle> StaticObstaclesFromScene(const scenes::S
 // the same in front of the next spawn pose's face, always looking at the face.
 std::vector<controller::ScanWaypoint> ScanForScene(const scenes::SceneInfo& info, int spawn);
 
+// The fruit the mission may pick: a box around the scanned faces (0.3 m out into the aisle, 0.8 m
+// into the canopy or rack). Fruit elsewhere are left alone (those far from the spawn are static
+// in generated scenes: scenes' fruit.max_pickable), and so are fallen fruit.
+Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn);
+
 // The controller's configuration for this scene (scan, bin, fruit size and mass, altitude floor,
 // odometry latency), then `config.controller`'s overrides.
 controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& info,
