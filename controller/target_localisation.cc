@@ -16,6 +16,8 @@ const char* LocalisationStatusName(LocalisationStatus status) {
       return "no_depth";
     case LocalisationStatus::kPartial:
       return "partial";
+    case LocalisationStatus::kSizeMismatch:
+      return "size_mismatch";
   }
   return "unknown";
 }
@@ -66,6 +68,12 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
                           params.min_depth, params.max_depth, params.min_valid_pixels, &count);
   if (out.depth <= 0) {
     out.status = LocalisationStatus::kNoDepth;
+    return out;
+  }
+  const double expected = 2 * params.centre_behind_surface * camera.K(0, 0) /
+                          (out.depth + params.centre_behind_surface);
+  if (std::abs(std::max(w, h) - expected) > params.size_tolerance * expected) {
+    out.status = LocalisationStatus::kSizeMismatch;
     return out;
   }
   // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.

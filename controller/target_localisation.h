@@ -20,6 +20,10 @@ struct LocalisationParams {
   // vehicle's own gripper as it closes in, or by leaves) or cut by the image border, and its
   // centre is not the fruit's (seen in MuJoCo episodes: 2-3 cm off while grasping).
   double min_box_aspect = 0.6;
+  // The box's longer side against a fruit of radius centre_behind_surface at the measured depth:
+  // more than this relative difference means the depth is of something else (a leaf in front,
+  // the canopy behind a small fruit) and the position would be wrong by decimetres.
+  double size_tolerance = 0.4;
 };
 
 enum class LocalisationStatus {
@@ -27,6 +31,7 @@ enum class LocalisationStatus {
   kOutsideImage,  // the box's central region has no pixel inside the image
   kNoDepth,       // too few valid depth readings in it
   kPartial,       // the box is far from square (min_box_aspect): partly hidden or truncated
+  kSizeMismatch,  // box size and depth disagree for a fruit of the expected radius
 };
 const char* LocalisationStatusName(LocalisationStatus status);
 

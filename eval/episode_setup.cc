@@ -13,7 +13,7 @@ namespace {
 using controller::StaticObstacle;
 using scenes::StaticShape;
 
-constexpr int kScanFaces = 2;  // work faces scanned: the spawn pose's and the next spawn's
+constexpr int kScanFaces = 1;  // the spawn pose's face: its fruit are all on breakable stems
 
 // Horizontal unit vector along a work face (normal rotated 90 degrees about z).
 Eigen::Vector3d Tangent(const Eigen::Vector3d& normal) { return {-normal.y(), normal.x(), 0}; }
@@ -85,7 +85,7 @@ Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn) {
         const Eigen::Vector3d p =
             face->center + a * face->half_width * t + b * face->half_height * up;
         area.extend(p + 0.3 * face->normal);
-        area.extend(p - 0.8 * face->normal);  // into the canopy or rack
+        area.extend(p - 0.5 * face->normal);  // into the canopy (not the rack's far side)
       }
     }
   }
@@ -119,6 +119,7 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
   controller::ControllerConfig c;
   c.flight.odometry_latency = config.odometry.latency;
   c.localisation.centre_behind_surface = spec.fruit.radius_mean;
+  c.localisation.max_depth = 2.5;  // m: farther, 320x256 boxes of 5-8 px give no usable depth
   const double r = spec.fruit.radius_mean;
   c.mission.fruit_mass = spec.fruit.density * 4.0 / 3.0 * M_PI * r * r * r;
   // The vehicle starts hovering at the spawn pose: no climb, and a crash is the body origin

@@ -20,11 +20,12 @@ namespace ffd::eval {
 // (the vehicle never flies at their height). Ids are indices into SceneInfo::structure.
 std::vector<controller::StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& info);
 
-// The scan: from the spawn pose `spawn`, along its work face (centre, then either side), then
-// the same in front of the next spawn pose's face, always looking at the face.
+// The scan: from the spawn pose `spawn` along its work face (centre, then either side), looking
+// at the face. Only that face: scenes make the fruit nearest the first spawn pose breakable
+// (fruit.max_pickable), and a neighbouring face's fruit may be static geoms.
 std::vector<controller::ScanWaypoint> ScanForScene(const scenes::SceneInfo& info, int spawn);
 
-// The fruit the mission may pick: a box around the scanned faces (0.3 m out into the aisle, 0.8 m
+// The fruit the mission may pick: a box around the scanned faces (0.3 m out into the aisle, 0.5 m
 // into the canopy or rack). Fruit elsewhere are left alone (those far from the spawn are static
 // in generated scenes: scenes' fruit.max_pickable), and so are fallen fruit.
 Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn);
