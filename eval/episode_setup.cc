@@ -84,8 +84,10 @@ Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn) {
       for (const double b : {-1.0, 1.0}) {
         const Eigen::Vector3d p =
             face->center + a * face->half_width * t + b * face->half_height * up;
-        area.extend(p + 0.3 * face->normal);
-        area.extend(p - 0.5 * face->normal);  // into the canopy (not the rack's far side)
+        // Out to where the crown or rack ends (min_standoff less its 0.45 m clearance, plus
+        // 0.25 m: the orchard's face centre is the crown's centre), 0.5 m into it.
+        area.extend(p + (face->min_standoff - 0.2) * face->normal);
+        area.extend(p - 0.5 * face->normal);
       }
     }
   }

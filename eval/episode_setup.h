@@ -25,8 +25,8 @@ std::vector<controller::StaticObstacle> StaticObstaclesFromScene(const scenes::S
 // (fruit.max_pickable), and a neighbouring face's fruit may be static geoms.
 std::vector<controller::ScanWaypoint> ScanForScene(const scenes::SceneInfo& info, int spawn);
 
-// The fruit the mission may pick: a box around the scanned faces (0.3 m out into the aisle, 0.5 m
-// into the canopy or rack). Fruit elsewhere are left alone (those far from the spawn are static
+// The fruit the mission may pick: a box around the scanned face (out to the crown's or rack's
+// aisle side, 0.5 m into it). Fruit elsewhere are left alone (those far from the spawn are static
 // in generated scenes: scenes' fruit.max_pickable), and so are fallen fruit.
 Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn);
 
