@@ -243,7 +243,8 @@ std::string SceneWriter::Finish(const std::string& model_name, const Eigen::Vect
       << "). Do not edit: regenerate from the spec. -->\n"
       << "<mujoco model=\"" << model_name << "\">\n"
       << "  <include file=\"aerial_manipulator.xml\"/>\n"
-      << "  <size njmax=\"" << 6 * n_bodies + 800 << "\" nconmax=\"" << n_bodies + 200 << "\"/>\n"
+      << "  <size njmax=\"" << 6 * n_bodies + 800 << "\" nconmax=\"" << n_bodies + 200
+      << "\"/>\n"
       // A fruit is held by finger friction alone: MuJoCo's default pyramidal cones with impratio 1
       // let it creep out of the grip (every grasp slipped in episodes); the vehicle's grasp tests
       // use these settings.
