@@ -25,7 +25,9 @@ const scenes::WorkFace* FaceOf(const scenes::SceneInfo& info, const scenes::Spaw
   double best_d = 1e9;
   for (const scenes::WorkFace& f : info.faces) {
     const double d = (pose.position - f.center).head<2>().norm();
-    if (f.normal.dot(heading) < -0.9 && d < best_d) {
+    // In front of it, facing it (both faces of an orchard tree share the crown's centre).
+    if (f.normal.dot(heading) < -0.9 && (pose.position - f.center).dot(f.normal) > 0 &&
+        d < best_d) {
       best_d = d;
       best = &f;
     }
@@ -80,10 +82,12 @@ Eigen::AlignedBox3d WorkAreaForScene(const scenes::SceneInfo& info, int spawn) {
     const scenes::WorkFace* face = FaceOf(info, info.spawn[k]);
     if (!face) continue;
     const Eigen::Vector3d t = Tangent(face->normal), up = Eigen::Vector3d::UnitZ();
+    // Margins: fruit hang below a crown's or tier's extent and lobes reach past its half width
+    // (a tighter box left every orchard fruit out: no_detection in 7 of 7 episodes).
     for (const double a : {-1.0, 1.0}) {
       for (const double b : {-1.0, 1.0}) {
-        const Eigen::Vector3d p =
-            face->center + a * face->half_width * t + b * face->half_height * up;
+        const Eigen::Vector3d p = face->center + a * (face->half_width + 0.3) * t +
+                                  (b > 0 ? face->half_height + 0.3 : -face->half_height - 0.6) * up;
         // Out to where the crown or rack ends (min_standoff less its 0.45 m clearance, plus
         // 0.25 m: the orchard's face centre is the crown's centre), 0.5 m into it.
         area.extend(p + (face->min_standoff - 0.2) * face->normal);
