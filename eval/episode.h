@@ -66,7 +66,9 @@ struct EpisodeConfig {
   // is written. Nothing is written outside it.
   std::string out_dir;
   bool log_frames = true;  // frames.jsonl: detections and ground truth of every camera frame
-  bool video = false;      // onboard.mp4 (boxes drawn) beside a chase camera, one file
+  // episode.mp4: a chase camera beside the onboard view with the boxes drawn, and
+  // snapshots/*.png of that picture at each grasp, pull and drop.
+  bool video = false;
 };
 
 // One grasp attempt: the mission's own verdict and eval's judgement from sim truth.
