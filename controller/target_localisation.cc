@@ -59,7 +59,10 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     return out;
   }
   const double w = std::abs(detection.x1 - detection.x0), h = std::abs(detection.y1 - detection.y0);
-  if (std::min(w, h) < params.min_box_aspect * std::max(w, h)) {
+  // Boxes cut by the image border are kept (as before): their depth is still the fruit's.
+  const bool at_border = std::min(detection.x0, detection.y0) <= 0.5 ||
+                         detection.x1 >= camera.width - 0.5 || detection.y1 >= camera.height - 0.5;
+  if (!at_border && std::min(w, h) < params.min_box_aspect * std::max(w, h)) {
     out.status = LocalisationStatus::kPartial;
     return out;
   }

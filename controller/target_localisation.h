@@ -30,7 +30,7 @@ enum class LocalisationStatus {
   kOk,
   kOutsideImage,  // the box's central region has no pixel inside the image
   kNoDepth,       // too few valid depth readings in it
-  kPartial,       // the box is far from square (min_box_aspect): partly hidden or truncated
+  kPartial,       // the box is far from square (min_box_aspect) away from the border: partly hidden
   kSizeMismatch,  // box size and depth disagree for a fruit of the expected radius
 };
 const char* LocalisationStatusName(LocalisationStatus status);
