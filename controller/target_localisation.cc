@@ -14,6 +14,10 @@ const char* LocalisationStatusName(LocalisationStatus status) {
       return "outside_image";
     case LocalisationStatus::kNoDepth:
       return "no_depth";
+    case LocalisationStatus::kPartial:
+      return "partial";
+    case LocalisationStatus::kSizeMismatch:
+      return "size_mismatch";
   }
   return "unknown";
 }
@@ -54,11 +58,25 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     out.status = LocalisationStatus::kOutsideImage;
     return out;
   }
+  const double w = std::abs(detection.x1 - detection.x0), h = std::abs(detection.y1 - detection.y0);
+  // Boxes cut by the image border are kept (as before): their depth is still the fruit's.
+  const bool at_border = std::min(detection.x0, detection.y0) <= 0.5 ||
+                         detection.x1 >= camera.width - 0.5 || detection.y1 >= camera.height - 0.5;
+  if (!at_border && std::min(w, h) < params.min_box_aspect * std::max(w, h)) {
+    out.status = LocalisationStatus::kPartial;
+    return out;
+  }
   int count = 0;
   out.depth = MedianDepth(camera, u0, v0, std::max(u1, u0 + 1), std::max(v1, v0 + 1),
                           params.min_depth, params.max_depth, params.min_valid_pixels, &count);
   if (out.depth <= 0) {
     out.status = LocalisationStatus::kNoDepth;
+    return out;
+  }
+  const double expected = 2 * params.centre_behind_surface * camera.K(0, 0) /
+                          (out.depth + params.centre_behind_surface);
+  if (std::abs(std::max(w, h) - expected) > params.size_tolerance * expected) {
+    out.status = LocalisationStatus::kSizeMismatch;
     return out;
   }
   // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.

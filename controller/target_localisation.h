@@ -16,12 +16,22 @@ struct LocalisationParams {
   double max_depth = 6.0;         // m, farther readings are ignored
   int min_valid_pixels = 4;       // fewer valid depth pixels: no position
   double centre_behind_surface = 0.035;  // m, fruit centre behind its visible surface (a radius)
+  // Shorter over longer box side. Fruit are round: a flatter box is a fruit partly hidden (by the
+  // vehicle's own gripper as it closes in, or by leaves) or cut by the image border, and its
+  // centre is not the fruit's (seen in MuJoCo episodes: 2-3 cm off while grasping).
+  double min_box_aspect = 0.6;
+  // The box's longer side against a fruit of radius centre_behind_surface at the measured depth:
+  // more than this relative difference means the depth is of something else (a leaf in front,
+  // the canopy behind a small fruit) and the position would be wrong by decimetres.
+  double size_tolerance = 0.4;
 };
 
 enum class LocalisationStatus {
   kOk,
   kOutsideImage,  // the box's central region has no pixel inside the image
   kNoDepth,       // too few valid depth readings in it
+  kPartial,       // the box is far from square (min_box_aspect) away from the border: partly hidden
+  kSizeMismatch,  // box size and depth disagree for a fruit of the expected radius
 };
 const char* LocalisationStatusName(LocalisationStatus status);
 

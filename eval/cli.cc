@@ -30,6 +30,9 @@ std::vector<CommandEntry> Commands() {
 #ifdef FFDTB_HAVE_DETECTORS
     {"export-onnx", AddExportOnnxCommand},
 #endif
+#ifdef FFDTB_HAVE_EPISODE
+    {"episode", AddEpisodeCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });

@@ -37,6 +37,9 @@ void AddDetectCommand(CLI::App& app);
 void AddExportOnnxCommand(CLI::App& app);
 void AddDetectorBench(CLI::App& bench);
 
+// Episode runner (issue 7): with scenes/, detector/, controller/ and OpenCV.
+void AddEpisodeCommand(CLI::App& app);
+
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
 

@@ -27,3 +27,15 @@ if(TARGET ffd_detector_core AND TARGET ffd_scenes)
   target_compile_definitions(eval_packed_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_packed_dataset_test ffdtb)
 endif()
+
+# Episode runner (issue 7): setup pieces (fast), then whole episodes (rendering, a minute each).
+if(TARGET ffd_vehicle_io AND TARGET ffd_scenes AND TARGET ffd_detector)
+  ffdtb_add_gtest(eval_episode_setup_test
+    SOURCES episode_setup_test.cc
+    LIBS ffd_eval
+    LABELS unit)
+  ffdtb_add_gtest(eval_episode_test
+    SOURCES episode_test.cc
+    LIBS ffd_eval
+    LABELS render slow)
+endif()
