@@ -34,6 +34,18 @@ if(TARGET ffd_scenes)
   endif()
 endif()
 
+# Scenarios, sweeps and the regression gate (issue 8).
+if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOUND)
+  target_sources(ffd_eval PRIVATE
+    cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc config_fields.cc episode_adapter.cc
+    episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_outputs.cc
+    scenario.cc sensor_effects.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc
+    sweep_plot.cc wind.cc world_effects.cc)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS
+                                      PRIVATE FFDTB_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(ffd_eval PUBLIC ffd_controller yaml-cpp)
+endif()
+
 add_executable(ffdtb ffdtb_main.cc)
 target_link_libraries(ffdtb PRIVATE ffd_eval ffdtb_warnings)
 set_target_properties(ffdtb PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -21,6 +21,12 @@ std::vector<CommandEntry> Commands() {
     {"dataset-stats", AddDatasetStatsCommand},
     {"render-dataset", AddRenderDatasetCommand},
 #endif
+#ifdef FFDTB_HAVE_SCENARIOS
+    {"check", AddCheckCommand},
+    {"regress", AddRegressCommand},
+    {"run", AddRunCommand},
+    {"sweep", AddSweepCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });

@@ -31,6 +31,11 @@ void AddMetricsBench(CLI::App& bench);
 void AddSceneCommand(CLI::App& app);          // with scenes/
 void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ and OpenCV
 void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
+// Scenarios, sweeps and the regression gate (issue 8), with scenes/, controller/ and OpenCV.
+void AddCheckCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
+void AddRegressCommand(CLI::App& app);
 
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);

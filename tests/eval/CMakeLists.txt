@@ -18,3 +18,12 @@ if(Python3_Interpreter_FOUND AND TARGET ffdtb)
                    $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/cocoeval_reference)
   set_tests_properties(eval_cocoeval_reference PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+# Scenarios, sweeps and the regression gate (issue 8); fake_episode.cc is a plumbing fixture only.
+if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
+  ffdtb_add_gtest(eval_scenario_test
+    SOURCES scenario_test.cc sensor_effects_test.cc wind_test.cc stats_test.cc sweep_test.cc
+            regress_test.cc run_outputs_test.cc fake_episode.cc
+    LIBS ffd_eval
+    LABELS unit)
+endif()

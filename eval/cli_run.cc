@@ -1,0 +1,53 @@
+// ffdtb run: one scenario headless; resumable; writes the run's files (eval/run_outputs.h) and
+// prints a short summary table.
+#include <cstdio>
+#include <memory>
+
+#include "eval/cli.h"
+#include "eval/cli_progress.h"
+#include "eval/episode_adapter.h"
+#include "eval/episode_summary.h"
+#include "eval/output_paths.h"
+#include "eval/run_outputs.h"
+#include "eval/scenario.h"
+
+namespace ffd::eval {
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out = "out/runs";
+  int jobs = 1;
+};
+
+void RunRun(const RunArgs& args) {
+  const ResolvedScenario scenario = LoadScenario(ResolveAssetPath(args.scenario));
+  const EpisodeFn fn = MakeEpisodeFn();
+  RunOptions options;
+  options.out_dir = SafeJoin(args.out, scenario.name);
+  options.jobs = args.jobs;
+  options.progress = [&](int64_t done, int64_t total) {
+    PrintProgress(scenario.name, done, total);
+  };
+  const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options);
+  for (const std::string& path : WriteRunOutputs(options.out_dir, scenario, episodes))
+    std::printf("wrote          %s\n", path.c_str());
+  std::fputs(FormatSummaryTable(Aggregate(episodes)).c_str(), stdout);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario's episodes headless (resumable)");
+  cmd->add_option("scenario", args->scenario, "Scenario YAML (docs/scenarios.md)")->required();
+  cmd->add_option("--out", args->out, "Output folder; the run writes OUT/<scenario name>/")
+      ->capture_default_str();
+  cmd->add_option("-j,--jobs", args->jobs, "Parallel episodes (one simulation state each)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  cmd->callback([args] { RunRun(*args); });
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,78 @@
+// What one episode gives the summaries, sweeps and the regression gate: a plain record, and the
+// seam through which they get it (EpisodeFn). The episode runner fills records (through
+// eval/episode_adapter.cc); tests fill them with a deterministic fake. One JSON form, used for the
+// JSON Lines results that a killed run resumes from.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eval/detection_types.h"
+
+namespace ffd::eval {
+
+struct ResolvedScenario;
+
+// Episode statuses: ok, or how the episode ended early (ARCHITECTURE.md: anomalies end the
+// episode, never the run).
+const std::vector<std::string>& EpisodeStatuses();  // ok, exception, unstable, nan
+
+struct AttemptRecord {
+  std::string outcome;    // a controller::OutcomeName ("success", "missed_grasp", ...)
+  bool success = false;   // fruit carried and released over the bin
+  bool picked = false;    // fruit detached from its stem (may have been dropped later)
+  double start_time = 0;  // s, simulated
+  double duration = 0;    // s, select to end
+};
+
+// One camera frame evaluated in the loop: the ground truth labelled from segmentation and what the
+// detector returned. image_id fields are ignored; records are pooled under ImageId().
+struct FrameRecord {
+  int64_t frame = 0;  // index within the episode
+  double time = 0;    // s, simulated
+  std::vector<GroundTruthBox> gt;
+  std::vector<Detection> detections;
+};
+
+struct EpisodeRecord {
+  std::string status = "ok";  // one of EpisodeStatuses()
+  std::string message;        // why it ended early
+  uint64_t seed = 0;
+  uint64_t scene_seed = 0;
+  int64_t target_fruit = 0;                   // fruit asked for
+  double sim_time = 0;                        // s simulated
+  int64_t image_width = 0, image_height = 0;  // pixels of the onboard camera
+  std::vector<AttemptRecord> attempts;
+  std::vector<FrameRecord> frames;
+  std::vector<double> detector_latency_ms;      // per detector call
+  std::map<std::string, double> stage_seconds;  // wall s per loop stage (step, render, ...)
+};
+
+// Runs one episode of a scenario with a seed. May throw; see RunEpisodeSafely.
+using EpisodeFn = std::function<EpisodeRecord(const ResolvedScenario&, uint64_t seed)>;
+
+// Calls `fn`; an exception becomes a record with status "exception" and its message (the run
+// goes on). Checks the record (ValidateEpisodeRecord) and stamps seed and scene seed.
+EpisodeRecord RunEpisodeSafely(const EpisodeFn& fn, const ResolvedScenario& scenario,
+                               uint64_t seed);
+
+// Throws std::invalid_argument on an unknown status or outcome name, success without picked, or
+// negative times.
+void ValidateEpisodeRecord(const EpisodeRecord& record);
+
+// Image id of frame `frame` of the `episode_index`-th episode of a pooled set.
+inline constexpr int64_t kMaxFramesPerEpisode = 1'000'000;
+inline int64_t ImageId(int64_t episode_index, int64_t frame) {
+  return episode_index * kMaxFramesPerEpisode + frame;
+}
+
+nlohmann::json EpisodeRecordToJson(const EpisodeRecord& record);
+// Throws std::invalid_argument naming `where` on a malformed record.
+EpisodeRecord EpisodeRecordFromJson(const nlohmann::json& j, const std::string& where);
+
+}  // namespace ffd::eval

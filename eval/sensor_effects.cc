@@ -1,0 +1,123 @@
+#include "eval/sensor_effects.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scenes/rng.h"
+
+namespace ffd::eval {
+namespace {
+
+constexpr double kGamma = 2.2;  // sRGB approximated by a pure power law
+
+cv::Mat Exposure(const cv::Mat& rgb, double ev) {
+  cv::Mat lut(1, 256, CV_8U);
+  const double gain = std::pow(2.0, ev);
+  for (int v = 0; v < 256; ++v) {
+    const double linear = std::pow(v / 255.0, kGamma) * gain;
+    lut.at<uint8_t>(v) =
+        cv::saturate_cast<uint8_t>(255.0 * std::pow(std::min(linear, 1.0), 1.0 / kGamma));
+  }
+  cv::Mat out;
+  cv::LUT(rgb, lut, out);
+  return out;
+}
+
+// Poisson(lambda) from uniforms and normals only (portable): Knuth's product method for small
+// means, the normal approximation (error below 1 % of sigma) above 30.
+double Poisson(scenes::Rng& rng, double lambda) {
+  if (lambda <= 0) return 0;
+  if (lambda > 30) return std::max(0.0, std::round(rng.Normal(lambda, std::sqrt(lambda))));
+  const double limit = std::exp(-lambda);
+  double p = rng.Uniform01();
+  int k = 0;
+  while (p > limit) {
+    p *= rng.Uniform01();
+    ++k;
+  }
+  return k;
+}
+
+void AddNoise(cv::Mat* img, double full_well, double sigma, uint64_t seed) {
+  scenes::Rng rng(seed);
+  for (int y = 0; y < img->rows; ++y) {
+    uint8_t* row = img->ptr<uint8_t>(y);
+    for (int i = 0; i < img->cols * img->channels(); ++i) {
+      double v = row[i];
+      if (full_well > 0) v = Poisson(rng, v / 255.0 * full_well) * 255.0 / full_well;
+      if (sigma > 0) v += rng.Normal(0, sigma);
+      row[i] = cv::saturate_cast<uint8_t>(std::round(v));
+    }
+  }
+}
+
+cv::Mat JpegRoundTrip(const cv::Mat& rgb, int quality) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);  // the encoder's YCbCr assumes BGR order
+  std::vector<uint8_t> bytes;
+  if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
+    throw std::runtime_error("sensor effects: JPEG encoding failed at quality " +
+                             std::to_string(quality));
+  cv::Mat decoded = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  cv::Mat out;
+  cv::cvtColor(decoded, out, cv::COLOR_BGR2RGB);
+  return out;
+}
+
+}  // namespace
+
+std::array<double, 2> BlurVector(const CameraMotion& m, const Intrinsics& k, double exposure,
+                                 double depth) {
+  const auto& w = m.angular_velocity;
+  const auto& v = m.linear_velocity;
+  // Image velocity of the point on the optical axis: x' = -vx/Z - wy, y' = -vy/Z + wx.
+  const double xdot = -v[0] / depth - w[1];
+  const double ydot = -v[1] / depth + w[0];
+  return {k.fx * xdot * exposure, k.fy * ydot * exposure};
+}
+
+cv::Mat LineKernel(const std::array<double, 2>& blur) {
+  const double length = std::hypot(blur[0], blur[1]);
+  if (length < 0.5) return cv::Mat::ones(1, 1, CV_32F);
+  const int half = static_cast<int>(std::ceil(length / 2)) + 1;
+  const int size = 2 * half + 1;
+  cv::Mat kernel = cv::Mat::zeros(size, size, CV_32F);
+  const int samples = static_cast<int>(std::ceil(length * 4)) + 1;
+  for (int i = 0; i < samples; ++i) {
+    const double s = static_cast<double>(i) / (samples - 1) - 0.5;  // -0.5 .. 0.5
+    const double x = half + s * blur[0], y = half + s * blur[1];
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const double fx = x - x0, fy = y - y0;
+    // Bilinear splat: sub-pixel directions stay exact.
+    kernel.at<float>(y0, x0) += static_cast<float>((1 - fx) * (1 - fy));
+    kernel.at<float>(y0, x0 + 1) += static_cast<float>(fx * (1 - fy));
+    kernel.at<float>(y0 + 1, x0) += static_cast<float>((1 - fx) * fy);
+    kernel.at<float>(y0 + 1, x0 + 1) += static_cast<float>(fx * fy);
+  }
+  return kernel / cv::sum(kernel)[0];
+}
+
+cv::Mat ApplySensorEffects(const cv::Mat& rgb, const SensorEffectParams& p,
+                           const CameraMotion& motion, const Intrinsics& k, uint64_t seed) {
+  if (rgb.type() != CV_8UC3)
+    throw std::invalid_argument("sensor effects: expected an 8-bit RGB image (CV_8UC3), got type " +
+                                std::to_string(rgb.type()));
+  cv::Mat img = p.exposure_ev != 0 ? Exposure(rgb, p.exposure_ev) : rgb.clone();
+  if (p.motion_blur) {
+    const double exposure = p.shutter_fraction * motion.frame_interval;
+    const cv::Mat kernel = LineKernel(BlurVector(motion, k, exposure, p.blur_depth));
+    if (kernel.rows > 1) cv::filter2D(img, img, -1, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
+  }
+  if (p.shot_noise_full_well > 0 || p.gaussian_noise > 0)
+    AddNoise(&img, p.shot_noise_full_well, p.gaussian_noise, seed);
+  if (p.jpeg_quality > 0) img = JpegRoundTrip(img, p.jpeg_quality);
+  return img;
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,311 @@
+#include "eval/sweep.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <set>
+
+#include "eval/output_paths.h"
+#include "eval/parallel.h"
+#include "eval/results_log.h"
+#include "scenes/rng.h"
+#include "scenes/seeds.h"
+
+namespace ffd::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int64_t kMaxAxisValues = 10000;
+constexpr int64_t kMaxRuns = 10'000'000;
+
+struct SweepFields {
+  int64_t version = 1;
+  std::string name, base, mode = "grid";
+  int64_t samples = 0, sample_seed = 0;
+};
+
+void VisitSweep(SweepFields& s, FieldVisitor& v) {
+  v.Integer("version", s.version, 1, 1, "sweep format version");
+  v.Text("name", s.name, {}, "sweep name for the output folder; \"\" = the file's stem");
+  v.Text("base", s.base, {}, "base scenario, relative to the sweep file");
+  v.Text("mode", s.mode, {"grid", "random"}, "cartesian product or random sampling");
+  v.Integer("samples", s.samples, 0, 1'000'000, "random mode: points drawn");
+  v.Integer("sample_seed", s.sample_seed, 0, INT64_MAX, "random mode: seed of the draw");
+}
+
+std::string FormatValue(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.10g", x);
+  return buf;
+}
+
+double NumberAt(const YAML::Node& node, const std::string& file, const std::string& key) {
+  try {
+    if (node.IsScalar()) return node.as<double>();
+  } catch (const YAML::Exception&) {
+  }
+  throw ConfigError(Where(file, node) + ": axes." + key + ": expected a number");
+}
+
+SweepAxis ParseAxis(const std::string& key, const YAML::Node& node, const std::string& file,
+                    bool random) {
+  SweepAxis axis;
+  axis.key = key;
+  const std::string where = Where(file, node) + ": axes." + key;
+  if (node.IsSequence()) {
+    for (const auto& item : node) axis.values.push_back(item);
+  } else if (node.IsMap() && node["uniform"]) {
+    if (!random) throw ConfigError(where + ": uniform sampling needs mode: random");
+    if (node.size() != 1) throw ConfigError(where + ": uniform takes no other keys");
+    const YAML::Node u = node["uniform"];
+    if (!u.IsSequence() || u.size() != 2) throw ConfigError(where + ": expected uniform: [lo, hi]");
+    axis.uniform = true;
+    axis.uniform_lo = NumberAt(u[0], file, key);
+    axis.uniform_hi = NumberAt(u[1], file, key);
+    if (!(axis.uniform_lo <= axis.uniform_hi))
+      throw ConfigError(where + ": uniform: expected lo <= hi, got [" +
+                        FormatValue(axis.uniform_lo) + ", " + FormatValue(axis.uniform_hi) + "]");
+  } else if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.Scalar();
+      if (k != "start" && k != "stop" && k != "step")
+        throw ConfigError(Where(file, kv.first) + ": axes." + key + ": unknown key '" + k +
+                          "'; a range has start, stop, step");
+    }
+    if (!node["start"] || !node["stop"] || !node["step"])
+      throw ConfigError(where + ": a range needs start, stop and step");
+    const double start = NumberAt(node["start"], file, key);
+    const double stop = NumberAt(node["stop"], file, key);
+    const double step = NumberAt(node["step"], file, key);
+    if (!(step > 0) || !(stop >= start))
+      throw ConfigError(where + ": a range needs step > 0 and stop >= start, got start " +
+                        FormatValue(start) + ", stop " + FormatValue(stop) + ", step " +
+                        FormatValue(step));
+    const double n = std::floor((stop - start) / step + 1e-9) + 1;  // stop included
+    if (n > kMaxAxisValues)
+      throw ConfigError(where + ": " + FormatValue(n) + " values; at most " +
+                        std::to_string(kMaxAxisValues));
+    for (int64_t i = 0; i < static_cast<int64_t>(n); ++i)
+      axis.values.push_back(YAML::Node(FormatValue(start + i * step)));
+  } else {
+    throw ConfigError(where + ": expected a list, {start, stop, step} or {uniform: [lo, hi]}");
+  }
+  if (!axis.uniform && axis.values.empty()) throw ConfigError(where + ": no values");
+  return axis;
+}
+
+std::string ValueText(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+std::vector<uint64_t> ParseSeeds(const YAML::Node& node, const std::string& file) {
+  const int64_t max = static_cast<int64_t>(scenes::kEvaluationSeeds.end) - 1;
+  std::vector<int64_t> list;
+  if (node.IsSequence()) {
+    for (const auto& item : node) {
+      long long x = -1;
+      try {
+        x = item.as<long long>();
+      } catch (const YAML::Exception&) {
+      }
+      if (x < 0 || x > max)
+        throw ConfigError(Where(file, item) + ": seeds: expected an integer in [0, " +
+                          std::to_string(max) + "], got '" + ValueText(item) + "'");
+      list.push_back(x);
+    }
+  } else {
+    int64_t first = 0, count = 1;
+    LoadFields(node, file, "seeds.", [&](FieldVisitor& v) {
+      v.Integer("first", first, 0, max, "first seed");
+      v.Integer("count", count, 1, 100000, "seeds");
+    });
+    for (int64_t i = 0; i < count; ++i) list.push_back(first + i);
+  }
+  return {list.begin(), list.end()};
+}
+
+SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::string& dir) {
+  if (!root.IsMap()) throw ConfigError(file + ": a sweep must be a YAML mapping");
+  const std::set<std::string> known = {"version", "name",  "base",    "mode",
+                                       "axes",    "seeds", "samples", "sample_seed"};
+  YAML::Node scalars(YAML::NodeType::Map);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (!known.count(key))
+      throw ConfigError(Where(file, kv.first) + ": unknown key '" + key +
+                        "'; valid keys: axes, base, mode, name, sample_seed, samples, seeds, "
+                        "version");
+    if (key != "axes" && key != "seeds") scalars.force_insert(kv.first, kv.second);
+  }
+  SweepFields f;
+  LoadFields(scalars, file, "", [&](FieldVisitor& v) { VisitSweep(f, v); });
+  if (!root["version"]) throw ConfigError(file + ": version: missing; expected version: 1");
+  if (f.base.empty()) throw ConfigError(file + ": base: missing; name the base scenario file");
+  const bool random = f.mode == "random";
+  if (random && f.samples < 1)
+    throw ConfigError(Where(file, root["mode"]) + ": mode: random needs samples >= 1");
+
+  SweepPlan plan;
+  plan.source = file;
+  plan.mode = f.mode;
+  plan.name = SanitizeName(f.name.empty() ? fs::path(file).stem().string() : f.name);
+  const YAML::Node axes = root["axes"];
+  if (!axes || !axes.IsMap() || axes.size() == 0)
+    throw ConfigError(Where(file, axes ? axes : root) +
+                      ": axes: expected a mapping of scenario keys to values");
+  for (const auto& kv : axes)
+    plan.axes.push_back(ParseAxis(kv.first.Scalar(), kv.second, file, random));
+
+  const fs::path base_path =
+      fs::path(f.base).is_absolute() ? fs::path(f.base) : fs::path(dir) / f.base;
+  const YAML::Node base = ParseYamlFile(base_path.lexically_normal().string());
+  const std::string base_dir = base_path.parent_path().string();
+  std::vector<uint64_t> seeds;
+  if (root["seeds"]) seeds = ParseSeeds(root["seeds"], file);
+
+  // Every point as axis value nodes, in the documented order.
+  std::vector<std::vector<YAML::Node>> points;
+  if (random) {
+    for (int64_t p = 0; p < f.samples; ++p) {
+      scenes::Rng rng(scenes::DeriveSeed(static_cast<uint64_t>(f.sample_seed), "sweep_sample", p));
+      std::vector<YAML::Node> point;
+      for (const SweepAxis& axis : plan.axes) {
+        if (axis.uniform)
+          point.push_back(YAML::Node(FormatValue(rng.Uniform(axis.uniform_lo, axis.uniform_hi))));
+        else
+          point.push_back(
+              axis.values[rng.UniformInt(0, static_cast<int64_t>(axis.values.size()) - 1)]);
+      }
+      points.push_back(point);
+    }
+  } else {
+    double total = 1;
+    for (const SweepAxis& axis : plan.axes) total *= static_cast<double>(axis.values.size());
+    if (total > kMaxRuns)
+      throw ConfigError(file + ": axes: " + FormatValue(total) + " points; too many");
+    std::vector<size_t> idx(plan.axes.size(), 0);
+    for (int64_t p = 0; p < static_cast<int64_t>(total); ++p) {
+      std::vector<YAML::Node> point;
+      for (size_t a = 0; a < plan.axes.size(); ++a) point.push_back(plan.axes[a].values[idx[a]]);
+      points.push_back(point);
+      for (size_t a = plan.axes.size(); a-- > 0;) {  // last axis fastest
+        if (++idx[a] < plan.axes[a].values.size()) break;
+        idx[a] = 0;
+      }
+    }
+  }
+
+  for (size_t p = 0; p < points.size(); ++p) {
+    SweepPoint point;
+    point.index = static_cast<int64_t>(p);
+    YAML::Node node = YAML::Clone(base);
+    std::string label = base_path.string() + " (sweep " + file + " point " + std::to_string(p);
+    for (size_t a = 0; a < plan.axes.size(); ++a) {
+      point.values.push_back(ValueText(points[p][a]));
+      label += (a ? ", " : ": ") + plan.axes[a].key + "=" + point.values.back();
+      try {
+        SetYamlPath(node, plan.axes[a].key, points[p][a]);
+      } catch (const std::exception& e) {
+        throw ConfigError(file + ": axes." + plan.axes[a].key + ": " + e.what());
+      }
+    }
+    label += ")";
+    point.scenario = ScenarioFromNode(node, label, base_dir.empty() ? "." : base_dir);
+    if (!seeds.empty()) point.scenario.seeds = seeds;
+    plan.points.push_back(std::move(point));
+  }
+  for (const SweepPoint& point : plan.points) {
+    for (uint64_t seed : point.scenario.seeds) {
+      SweepRun run;
+      run.index = static_cast<int64_t>(plan.runs.size());
+      run.point = point.index;
+      run.seed = seed;
+      char id[64];
+      std::snprintf(id, sizeof(id), "p%04lld-s%llu", static_cast<long long>(point.index),
+                    static_cast<unsigned long long>(seed));
+      run.id = id;
+      plan.runs.push_back(run);
+    }
+  }
+  return plan;
+}
+
+}  // namespace
+
+SweepPlan LoadSweep(const std::string& path) {
+  const std::string dir = fs::path(path).parent_path().string();
+  return BuildPlan(ParseYamlFile(path), path, dir.empty() ? "." : dir);
+}
+
+SweepPlan SweepFromYaml(const std::string& yaml, const std::string& name,
+                        const std::string& base_dir) {
+  return BuildPlan(ParseYaml(yaml, name), name, base_dir);
+}
+
+Shard ParseShard(const std::string& text) {
+  long long i = -1, n = -1;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lld/%lld%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n)
+    throw ConfigError("--shard '" + text + "': expected i/n with 0 <= i < n, e.g. 0/4");
+  return {i, n};
+}
+
+std::vector<SweepRun> ShardRuns(const SweepPlan& plan, const Shard& shard) {
+  std::vector<SweepRun> runs;
+  for (const SweepRun& run : plan.runs)
+    if (run.index % shard.count == shard.index) runs.push_back(run);
+  return runs;
+}
+
+std::string ShardResultsName(const Shard& shard) {
+  return "results-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".jsonl";
+}
+
+nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
+                               const EpisodeRecord& record) {
+  nlohmann::json values = nlohmann::json::object();
+  const SweepPoint& point = plan.points.at(static_cast<size_t>(run.point));
+  for (size_t a = 0; a < plan.axes.size(); ++a) values[plan.axes[a].key] = point.values[a];
+  return {{"id", run.id},
+          {"point", run.point},
+          {"seed", run.seed},
+          {"values", values},
+          {"episode", EpisodeRecordToJson(record)}};
+}
+
+SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options) {
+  EnsureDirectory(options.out_dir);
+  ResultsLog log(SafeJoin(options.out_dir, ShardResultsName(options.shard)));
+  const std::vector<SweepRun> runs = ShardRuns(plan, options.shard);
+  SweepRunStats stats;
+  stats.total = static_cast<int64_t>(runs.size());
+  std::vector<SweepRun> pending;
+  for (const SweepRun& run : runs) {
+    if (log.Has(run.id))
+      ++stats.skipped;
+    else
+      pending.push_back(run);
+  }
+  if (options.max_episodes >= 0 && static_cast<int64_t>(pending.size()) > options.max_episodes)
+    pending.resize(static_cast<size_t>(options.max_episodes));
+  std::mutex progress_mutex;
+  int64_t done = stats.skipped;
+  ParallelFor(pending.size(), options.jobs, [&](size_t i) {
+    const SweepRun& run = pending[i];
+    const ResolvedScenario& scenario = plan.points.at(static_cast<size_t>(run.point)).scenario;
+    const EpisodeRecord record = RunEpisodeSafely(fn, scenario, run.seed);
+    log.Append(SweepResultLine(plan, run, record));
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (options.progress) options.progress(done, stats.total);
+  });
+  stats.ran = static_cast<int64_t>(pending.size());
+  return stats;
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,109 @@
+// Sweeps: a base scenario, axes that vary scenario fields, and repetitions over seeds, expanded
+// into one deterministic ordered list of runs (one episode each) with stable ids; shards; a
+// resumable parallel runner writing JSON Lines; and the merge into one CSV.
+//
+// Sweep YAML (version 1):
+//   base: orchard_pick.yaml          # scenario, relative to the sweep file
+//   mode: grid                       # grid (cartesian product) or random
+//   axes:                            # dotted scenario keys, in file order
+//     sensor.gaussian_noise: [0, 4, 8]                      # a list
+//     detector.score_threshold: {start: 0.1, stop: 0.5, step: 0.2}   # a range, stop included
+//     world.light_scale: {uniform: [0.3, 1.5]}              # random mode only
+//   samples: 20                      # random mode: points drawn
+//   sample_seed: 0                   # random mode: the draw's seed
+//   seeds: {first: 0, count: 5}      # or a list; absent: the base scenario's seeds
+// Point order: grid points with the last axis varying fastest, or samples in draw order; runs
+// are point-major, then seeds in order. Run id "p<point>-s<seed>".
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eval/episode_record.h"
+#include "eval/scenario.h"
+
+namespace ffd::eval {
+
+struct SweepAxis {
+  std::string key;                 // dotted scenario key
+  std::vector<YAML::Node> values;  // list or range values
+  double uniform_lo = 0, uniform_hi = 0;
+  bool uniform = false;  // random mode: continuous in [lo, hi]
+};
+
+struct SweepPoint {
+  int64_t index = 0;
+  std::vector<std::string> values;  // one per axis, as text (CSV, plots)
+  ResolvedScenario scenario;
+};
+
+struct SweepRun {
+  int64_t index = 0;  // in the ordered list
+  std::string id;     // "p0003-s12"
+  int64_t point = 0;
+  uint64_t seed = 0;
+};
+
+struct SweepPlan {
+  std::string source;  // the sweep file
+  std::string name;    // sanitised, for the output folder
+  std::string mode = "grid";
+  std::vector<SweepAxis> axes;
+  std::vector<SweepPoint> points;
+  std::vector<SweepRun> runs;
+};
+
+// Loads a sweep and resolves every point's scenario (all are checked before anything runs);
+// throws ConfigError naming the file, line and key (or the point and axis values).
+SweepPlan LoadSweep(const std::string& path);
+SweepPlan SweepFromYaml(const std::string& yaml, const std::string& name,
+                        const std::string& base_dir);
+
+struct Shard {
+  int64_t index = 0, count = 1;  // shard i of n, 0 <= i < n
+};
+// Parses "i/n"; throws ConfigError on anything else.
+Shard ParseShard(const std::string& text);
+// Runs of shard i of n: every run whose index % n == i (round robin spreads slow axis values).
+std::vector<SweepRun> ShardRuns(const SweepPlan& plan, const Shard& shard);
+// results-<i>-of-<n>.jsonl
+std::string ShardResultsName(const Shard& shard);
+
+struct SweepRunOptions {
+  std::string out_dir;  // the sweep's output folder
+  Shard shard;
+  int jobs = 1;               // worker threads, one EpisodeFn call each
+  int64_t max_episodes = -1;  // stop after this many new episodes (-1: all); tests simulate a kill
+  std::function<void(int64_t done, int64_t total)> progress;  // may be empty
+};
+
+struct SweepRunStats {
+  int64_t total = 0;    // runs in the shard
+  int64_t skipped = 0;  // already in the results file (resumed)
+  int64_t ran = 0;      // episodes run now
+};
+
+// Runs the shard's runs that are not yet in its results file, appending one line per episode.
+SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options);
+
+// One results line: run id, point, axis values, seed and the episode record.
+nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
+                               const EpisodeRecord& record);
+
+struct SweepMergeResult {
+  int64_t expected = 0, found = 0, duplicates = 0;
+  std::vector<std::string> files;  // written
+};
+
+// Reads every results-*.jsonl in out_dir, and writes sweep.csv (one row per point: axis values,
+// episodes, statuses, success and picked rates with Wilson intervals, AP and AP_S with bootstrap
+// intervals, time per pick) and, with `plots`, plots/<metric>__<axis>.png. Missing runs are an
+// error unless `allow_partial`.
+SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, bool allow_partial,
+                            bool plots);
+
+}  // namespace ffd::eval

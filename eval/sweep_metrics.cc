@@ -1,0 +1,79 @@
+#include "eval/sweep_metrics.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "eval/episode_summary.h"
+#include "eval/stats.h"
+#include "scenes/rng.h"
+#include "scenes/seeds.h"
+
+namespace ffd::eval {
+namespace {
+
+double Percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  if (i + 1 >= v.size()) return v.back();
+  return v[i] + (pos - i) * (v[i + 1] - v[i]);
+}
+
+// Percentile bootstrap over episodes of both AP values at once (one resample feeds both).
+void BootstrapAp(const std::vector<const EpisodeRecord*>& episodes, MetricValue* ap,
+                 MetricValue* ap_s) {
+  if (episodes.size() < 2) return;  // no spread to resample
+  scenes::Rng rng(scenes::DeriveSeed(0, "sweep_bootstrap"));
+  std::vector<double> aps, aps_s;
+  std::vector<const EpisodeRecord*> sample(episodes.size());
+  for (int b = 0; b < kBootstrapResamples; ++b) {
+    for (auto& e : sample)
+      e = episodes[rng.UniformInt(0, static_cast<int64_t>(episodes.size()) - 1)];
+    const ApValues v = PooledAp(sample, SizePreset::kPaper);
+    if (v.ap >= 0) aps.push_back(v.ap);
+    if (v.ap_s >= 0) aps_s.push_back(v.ap_s);
+  }
+  if (ap->value >= 0 && !aps.empty()) {
+    ap->lo = Percentile(aps, 0.025);
+    ap->hi = Percentile(aps, 0.975);
+  }
+  if (ap_s->value >= 0 && !aps_s.empty()) {
+    ap_s->lo = Percentile(aps_s, 0.025);
+    ap_s->hi = Percentile(aps_s, 0.975);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& SweepMetricNames() {
+  static const std::vector<std::string> kNames = {"success", "AP", "AP_S"};
+  return kNames;
+}
+
+const MetricValue& Metric(const GroupMetrics& g, const std::string& name) {
+  if (name == "success") return g.success;
+  if (name == "AP") return g.ap;
+  if (name == "AP_S") return g.ap_s;
+  throw std::invalid_argument("unknown sweep metric '" + name + "'; valid: success, AP, AP_S");
+}
+
+GroupMetrics ComputeGroupMetrics(const std::vector<const EpisodeRecord*>& episodes) {
+  GroupMetrics g;
+  g.episodes = static_cast<int64_t>(episodes.size());
+  for (const EpisodeRecord* e : episodes)
+    for (const AttemptRecord& a : e->attempts) {
+      ++g.attempts;
+      g.successes += a.success;
+    }
+  if (g.attempts > 0) {
+    const Interval ci = WilsonInterval(g.successes, g.attempts);
+    g.success = {static_cast<double>(g.successes) / g.attempts, ci.lo, ci.hi};
+  }
+  const ApValues v = PooledAp(episodes, SizePreset::kPaper);
+  g.ap = {v.ap, v.ap, v.ap};
+  g.ap_s = {v.ap_s, v.ap_s, v.ap_s};
+  BootstrapAp(episodes, &g.ap, &g.ap_s);
+  return g;
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,30 @@
+// The metrics a sweep plots and tabulates for a group of episodes, each with a 95 % interval:
+// success rate (Wilson, on attempts), AP and AP_S (paper sizes) pooled over the group's frames with
+// a percentile bootstrap over episodes (kBootstrapResamples draws, a fixed seed: deterministic).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eval/episode_record.h"
+
+namespace ffd::eval {
+
+inline constexpr int kBootstrapResamples = 200;
+
+struct MetricValue {
+  double value = -1, lo = -1, hi = -1;  // -1: undefined (no attempts / no ground truth)
+};
+
+struct GroupMetrics {
+  int64_t episodes = 0, attempts = 0, successes = 0;
+  MetricValue success, ap, ap_s;
+};
+
+// The plotted metrics, in order: "success", "AP", "AP_S".
+const std::vector<std::string>& SweepMetricNames();
+const MetricValue& Metric(const GroupMetrics& g, const std::string& name);
+
+GroupMetrics ComputeGroupMetrics(const std::vector<const EpisodeRecord*>& episodes);
+
+}  // namespace ffd::eval

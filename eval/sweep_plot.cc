@@ -1,0 +1,117 @@
+#include "eval/sweep_plot.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace ffd::eval {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 420;
+constexpr int kLeft = 70, kRight = 20, kTop = 40, kBottom = 70;
+
+bool ParseAll(const std::vector<std::string>& text, std::vector<double>* out) {
+  for (const auto& t : text) {
+    char* end = nullptr;
+    const double x = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0' || !std::isfinite(x)) return false;
+    out->push_back(x);
+  }
+  return true;
+}
+
+void Text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.45,
+          cv::Scalar color = {40, 40, 40}) {
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
+}
+
+std::string Fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", x);
+  return buf;
+}
+
+}  // namespace
+
+std::string RenderMetricPlot(const PlotSeries& s) {
+  if (s.x_text.size() != s.y.size())
+    throw std::invalid_argument("plot: " + std::to_string(s.x_text.size()) + " x values but " +
+                                std::to_string(s.y.size()) + " y values");
+  cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));  // BGR
+  const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  std::vector<double> xs;
+  const bool numeric = ParseAll(s.x_text, &xs) && !xs.empty();
+  if (!numeric) {
+    xs.clear();
+    for (size_t i = 0; i < s.x_text.size(); ++i) xs.push_back(static_cast<double>(i));
+  }
+  double x_lo = xs.empty() ? 0 : xs[0], x_hi = x_lo;
+  for (double x : xs) {
+    x_lo = std::min(x_lo, x);
+    x_hi = std::max(x_hi, x);
+  }
+  if (x_hi - x_lo < 1e-12) {
+    x_lo -= 0.5;
+    x_hi += 0.5;
+  }
+  const double pad = 0.05 * (x_hi - x_lo);
+  x_lo -= pad;
+  x_hi += pad;
+  auto px = [&](double x) { return kLeft + static_cast<int>((x - x_lo) / (x_hi - x_lo) * plot_w); };
+  auto py = [&](double y) {
+    return kTop + static_cast<int>((1 - y) * plot_h);
+  };  // metrics in [0, 1]
+
+  // Grid, axes and ticks.
+  for (int i = 0; i <= 5; ++i) {
+    const double y = i / 5.0;
+    cv::line(img, {kLeft, py(y)}, {kLeft + plot_w, py(y)}, {230, 230, 230}, 1);
+    Text(img, Fmt(y), {kLeft - 40, py(y) + 5});
+  }
+  cv::rectangle(img, {kLeft, kTop}, {kLeft + plot_w, kTop + plot_h}, {80, 80, 80}, 1);
+  const size_t step = std::max<size_t>(1, xs.size() / 10);  // at most ~10 tick labels
+  for (size_t i = 0; i < xs.size(); i += step) {
+    cv::line(img, {px(xs[i]), kTop + plot_h}, {px(xs[i]), kTop + plot_h + 5}, {80, 80, 80}, 1);
+    std::string label = s.x_text[i].size() > 10 ? s.x_text[i].substr(0, 10) : s.x_text[i];
+    Text(img, label, {px(xs[i]) - 4 * static_cast<int>(label.size()), kTop + plot_h + 22});
+  }
+  Text(img, s.x_label, {kLeft, kHeight - 18}, 0.5);
+  Text(img, s.y_label, {8, kTop - 12}, 0.5);
+  Text(img, s.title, {kLeft, 24}, 0.55, {0, 0, 0});
+
+  // Band (defined points, in x order), then line and markers.
+  std::vector<size_t> order;
+  for (size_t i = 0; i < xs.size(); ++i)
+    if (s.y[i].value >= 0) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return xs[a] < xs[b]; });
+  const cv::Scalar kBlue(180, 110, 30), kBand(245, 220, 195);
+  if (order.size() >= 2) {
+    std::vector<cv::Point> band;
+    for (size_t i : order)
+      band.push_back({px(xs[i]), py(s.y[i].hi >= 0 ? s.y[i].hi : s.y[i].value)});
+    for (auto it = order.rbegin(); it != order.rend(); ++it)
+      band.push_back({px(xs[*it]), py(s.y[*it].lo >= 0 ? s.y[*it].lo : s.y[*it].value)});
+    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{band}, kBand, cv::LINE_AA);
+  }
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
+    if (s.y[i].lo >= 0 && s.y[i].hi >= 0)  // error bar, visible for a single point too
+      cv::line(img, {px(xs[i]), py(s.y[i].lo)}, {px(xs[i]), py(s.y[i].hi)}, {200, 160, 120}, 1);
+    if (k > 0) {
+      const size_t j = order[k - 1];
+      cv::line(img, {px(xs[j]), py(s.y[j].value)}, {px(xs[i]), py(s.y[i].value)}, kBlue, 2,
+               cv::LINE_AA);
+    }
+    cv::circle(img, {px(xs[i]), py(s.y[i].value)}, 4, kBlue, cv::FILLED, cv::LINE_AA);
+  }
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", img, png)) throw std::runtime_error("plot: PNG encoding failed");
+  return {png.begin(), png.end()};
+}
+
+}  // namespace ffd::eval

@@ -1,0 +1,187 @@
+#include "eval/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "eval/coco_io.h"
+#include "eval/world_effects.h"
+
+namespace ffd::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kAssets = FFDTB_SOURCE_DIR "/assets/scenarios";
+
+// The message of the ConfigError `yaml` raises, "" if none.
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ScenarioFromYaml(yaml, "s.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, ShippedScenariosLoad) {
+  int n = 0;
+  for (const auto& dir : {kAssets, kAssets + "/ci"})
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(entry.path().string());
+      const ResolvedScenario r = LoadScenario(entry.path().string());
+      EXPECT_FALSE(r.seeds.empty());
+      EXPECT_FALSE(r.name.empty());
+      ++n;
+    }
+  EXPECT_GE(n, 4);
+}
+
+TEST(ScenarioTest, DefaultsWhenOnlyVersionGiven) {
+  const ResolvedScenario r = ScenarioFromYaml("version: 1\n", "plain.yaml");
+  EXPECT_EQ(r.name, "plain");
+  EXPECT_EQ(r.scene_spec.type, "orchard");
+  EXPECT_EQ(r.seeds, std::vector<uint64_t>{0});
+  EXPECT_EQ(r.SceneSeed(42), 42u);  // scene.seed -1: a new scene per episode
+  EXPECT_EQ(r.scenario.detector.name, "ffd");
+}
+
+TEST(ScenarioTest, MissingVersionIsAnError) {
+  EXPECT_NE(ErrorOf("name: x\n").find("version: missing"), std::string::npos);
+  EXPECT_NE(ErrorOf("version: 2\n").find("s.yaml:1: version: 2 is out of range; valid: [1, 1]"),
+            std::string::npos);
+}
+
+TEST(ScenarioTest, UnknownKeyNamesFileLineAndValidKeys) {
+  const std::string e = ErrorOf("version: 1\nsensor:\n  gaussian_nois: 3\n");
+  EXPECT_NE(e.find("s.yaml:3: unknown key 'sensor.gaussian_nois'"), std::string::npos) << e;
+  EXPECT_NE(e.find("gaussian_noise"), std::string::npos) << e;
+}
+
+TEST(ScenarioTest, WrongTypeAndRangeNameKeyAndValidRange) {
+  std::string e = ErrorOf("version: 1\ntask:\n  time_limit: soon\n");
+  EXPECT_NE(e.find("s.yaml:3: task.time_limit: expected a number, got 'soon'"), std::string::npos)
+      << e;
+  e = ErrorOf("version: 1\nsensor: {jpeg_quality: 101}\n");
+  EXPECT_NE(e.find("s.yaml:2: sensor.jpeg_quality: 101 is out of range; valid: [0, 100]"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("version: 1\ndetector: {name: yolo}\n");
+  EXPECT_NE(e.find("detector.name: 'yolo' is not valid; choices: color, ffd, oracle"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("version: 1\nvehicle: {offset: [0, 0]}\n");
+  EXPECT_NE(e.find("vehicle.offset: expected [x, y, z], each in [-5, 5] m"), std::string::npos)
+      << e;
+}
+
+TEST(ScenarioTest, SeedsAsListOrFirstAndCountButNotBoth) {
+  EXPECT_EQ(ScenarioFromYaml("version: 1\nepisodes: {seeds: [5, 3]}\n", "a").seeds,
+            (std::vector<uint64_t>{5, 3}));
+  EXPECT_EQ(ScenarioFromYaml("version: 1\nepisodes: {first: 10, count: 3}\n", "a").seeds,
+            (std::vector<uint64_t>{10, 11, 12}));
+  EXPECT_NE(ErrorOf("version: 1\nepisodes: {seeds: [1], count: 2}\n").find("not both"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("version: 1\nepisodes: {first: 999999, count: 2}\n").find("seed range"),
+            std::string::npos);
+}
+
+TEST(ScenarioTest, FixedSceneSeed) {
+  const ResolvedScenario r = ScenarioFromYaml("version: 1\nscene: {seed: 7}\n", "a");
+  EXPECT_EQ(r.SceneSeed(0), 7u);
+  EXPECT_EQ(r.SceneSeed(3), 7u);
+}
+
+TEST(ScenarioTest, OverridesApplyInOrderAndBadOnesNameTheirLine) {
+  const ResolvedScenario r = ScenarioFromYaml(
+      "version: 1\nscene:\n  type: farm\n  overrides: [farm.tiers=1, farm.tiers=2]\n", "a");
+  EXPECT_EQ(r.scene_spec.type, "farm");
+  EXPECT_EQ(r.scene_spec.farm.tiers, 2);
+  const std::string e = ErrorOf(
+      "version: 1\nscene:\n  overrides:\n    - fruit.radius_mean=0.03\n    - fruit.bogus=1\n");
+  EXPECT_NE(e.find("s.yaml:5: scene.overrides[1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("bogus"), std::string::npos) << e;
+}
+
+TEST(ScenarioTest, SpecFileResolvesRelativeToTheScenario) {
+  const fs::path dir = fs::temp_directory_path() / "ffdtb_scenario_spec";
+  fs::create_directories(dir);
+  WriteFileAtomic((dir / "spec.yaml").string(), "version: 1\ntype: farm\nfarm: {tiers: 2}\n");
+  WriteFileAtomic((dir / "s.yaml").string(), "version: 1\nscene: {spec: spec.yaml}\n");
+  const ResolvedScenario r = LoadScenario((dir / "s.yaml").string());
+  EXPECT_EQ(r.scene_spec.type, "farm");
+  EXPECT_EQ(r.scene_spec.farm.tiers, 2);
+  // An explicit type that contradicts the spec file is an error, not silently ignored.
+  WriteFileAtomic((dir / "t.yaml").string(),
+                  "version: 1\nscene:\n  spec: spec.yaml\n  type: orchard\n");
+  try {
+    LoadScenario((dir / "t.yaml").string());
+    FAIL() << "expected an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml:4: scene.type: 'orchard' contradicts"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioTest, WorldEffectsEditTheSceneSpec) {
+  const ResolvedScenario base = ScenarioFromYaml("version: 1\n", "a");
+  const ResolvedScenario r = ScenarioFromYaml(
+      "version: 1\nworld: {light_scale: 0.5, color_temperature_k: 3000, sun_elevation_deg: 20, "
+      "fruit_size_scale: 0.8, fruit_color: red, leaf_density: 2, distractor_scale: 0}\n",
+      "a");
+  EXPECT_DOUBLE_EQ(r.scene_spec.lighting.sun_intensity,
+                   0.5 * base.scene_spec.lighting.sun_intensity);
+  EXPECT_EQ(r.scene_spec.lighting.sun_color, ColorTemperatureToRgb(3000));
+  EXPECT_DOUBLE_EQ(r.scene_spec.lighting.sun_elevation_deg, 20);
+  EXPECT_DOUBLE_EQ(r.scene_spec.fruit.radius_mean, 0.8 * base.scene_spec.fruit.radius_mean);
+  EXPECT_EQ(r.scene_spec.fruit.yellow_weight, 0);
+  EXPECT_EQ(r.scene_spec.orchard.leaf_density, 2);
+  EXPECT_EQ(r.scene_spec.distractors.flowers_per_plant, 0);
+  // A scale that pushes a radius out of the spec's range says so.
+  const std::string e = ErrorOf(
+      "version: 1\nscene: {overrides: [fruit.radius_max=0.07]}\nworld: {fruit_size_scale: 2}\n");
+  EXPECT_NE(e.find("radius_max"), std::string::npos) << e;
+  EXPECT_NE(e.find("world effects"), std::string::npos) << e;
+}
+
+TEST(ScenarioTest, ColorTemperatureIsWarmBelowAndCoolAboveDaylight) {
+  const auto warm = ColorTemperatureToRgb(2500), day = ColorTemperatureToRgb(6600),
+             cool = ColorTemperatureToRgb(12000);
+  EXPECT_DOUBLE_EQ(warm[0], 1.0);
+  EXPECT_LT(warm[2], 0.5);                  // a candle-like light has little blue
+  for (double c : day) EXPECT_GT(c, 0.95);  // 6600 K is about white in this fit
+  EXPECT_DOUBLE_EQ(cool[2], 1.0);
+  EXPECT_LT(cool[0], 0.9);
+}
+
+TEST(ScenarioTest, ResolvedFormsCarrySeedsSceneAndVersions) {
+  const ResolvedScenario r =
+      ScenarioFromYaml("version: 1\nname: n\nepisodes: {seeds: [4, 2]}\n", "a");
+  const nlohmann::json j = ResolvedScenarioToJson(r);
+  EXPECT_EQ(j["resolved"]["seeds"], nlohmann::json({4, 2}));
+  EXPECT_EQ(j["resolved"]["scene_spec"]["type"], "orchard");
+  EXPECT_EQ(j["versions"]["scenario_format"], 1);
+  EXPECT_TRUE(j["world"]["light_scale"].is_null());
+  const std::string yaml = ResolvedScenarioToYaml(r);
+  EXPECT_NE(yaml.find("resolved_seeds: [4, 2]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("resolved_scene:"), std::string::npos);
+  // The printed form loads back to the same scenario (minus the resolved_* extras).
+  YAML::Node node = YAML::Load(yaml);
+  node.remove("resolved_scene");
+  node.remove("resolved_seeds");
+  const ResolvedScenario again = ScenarioFromNode(node, "again", ".");
+  EXPECT_EQ(ResolvedScenarioToJson(again)["resolved"], j["resolved"]);
+}
+
+TEST(ScenarioTest, DocsTableIsGeneratedFromTheCode) {
+  const std::string docs = ReadFile(FFDTB_SOURCE_DIR "/docs/scenarios.md");
+  EXPECT_NE(docs.find(ScenarioMarkdownTable()), std::string::npos)
+      << "docs/scenarios.md is out of date; paste `ffdtb check --keys`";
+}
+
+}  // namespace
+}  // namespace ffd::eval
