@@ -13,7 +13,7 @@ namespace ffd::eval {
 namespace {
 
 constexpr int kWidth = 640, kHeight = 420;
-constexpr int kLeft = 70, kRight = 20, kTop = 40, kBottom = 70;
+constexpr int kLeft = 70, kRight = 20, kTop = 60, kBottom = 70;
 
 bool ParseAll(const std::vector<std::string>& text, std::vector<double>* out) {
   for (const auto& t : text) {
@@ -81,8 +81,8 @@ std::string RenderMetricPlot(const PlotSeries& s) {
     Text(img, label, {px(xs[i]) - 4 * static_cast<int>(label.size()), kTop + plot_h + 22});
   }
   Text(img, s.x_label, {kLeft, kHeight - 18}, 0.5);
-  Text(img, s.y_label, {8, kTop - 12}, 0.5);
-  Text(img, s.title, {kLeft, 24}, 0.55, {0, 0, 0});
+  Text(img, s.y_label, {8, kTop - 14}, 0.5);
+  Text(img, s.title, {8, 22}, 0.55, {0, 0, 0});
 
   // Band (defined points, in x order), then line and markers.
   std::vector<size_t> order;

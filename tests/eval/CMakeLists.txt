@@ -26,4 +26,7 @@ if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
             regress_test.cc run_outputs_test.cc fake_episode.cc
     LIBS ffd_eval
     LABELS unit)
+  ffdtb_add_gtest(eval_cli_scenario_test SOURCES cli_scenario_test.cc LABELS unit)
+  target_compile_definitions(eval_cli_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_cli_scenario_test ffdtb)
 endif()
