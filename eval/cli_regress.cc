@@ -6,6 +6,7 @@
 #include "eval/cli.h"
 #include "eval/coco_io.h"
 #include "eval/episode_adapter.h"
+#include "eval/output_paths.h"
 #include "eval/regress.h"
 
 namespace ffd::eval {
@@ -19,8 +20,9 @@ struct RegressArgs {
 
 void RunRegress(const RegressArgs& args) {
   const Suite suite = LoadSuite(ResolveAssetPath(args.suite));
-  const std::string baseline_path =
-      args.baseline.empty() ? AssetsDir() + "/baselines/" + suite.name + ".json" : args.baseline;
+  const std::string baseline_path = args.baseline.empty()
+                                        ? SafeJoin(AssetsDir() + "/baselines", suite.name + ".json")
+                                        : args.baseline;
   nlohmann::json baseline;
   if (!args.update) baseline = ReadBaseline(baseline_path);  // fail before running anything
   const auto results = RunSuite(suite, MakeEpisodeFn(), args.jobs);
