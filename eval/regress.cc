@@ -167,6 +167,8 @@ GateReport CompareToBaseline(const Suite& suite,
                              const std::vector<std::pair<std::string, ScenarioTally>>& results,
                              const json& baseline) {
   GateReport report;
+  ScenarioTally base_total, cand_total;  // over the scenarios both sides have
+  int compared = 0;
   if (!baseline.is_object() || !baseline.contains("scenarios") ||
       !baseline["scenarios"].is_object())
     throw std::runtime_error("baseline: expected {\"scenarios\": {NAME: {...}}}");
@@ -180,12 +182,26 @@ GateReport CompareToBaseline(const Suite& suite,
       continue;
     }
     const ScenarioTally base = TallyFromJson(baseline["scenarios"][name], "baseline " + name);
+    ++compared;
+    for (auto [total, t] : {std::pair{&base_total, &base}, std::pair{&cand_total, &cand}}) {
+      total->attempts += t->attempts;
+      total->successes += t->successes;
+      total->picked += t->picked;
+      total->target_fruit += t->target_fruit;
+    }
     report.rows.push_back(CountRow(name, "success", base.successes, base.attempts, cand.successes,
                                    cand.attempts, suite.alpha));
     report.rows.push_back(CountRow(name, "picked", base.picked, base.target_fruit, cand.picked,
                                    cand.target_fruit, suite.alpha));
     report.rows.push_back(ApRow(name, "AP", base.ap, cand.ap, suite.ap_margin));
     report.rows.push_back(ApRow(name, "AP_S", base.ap_s, cand.ap_s, suite.ap_margin));
+  }
+  // Pooled counts: more power than any one short scenario (docs/scenarios.md).
+  if (compared >= 2) {
+    report.rows.push_back(CountRow("(all)", "success", base_total.successes, base_total.attempts,
+                                   cand_total.successes, cand_total.attempts, suite.alpha));
+    report.rows.push_back(CountRow("(all)", "picked", base_total.picked, base_total.target_fruit,
+                                   cand_total.picked, cand_total.target_fruit, suite.alpha));
   }
   for (const auto& [name, entry] : baseline["scenarios"].items()) {
     bool present = false;

@@ -3,6 +3,7 @@
 //   - grasp success (successful attempts / attempts) or the picked rate (fruit picked / target
 //     fruit) is lower than the baseline's by more than chance explains: one-sided Fisher exact
 //     test on the counts (eval/stats.h), p < alpha (default 0.05);
+//     The same test runs on the counts pooled over the suite's scenarios (row "(all)").
 //   - in-loop AP or AP_S (paper sizes) is lower than the baseline's by more than ap_margin
 //     (default 0.05, absolute).
 // Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file).

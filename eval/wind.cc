@@ -1,5 +1,6 @@
 #include "eval/wind.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -41,10 +42,15 @@ std::array<double, 3> WindProcess::Velocity(double t) {
   const double dir = params_.direction_deg * M_PI / 180;
   double wx = params_.mean_speed * std::cos(dir), wy = params_.mean_speed * std::sin(dir);
   const size_t k = static_cast<size_t>(t / kStep);
+  if (k + 1 >= turbulence_.size()) ExtendTo(t + kStep);  // guards rounding of t / kStep
   const double f = t / kStep - k;
   wx += (1 - f) * turbulence_[k][0] + f * turbulence_[k + 1][0];
   wy += (1 - f) * turbulence_[k][1] + f * turbulence_[k + 1][1];
-  for (const Gust& g : gusts_) {
+  // Only gusts that started within one duration before t can blow now (gusts_ is in start order).
+  auto first = std::lower_bound(gusts_.begin(), gusts_.end(), t - params_.gust_duration,
+                                [](const Gust& g, double start) { return g.start < start; });
+  for (auto it = first; it != gusts_.end() && it->start <= t; ++it) {
+    const Gust& g = *it;
     const double s = (t - g.start) / params_.gust_duration;
     if (s < 0 || s > 1) continue;
     const double speed = 0.5 * params_.gust_speed * (1 - std::cos(2 * M_PI * s));

@@ -54,7 +54,7 @@ TEST_F(RegressTest, SuiteLoadsWithDefaults) {
 TEST_F(RegressTest, UnchangedBuildPasses) {
   const GateReport report = Gate({});
   EXPECT_FALSE(report.failed) << FormatGateReport(report);
-  EXPECT_EQ(report.rows.size(), 8u);  // 2 scenarios x (success, picked, AP, AP_S)
+  EXPECT_EQ(report.rows.size(), 10u);  // 2 scenarios x (success, picked, AP, AP_S) + 2 pooled
 }
 
 TEST_F(RegressTest, HalvedGraspSuccessFailsTheGate) {

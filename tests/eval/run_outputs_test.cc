@@ -110,5 +110,15 @@ TEST_F(RunOutputsTest, ExceptionsAndBadRecordsAreCountedAsStatuses) {
   EXPECT_EQ(a.statuses.at("unstable"), 1);
 }
 
+TEST(EpisodeSummaryTest, AnEmptyGroupHasUndefinedMetricsNotAnError) {
+  const EpisodeAggregate a = Aggregate(std::vector<EpisodeRecord>{});
+  EXPECT_EQ(a.episodes, 0);
+  EXPECT_EQ(a.ap_paper.ap, -1);
+  EXPECT_EQ(a.time_per_pick, -1);
+  EXPECT_EQ(a.success_ci.lo, 0);
+  EXPECT_EQ(a.success_ci.hi, 1);
+  EXPECT_FALSE(FormatSummaryTable(a).empty());
+}
+
 }  // namespace
 }  // namespace ffd::eval

@@ -1,7 +1,7 @@
-# CI: one short orchard pick, two episodes, fixed scene.
+# CI: a short orchard pick, 4 episodes x 3 fruit (12 attempts), one fixed scene.
 version: 1
 name: orchard_short
 scene: {type: orchard, seed: 0, overrides: ["orchard.rows=1", "orchard.trees_per_row=2", "fruit.max_pickable=20"]}
 detector: {name: ffd}
-task: {target_fruit: 1, time_limit: 45}
-episodes: {seeds: [0, 1]}
+task: {target_fruit: 3, time_limit: 90}
+episodes: {seeds: [0, 1, 2, 3]}
