@@ -40,6 +40,12 @@ void AddDetectorBench(CLI::App& bench);
 // Episode runner (issue 7): with scenes/, detector/, controller/ and OpenCV.
 void AddEpisodeCommand(CLI::App& app);
 
+// Scenarios, sweeps and the regression gate (issue 8), with scenes/, controller/ and OpenCV.
+void AddCheckCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
+void AddRegressCommand(CLI::App& app);
+
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
 

@@ -39,3 +39,15 @@ if(TARGET ffd_vehicle_io AND TARGET ffd_scenes AND TARGET ffd_detector)
     LIBS ffd_eval
     LABELS render slow)
 endif()
+
+# Scenarios, sweeps and the regression gate (issue 8); fake_episode.cc is a plumbing fixture only.
+if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
+  ffdtb_add_gtest(eval_scenario_test
+    SOURCES scenario_test.cc sensor_effects_test.cc wind_test.cc stats_test.cc sweep_test.cc
+            regress_test.cc run_outputs_test.cc fake_episode.cc
+    LIBS ffd_eval
+    LABELS unit)
+  ffdtb_add_gtest(eval_cli_scenario_test SOURCES cli_scenario_test.cc LABELS unit)
+  target_compile_definitions(eval_cli_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_cli_scenario_test ffdtb)
+endif()
