@@ -63,6 +63,7 @@ void Validate(const EpisodeConfig& c) {
 }
 
 scenes::SceneSpec SpecFor(const EpisodeConfig& c) {
+  if (c.scene_spec) return *c.scene_spec;
   const std::string ext = std::filesystem::path(c.scene).extension().string();
   scenes::SceneSpec spec = (ext == ".yaml" || ext == ".yml") ? scenes::LoadSceneSpec(c.scene)
                                                              : scenes::DefaultSpec(c.scene);

@@ -19,6 +19,7 @@
 #include "controller/odometry_error_model.h"
 #include "controller/outcome.h"
 #include "detector/registry.h"
+#include "scenes/scene_spec.h"
 #include "sim/world_state.h"
 
 namespace ffd::eval {
@@ -39,6 +40,9 @@ struct EpisodeConfig {
   // generated with `seed`, then `scene_overrides` ("key.sub=value", as `ffdtb scene spec --set`).
   std::string scene = "orchard";
   std::vector<std::string> scene_overrides;
+  // A resolved scene spec (scenarios resolve theirs); when set, `scene` and `scene_overrides`
+  // are not read.
+  std::optional<scenes::SceneSpec> scene_spec;
   std::uint64_t seed = 0;  // scene seed; odometry and every other stream derive from it
   int spawn = 0;           // index into SceneInfo::spawn: where the vehicle starts, hovering
 

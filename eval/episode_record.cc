@@ -32,7 +32,7 @@ void ValidateEpisodeRecord(const EpisodeRecord& r) {
     throw std::invalid_argument("episode " + std::to_string(r.seed) + ": status '" + r.status +
                                 "' is not one of ok, exception, unstable, nan");
   for (size_t i = 0; i < r.attempts.size(); ++i) {
-    const AttemptRecord& a = r.attempts[i];
+    const AttemptSummary& a = r.attempts[i];
     const std::string where = "episode " + std::to_string(r.seed) + " attempt " + std::to_string(i);
     if (!controller::OutcomeFromName(a.outcome))
       throw std::invalid_argument(where + ": unknown outcome '" + a.outcome + "'");

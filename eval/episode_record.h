@@ -22,7 +22,7 @@ struct ResolvedScenario;
 // episode, never the run).
 const std::vector<std::string>& EpisodeStatuses();  // ok, exception, unstable, nan
 
-struct AttemptRecord {
+struct AttemptSummary {
   std::string outcome;    // a controller::OutcomeName ("success", "missed_grasp", ...)
   bool success = false;   // fruit carried and released over the bin
   bool picked = false;    // fruit detached from its stem (may have been dropped later)
@@ -47,7 +47,7 @@ struct EpisodeRecord {
   int64_t target_fruit = 0;                   // fruit asked for
   double sim_time = 0;                        // s simulated
   int64_t image_width = 0, image_height = 0;  // pixels of the onboard camera
-  std::vector<AttemptRecord> attempts;
+  std::vector<AttemptSummary> attempts;
   std::vector<FrameRecord> frames;
   std::vector<double> detector_latency_ms;      // per detector call
   std::map<std::string, double> stage_seconds;  // wall s per loop stage (step, render, ...)

@@ -67,7 +67,7 @@ EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes) {
     a.target_fruit += r->target_fruit;
     a.frames += static_cast<int64_t>(r->frames.size());
     a.sim_time += r->sim_time;
-    for (const AttemptRecord& at : r->attempts) {
+    for (const AttemptSummary& at : r->attempts) {
       ++a.attempts;
       ++a.outcomes[at.outcome];
       a.successes += at.success;

@@ -101,7 +101,8 @@ PackedImages ReadPackedImages(const std::string& path) {
   std::uint64_t length = 0;
   for (int i = 0; i < 8; ++i) length |= static_cast<std::uint64_t>(le[i]) << (8 * i);
   const auto size = std::filesystem::file_size(path);
-  if (!in || length > size - 8) throw std::runtime_error("packed dataset: '" + path + "' is truncated or not safetensors");
+  if (!in || length > size - 8)
+    throw std::runtime_error("packed dataset: '" + path + "' is truncated or not safetensors");
   std::string text(length, '\0');
   in.read(text.data(), static_cast<std::streamsize>(length));
   nlohmann::json header;
@@ -120,7 +121,8 @@ PackedImages ReadPackedImages(const std::string& path) {
   if (images.at("dtype") != "U8" || shape.size() != 4 || shape[3] != 3 || offsets.size() != 2 ||
       offsets[1] - offsets[0] != static_cast<std::uint64_t>(shape[0] * shape[1] * shape[2] * 3) ||
       8 + length + offsets[1] > size) {
-    throw std::runtime_error("packed dataset: '" + path + "': images must be U8 [N, H, W, 3] inside the file");
+    throw std::runtime_error("packed dataset: '" + path +
+                             "': images must be U8 [N, H, W, 3] inside the file");
   }
   PackedImages out;
   out.count = static_cast<int>(shape[0]);

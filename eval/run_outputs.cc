@@ -98,7 +98,7 @@ std::string AttemptsJsonl(const std::vector<EpisodeRecord>& episodes) {
   std::string out;
   for (const EpisodeRecord& r : episodes)
     for (size_t i = 0; i < r.attempts.size(); ++i) {
-      const AttemptRecord& a = r.attempts[i];
+      const AttemptSummary& a = r.attempts[i];
       out += json({{"episode_seed", r.seed},
                    {"attempt", i},
                    {"outcome", a.outcome},

@@ -61,7 +61,7 @@ GroupMetrics ComputeGroupMetrics(const std::vector<const EpisodeRecord*>& episod
   GroupMetrics g;
   g.episodes = static_cast<int64_t>(episodes.size());
   for (const EpisodeRecord* e : episodes)
-    for (const AttemptRecord& a : e->attempts) {
+    for (const AttemptSummary& a : e->attempts) {
       ++g.attempts;
       g.successes += a.success;
     }

@@ -39,19 +39,20 @@ namespace {
 using namespace ffd::detector;
 
 int Usage() {
-  std::fprintf(stderr,
-               "usage: ffd_train train CONFIG [key=value ...]\n"
-               "       ffd_train summary [CONFIG] [key=value ...]\n"
-               "       ffd_train bench [CONFIG] [key=value ...]\n"
-               "       ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] "
-               "[iterations=N]\n"
-               "       ffd_train init-weights OUT [CONFIG] [key=value ...]\n"
-               "       ffd_train reference WEIGHTS OUT [batch=N]\n"
-               "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
-               "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
-               "       ffd_train predict WEIGHTS DATA OUT.json [score_threshold=0.05] [max_dets=100]"
-               " [device=cuda] [batch=16]\n"
-               "       ffd_train config\n");
+  std::fprintf(
+      stderr,
+      "usage: ffd_train train CONFIG [key=value ...]\n"
+      "       ffd_train summary [CONFIG] [key=value ...]\n"
+      "       ffd_train bench [CONFIG] [key=value ...]\n"
+      "       ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] "
+      "[iterations=N]\n"
+      "       ffd_train init-weights OUT [CONFIG] [key=value ...]\n"
+      "       ffd_train reference WEIGHTS OUT [batch=N]\n"
+      "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
+      "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
+      "       ffd_train predict WEIGHTS DATA OUT.json [score_threshold=0.05] [max_dets=100]"
+      " [device=cuda] [batch=16]\n"
+      "       ffd_train config\n");
   return 2;
 }
 

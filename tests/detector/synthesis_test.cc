@@ -74,8 +74,8 @@ TEST(SynthesisTest, AugmentedSynthesizedScenesKeepBoxesOnTheirMasks) {
   size_t checked = 0;
   for (int k = 0; k < 8; ++k) {
     SynthesizedScene scene = SynthesizeScene(bases.images[k % bases.size()], sources, options, rng);
-    const Sample a = Augment({scene.image, scene.instance_map, scene.boxes, scene.instance_ids},
-                             augment, rng);
+    const Sample a =
+        Augment({scene.image, scene.instance_map, scene.boxes, scene.instance_ids}, augment, rng);
     for (size_t i = 0; i < a.boxes.size(); ++i) {
       const torch::Tensor mask = a.instance_map.eq(a.instance_ids[i]);
       const torch::Tensor ys = mask.any(1).nonzero(), xs = mask.any(0).nonzero();

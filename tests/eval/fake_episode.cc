@@ -19,7 +19,7 @@ EpisodeFn MakeFakeEpisodeFn(const FakeEpisodeParams& p) {
         0.0, p.success_probability - p.noise_penalty * scenario.scenario.sensor.gaussian_noise);
     double t = 0;
     for (int64_t i = 0; i < r.target_fruit; ++i) {
-      AttemptRecord a;
+      AttemptSummary a;
       a.start_time = t;
       a.duration = 8 + rng.Uniform(0, 4);
       t += a.duration;
