@@ -43,4 +43,19 @@ std::vector<Detection> ClipToImage(std::vector<Detection> detections, int width,
   return out;
 }
 
+std::vector<Detection> ToImagePixels(std::vector<Detection> detections, int input_width,
+                                     int input_height, int width, int height) {
+  if (input_width != width || input_height != height) {
+    const float sx = static_cast<float>(width) / static_cast<float>(input_width);
+    const float sy = static_cast<float>(height) / static_cast<float>(input_height);
+    for (Detection& d : detections) {
+      d.box.x0 *= sx;
+      d.box.x1 *= sx;
+      d.box.y0 *= sy;
+      d.box.y1 *= sy;
+    }
+  }
+  return ClipToImage(std::move(detections), width, height);
+}
+
 }  // namespace ffd::detector

@@ -58,6 +58,10 @@ class Detector {
 
 // Clips every box to [0, width] x [0, height] and drops boxes left without area.
 std::vector<Detection> ClipToImage(std::vector<Detection> detections, int width, int height);
+// Boxes found on a network input of input_width x input_height back in pixels of the caller's
+// width x height image (scaled when the sizes differ), clipped to it.
+std::vector<Detection> ToImagePixels(std::vector<Detection> detections, int input_width,
+                                     int input_height, int width, int height);
 
 }  // namespace ffd::detector
 

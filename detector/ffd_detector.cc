@@ -80,17 +80,8 @@ std::vector<Detection> FfdDetector::DetectImpl(const Image& image) {
   }
   const ModelOutput output = impl_->model->forward(input);
   std::vector<Detection> detections = DecodeDetections(output, layout, score_threshold_).at(0);
-  if (resize) {
-    const float sx = static_cast<float>(image.width) / static_cast<float>(layout.image_width);
-    const float sy = static_cast<float>(image.height) / static_cast<float>(layout.image_height);
-    for (Detection& d : detections) {
-      d.box.x0 *= sx;
-      d.box.x1 *= sx;
-      d.box.y0 *= sy;
-      d.box.y1 *= sy;
-    }
-  }
-  return ClipToImage(std::move(detections), image.width, image.height);
+  return ToImagePixels(std::move(detections), layout.image_width, layout.image_height, image.width,
+                       image.height);
 }
 
 void WriteUntrainedFfdWeights(const std::string& path, uint64_t seed, const ModelConfig& config) {

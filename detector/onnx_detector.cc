@@ -227,17 +227,8 @@ std::vector<Detection> OnnxDetector::DetectImpl(const Image& image) {
   if (config_.layout != OutputLayout::kFfd && config_.nms_iou > 0) {
     detections = SuppressOverlaps(std::move(detections), config_.nms_iou);
   }
-  if (resize) {
-    const float sx = static_cast<float>(image.width) / static_cast<float>(impl_->width);
-    const float sy = static_cast<float>(image.height) / static_cast<float>(impl_->height);
-    for (Detection& d : detections) {
-      d.box.x0 *= sx;
-      d.box.x1 *= sx;
-      d.box.y0 *= sy;
-      d.box.y1 *= sy;
-    }
-  }
-  return ClipToImage(std::move(detections), image.width, image.height);
+  return ToImagePixels(std::move(detections), impl_->width, impl_->height, image.width,
+                       image.height);
 }
 
 }  // namespace ffd::detector

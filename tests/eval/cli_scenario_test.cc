@@ -7,25 +7,14 @@
 #include <fstream>
 #include <string>
 
+#include "tests/eval/run_tool.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunTool(const std::string& args) {
-  const std::string command = std::string(FFDTB_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using ffd::eval::testing::Result;
+using ffd::eval::testing::RunTool;
 
 class CliScenarioTest : public ::testing::Test {
  protected:
