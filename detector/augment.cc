@@ -1,7 +1,9 @@
 #include "detector/augment.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace ffd::detector {
 namespace {
@@ -115,17 +117,33 @@ Sample WarpSample(const Sample& sample, const Affine& forward) {
                            .to(torch::kInt16)
                            .contiguous();
   }
+  // Tight boxes of every instance in the warped map, in one pass over its pixels.
+  std::vector<std::array<int64_t, 4>> extent;  // per id: x0, y0, x1, y1 (exclusive)
+  if (out.instance_map.defined()) {
+    int max_id = 0;
+    for (int id : sample.instance_ids) max_id = std::max(max_id, id);
+    extent.assign(static_cast<size_t>(max_id) + 1, {w, h, 0, 0});
+    const int16_t* map = out.instance_map.data_ptr<int16_t>();
+    for (int64_t y = 0; y < h; ++y) {
+      for (int64_t x = 0; x < w; ++x) {
+        const int id = map[y * w + x];
+        if (id <= 0 || id > max_id) continue;
+        auto& e = extent[static_cast<size_t>(id)];
+        e[0] = std::min(e[0], x);
+        e[1] = std::min(e[1], y);
+        e[2] = std::max(e[2], x + 1);
+        e[3] = std::max(e[3], y + 1);
+      }
+    }
+  }
   for (size_t k = 0; k < sample.boxes.size(); ++k) {
     const int id = k < sample.instance_ids.size() ? sample.instance_ids[k] : 0;
     Box b;
     if (out.instance_map.defined() && id > 0) {
-      const torch::Tensor mask = out.instance_map.eq(id);
-      const torch::Tensor rows = mask.any(1).nonzero(), cols = mask.any(0).nonzero();
-      if (rows.numel() == 0) continue;
-      b = {static_cast<float>(cols.min().item<int64_t>()),
-           static_cast<float>(rows.min().item<int64_t>()),
-           static_cast<float>(cols.max().item<int64_t>() + 1),
-           static_cast<float>(rows.max().item<int64_t>() + 1)};
+      const auto& e = extent[static_cast<size_t>(id)];
+      if (e[2] <= e[0]) continue;  // the instance left the image
+      b = {static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2]),
+           static_cast<float>(e[3])};
     } else {
       const Box& s = sample.boxes[k];
       double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;

@@ -1,5 +1,6 @@
 #include "detector/config.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -153,6 +154,14 @@ std::vector<int> ModelConfig::StageStrides() const {
   return strides;
 }
 
+ModelConfig::StageSampling ModelConfig::Sampling(size_t stage) const {
+  const int stride = StageStrides().at(stage);
+  StageSampling sampling;
+  sampling.conv_stride = downsample == "conv" ? std::min(stride, 2) : 1;
+  sampling.pool = stride / sampling.conv_stride;
+  return sampling;
+}
+
 QueryLayout ModelConfig::Layout() const {
   QueryLayout layout;
   layout.image_width = image_width;
@@ -190,6 +199,8 @@ void ModelConfig::Validate() const {
   Require(ccgc_expansion >= 1, "model.ccgc_expansion", ">= 1", std::to_string(ccgc_expansion));
   Require(ccgc_gate == "sigmoid" || ccgc_gate == "softmax", "model.ccgc_gate", "sigmoid or softmax",
           ccgc_gate);
+  Require(downsample == "conv" || downsample == "pool", "model.downsample", "conv or pool",
+          downsample);
   Require(box_ffn_layers >= 1, "model.box_ffn_layers", ">= 1", std::to_string(box_ffn_layers));
 }
 
@@ -197,6 +208,7 @@ void TrainConfig::Validate() const {
   Require(version == 1, "version", "1", std::to_string(version));
   Require(epochs >= 1, "epochs", ">= 1", std::to_string(epochs));
   Require(max_iterations >= 0, "max_iterations", ">= 0", std::to_string(max_iterations));
+  Require(time_budget_s >= 0, "time_budget_s", ">= 0", std::to_string(time_budget_s));
   Require(batch_size >= 1, "batch_size", ">= 1", std::to_string(batch_size));
   Require(lr > 0, "lr", "> 0", Format(lr));
   Require(min_lr >= 0 && min_lr <= lr, "min_lr", "in [0, lr]", Format(min_lr));
@@ -289,6 +301,11 @@ ModelConfig ModelConfigFromKeyValues(const KeyValues& kv, const std::string& sou
         ApplyOne(k, v, source + ": key '" + k + "'", &config, nullptr);
         present = true;
       }
+    }
+    // Files written before model.downsample existed pooled after every stage.
+    if (!present && key == "model.downsample") {
+      config.downsample = "pool";
+      present = true;
     }
     if (!present) throw std::invalid_argument(source + ": missing config key '" + key + "'");
   }

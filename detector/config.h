@@ -29,10 +29,22 @@ struct ModelConfig {
   int ccgc_expansion = 2;             // r
   std::string ccgc_gate = "sigmoid";  // sigmoid | softmax (ablation)
   int box_ffn_layers = 3;             // FFN_b depth (FFN_c has one layer)
+  // Where each stage downsamples. "conv": its first 3x3 conv is strided, so every stage runs at
+  // its output resolution (the paper's "each operating at a stride of 2"; 0.53 GMAC at 320x256).
+  // "pool": VGG's max-pool after the stage's convs, which run at the input resolution (2.1 GMAC);
+  // weights files written before this key existed are "pool".
+  std::string downsample = "conv";
 
-  // Per-stage max-pool stride: 2 everywhere for 32 px tiles; the final stage's stride changes to 1
+  // Per-stage total stride: 2 everywhere for 32 px tiles; the final stage's stride changes to 1
   // (16 px) or 4 (64 px), as in the paper's tile-size ablation.
   std::vector<int> StageStrides() const;
+  // How stage s reaches its stride: the first conv's stride and the max-pool after the convs
+  // (1: none); their product is StageStrides()[s].
+  struct StageSampling {
+    int conv_stride = 1;
+    int pool = 1;
+  };
+  StageSampling Sampling(size_t stage) const;
   QueryLayout Layout() const;
   // Throws std::invalid_argument naming the key and the valid range.
   void Validate() const;
@@ -51,6 +63,7 @@ struct ModelConfig {
     v("model.ccgc_expansion", ccgc_expansion);
     v("model.ccgc_gate", ccgc_gate);
     v("model.box_ffn_layers", box_ffn_layers);
+    v("model.downsample", downsample);
   }
 };
 
@@ -61,6 +74,10 @@ struct TrainConfig {
   std::string out_dir = "runs/ffd";  // checkpoints, final weights, log
   int epochs = 1000;
   int max_iterations = 0;  // > 0: stop after this many iterations (overrides epochs)
+  // > 0 (fresh runs, max_iterations = 0): after 30 iterations the run fixes its length to what
+  // fits this many seconds at the rate measured so far, prints it and saves it as
+  // train.max_iterations in the weights, so the run can be repeated with that max_iterations.
+  int time_budget_s = 0;
   int batch_size = 8;
   double lr = 1e-3;
   double min_lr = 0.0;  // cosine annealing floor
@@ -97,6 +114,7 @@ struct TrainConfig {
     v("out_dir", out_dir);
     v("epochs", epochs);
     v("max_iterations", max_iterations);
+    v("time_budget_s", time_budget_s);
     v("batch_size", batch_size);
     v("lr", lr);
     v("min_lr", min_lr);

@@ -23,20 +23,22 @@ torch::nn::Conv2d Conv1x1(int64_t in, int64_t out) {
 
 FfdModelImpl::FfdModelImpl(const ModelConfig& config) : config_(config) {
   config_.Validate();
-  const std::vector<int> strides = config_.StageStrides();
   stages_ = register_module("backbone", torch::nn::ModuleList());
   int64_t in = 3;
   for (size_t s = 0; s < config_.backbone_layers.size(); ++s) {
     torch::nn::Sequential stage;
     const int64_t out = config_.backbone_channels[s];
+    const ModelConfig::StageSampling sampling = config_.Sampling(s);
     for (int l = 0; l < config_.backbone_layers[s]; ++l) {
-      stage->push_back(
-          torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 3).padding(1).bias(false)));
+      stage->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 3)
+                                             .stride(l == 0 ? sampling.conv_stride : 1)
+                                             .padding(1)
+                                             .bias(false)));
       stage->push_back(torch::nn::BatchNorm2d(out));
       stage->push_back(torch::nn::ReLU());
       in = out;
     }
-    if (strides[s] > 1) stage->push_back(torch::nn::MaxPool2d(strides[s]));
+    if (sampling.pool > 1) stage->push_back(torch::nn::MaxPool2d(sampling.pool));
     stages_->push_back(stage);
   }
   const int64_t d = config_.query_dim;
@@ -106,12 +108,12 @@ std::string FfdModelImpl::Summary() {
   torch::NoGradGuard no_grad;
   torch::Tensor t = torch::zeros({1, 3, config_.image_height, config_.image_width});
   os << "  input                                   " << ShapeString(t) << "\n";
-  const std::vector<int> strides = config_.StageStrides();
   for (size_t s = 0; s < stages_->size(); ++s) {
     t = stages_[s]->as<torch::nn::Sequential>()->forward(t);
+    const ModelConfig::StageSampling sampling = config_.Sampling(s);
     char line[160];
-    std::snprintf(line, sizeof(line), "  backbone.%zu  %d x conv3x3-BN-ReLU, pool %d   ", s,
-                  config_.backbone_layers[s], strides[s]);
+    std::snprintf(line, sizeof(line), "  backbone.%zu  %d x conv3x3-BN-ReLU, stride %d, pool %d ",
+                  s, config_.backbone_layers[s], sampling.conv_stride, sampling.pool);
     os << line << ShapeString(t) << "  params " << CountParameters(*stages_[s]) << "\n";
   }
   t = to_queries_->forward(t);

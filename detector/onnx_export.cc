@@ -58,14 +58,16 @@ class GraphBuilder {
   }
   // Conv with weight [out, in / group, k, k] and bias [out].
   std::string Conv(const std::string& x, const std::string& name, std::vector<float> weight,
-                   std::vector<float> bias, int64_t out, int64_t in, int64_t k, int64_t group = 1) {
+                   std::vector<float> bias, int64_t out, int64_t in, int64_t k, int64_t group = 1,
+                   int64_t stride = 1) {
     const std::string w = Const(name + ".weight", {out, in / group, k, k}, std::move(weight));
     const std::string b = Const(name + ".bias", {out}, std::move(bias));
     const int64_t pad = k / 2;
-    return Op("Conv", {x, w, b},
-              {Attribute::Ints("kernel_shape", {k, k}),
-               Attribute::Ints("pads", {pad, pad, pad, pad}), Attribute::Ints("strides", {1, 1}),
-               Attribute::Ints("dilations", {1, 1}), Attribute::Int("group", group)});
+    return Op(
+        "Conv", {x, w, b},
+        {Attribute::Ints("kernel_shape", {k, k}), Attribute::Ints("pads", {pad, pad, pad, pad}),
+         Attribute::Ints("strides", {stride, stride}), Attribute::Ints("dilations", {1, 1}),
+         Attribute::Int("group", group)});
   }
   onnx::Model& model() { return model_; }
 
@@ -119,10 +121,10 @@ class FfdExporter {
 
   // conv3x3 (no bias) + BN folded: w' = w * gamma / sqrt(var + eps), b' = beta - mean * that.
   std::string Backbone(std::string x) {
-    const std::vector<int> strides = config_.StageStrides();
     int64_t in = 3;
     for (size_t s = 0; s < config_.backbone_layers.size(); ++s) {
       const int64_t out = config_.backbone_channels[s];
+      const ModelConfig::StageSampling sampling = config_.Sampling(s);
       for (int l = 0; l < config_.backbone_layers[s]; ++l) {
         const std::string conv = "backbone." + std::to_string(s) + "." + std::to_string(3 * l);
         const std::string bn = "backbone." + std::to_string(s) + "." + std::to_string(3 * l + 1);
@@ -139,13 +141,14 @@ class FfdExporter {
           }
           b[o] = static_cast<float>(beta[o] - mean[o] * scale);
         }
-        x = g_.Op("Relu", {g_.Conv(x, conv, std::move(w), std::move(b), out, in, 3)});
+        x = g_.Op("Relu", {g_.Conv(x, conv, std::move(w), std::move(b), out, in, 3, 1,
+                                   l == 0 ? sampling.conv_stride : 1)});
         in = out;
       }
-      if (strides[s] > 1) {
+      if (sampling.pool > 1) {
         x = g_.Op("MaxPool", {x},
-                  {Attribute::Ints("kernel_shape", {strides[s], strides[s]}),
-                   Attribute::Ints("strides", {strides[s], strides[s]}),
+                  {Attribute::Ints("kernel_shape", {sampling.pool, sampling.pool}),
+                   Attribute::Ints("strides", {sampling.pool, sampling.pool}),
                    Attribute::Ints("pads", {0, 0, 0, 0})});
       }
     }

@@ -4,11 +4,13 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "detector/config.h"
 #include "detector/dataset.h"
@@ -105,6 +107,57 @@ void RunTrainCommand(const std::vector<std::string>& args) {
                                 train.synthesis_bases.empty() ? nullptr : &bases);
   std::printf("done: %lld iterations, val AP50 %.4f, weights %s/ffd.safetensors\n",
               static_cast<long long>(trainer.iteration()), ap, train.out_dir.c_str());
+}
+
+void RunBenchDataCommand(const std::vector<std::string>& args) {
+  TuneAllocatorForTraining();
+  int samples = 200;
+  std::vector<std::string> config_args;
+  for (const std::string& a : args) {
+    if (a.rfind("samples=", 0) == 0) {
+      samples = std::stoi(a.substr(8));
+      if (samples < 1) throw std::invalid_argument("bench-data: samples must be >= 1, got " + a);
+    } else {
+      config_args.push_back(a);
+    }
+  }
+  ModelConfig model;
+  TrainConfig train;
+  ApplyConfigArgs(config_args, &model, &train);
+  if (train.train_data.empty()) throw std::invalid_argument("bench-data: train_data is not set");
+  const PackedDataset data = LoadPackedList(train.train_data);
+  PackedDataset bases;
+  if (!train.synthesis_bases.empty()) bases = LoadPackedList(train.synthesis_bases);
+  if (train.threads > 0) torch::set_num_threads(train.threads);
+  const int threads = train.data_threads > 0
+                          ? train.data_threads
+                          : static_cast<int>(std::min<unsigned>(
+                                8, std::max(1u, std::thread::hardware_concurrency())));
+  using Clock = std::chrono::steady_clock;
+  auto ms_per_sample = [&](double synthesis_p, int thread_count) {
+    TrainConfig t = train;
+    t.synthesis_p = synthesis_p;
+    const PackedDataset* b = bases.size() > 0 ? &bases : nullptr;
+    const auto start = Clock::now();
+    ParallelFor(static_cast<size_t>(samples), thread_count, [&](size_t k) {
+      PrepareTrainingSample(t, data, b, static_cast<int64_t>(k) % data.size(), 0, k);
+    });
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count() / samples;
+  };
+  std::printf(
+      "bench-data: %lld images %dx%d, %lld synthesis bases, %d samples, %u CPUs, torch "
+      "threads %d\n",
+      static_cast<long long>(data.size()), data.Width(), data.Height(),
+      static_cast<long long>(bases.size()), samples, std::thread::hardware_concurrency(),
+      torch::get_num_threads());
+  std::printf("  1 thread, dataset image + augmentation: %7.2f ms/sample\n", ms_per_sample(0, 1));
+  if (bases.size() > 0) {
+    std::printf("  1 thread, synthesized + augmentation:   %7.2f ms/sample\n", ms_per_sample(1, 1));
+  }
+  const double p = bases.size() > 0 ? train.synthesis_p : 0.0;
+  const double ms = ms_per_sample(p, threads);
+  std::printf("  %d threads, synthesis_p %.2f:            %7.2f ms/sample = %.0f samples/s\n",
+              threads, p, ms, 1000.0 / ms);
 }
 
 void RunSynthesizeCommand(const std::string& bases, const std::string& sources,

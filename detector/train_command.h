@@ -23,6 +23,11 @@ void ApplyConfigArgs(const std::vector<std::string>& args, ModelConfig* model, T
 // which are concatenated (e.g. both scene families).
 void RunTrainCommand(const std::vector<std::string>& args);
 
+// Times the training data pipeline (PrepareTrainingSample: synthesis + augmentation) on the
+// config's train_data and synthesis_bases: ms per sample on one thread with synthesis off and on,
+// then samples/s on data_threads threads, as Fit prepares them. `samples=N` sets the count.
+void RunBenchDataCommand(const std::vector<std::string>& args);
+
 // Writes `count` synthesized scenes (occlusion-aware synthesis) from fruit-free `bases` and the
 // instances of `sources` (packed files) to the packed file `out`.
 void RunSynthesizeCommand(const std::string& bases, const std::string& sources,

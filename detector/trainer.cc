@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -25,28 +26,6 @@ constexpr uint64_t kShuffleStream = 2;
 constexpr uint64_t kAugmentStream = 3;
 constexpr uint64_t kSynthesisStream = 5;
 
-// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling one included); the first
-// exception is rethrown after all threads joined.
-void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (size_t k = next++; k < n; k = next++) {
-      try {
-        fn(k);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 constexpr double kPi = 3.14159265358979323846;
 
 using Clock = std::chrono::steady_clock;
@@ -72,6 +51,29 @@ std::string Hms(double seconds) {
 }
 
 }  // namespace
+
+// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling one included); the first
+// exception is rethrown after all threads joined.
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    for (size_t k = next++; k < n; k = next++) {
+      try {
+        fn(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
 
 Trainer::Trainer(const ModelConfig& model, const TrainConfig& train)
     : model_config_(model), train_(train), device_(train.device) {
@@ -182,6 +184,35 @@ bool Trainer::TryResume() {
   return true;
 }
 
+Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data,
+                             const PackedDataset* synthesis_bases, int64_t index, int64_t iteration,
+                             size_t slot) {
+  SynthesisOptions synthesis;
+  synthesis.max_instances = train.synthesis_max_instances;
+  AugmentOptions augment;
+  augment.mirror = train.mirror;
+  augment.colour_p = train.augment_colour_p;
+  augment.rotate_deg = train.augment_rotate_deg;
+  augment.translate_px = train.augment_translate_px;
+  augment.scale = train.augment_scale;
+  // Every sample draws from its own streams, derived from the iteration and its slot in the batch.
+  const uint64_t it = static_cast<uint64_t>(iteration);
+  std::mt19937_64 synth_rng(DeriveSeed(DeriveSeed(train.seed, kSynthesisStream, it), slot, 0));
+  std::mt19937_64 augment_rng(DeriveSeed(DeriveSeed(train.seed, kAugmentStream, it), slot, 0));
+  Sample sample{data.images[index],
+                data.instance_map.defined() ? data.instance_map[index] : torch::Tensor(),
+                data.boxes[index], data.instance_ids[index]};
+  if (synthesis_bases != nullptr && train.synthesis_p > 0 &&
+      static_cast<double>(synth_rng() >> 11) * 0x1.0p-53 < train.synthesis_p) {
+    const int64_t base = static_cast<int64_t>(synth_rng() % synthesis_bases->size());
+    SynthesizedScene scene =
+        SynthesizeScene(synthesis_bases->images[base], data, synthesis, synth_rng);
+    sample = {scene.image, scene.instance_map, std::move(scene.boxes),
+              std::move(scene.instance_ids)};
+  }
+  return Augment(sample, augment, augment_rng);
+}
+
 double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_data,
                     const PackedDataset* synthesis_bases) {
   train_data.Validate();
@@ -205,7 +236,10 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
   }
   const int64_t n = train_data.size();
   const int64_t per_epoch = IterationsPerEpoch(n);
-  const int64_t total = TotalIterations(n);
+  int64_t total = TotalIterations(n);
+  // The run's length under time_budget_s is fixed once, from the rate of its first iterations.
+  const bool budgeted = train_.time_budget_s > 0 && train_.max_iterations == 0;
+  constexpr int64_t kRateIterations = 30;
   const int64_t batch = std::min<int64_t>(train_.batch_size, n);
   const bool tty = isatty(fileno(stderr)) != 0;
   const int data_threads = train_.data_threads > 0
@@ -218,45 +252,18 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
   const int64_t start_iteration = iteration_;
   auto last_print = Clock::now() - std::chrono::hours(1);
   double smoothed = -1.0;
-  while (iteration_ < total) {
-    const int64_t epoch = iteration_ / per_epoch;
-    const int64_t pos = iteration_ % per_epoch;
-    const std::vector<int64_t> order = EpochOrder(n, static_cast<uint64_t>(train_.seed), epoch);
-    std::vector<int64_t> idx(order.begin() + pos * batch, order.begin() + (pos + 1) * batch);
-    // Each sample: a synthesized scene with probability synthesis_p (when bases are given), else
-    // the dataset's; then the augmentation. Every sample draws from its own streams (derived from
-    // the iteration and its place in the batch), so samples are prepared in parallel on
-    // data_threads threads and the batch does not depend on the thread count.
-    SynthesisOptions synthesis;
-    synthesis.max_instances = train_.synthesis_max_instances;
-    AugmentOptions augment;
-    augment.mirror = train_.mirror;
-    augment.colour_p = train_.augment_colour_p;
-    augment.rotate_deg = train_.augment_rotate_deg;
-    augment.translate_px = train_.augment_translate_px;
-    augment.scale = train_.augment_scale;
+  // The batch of iteration `it`: the epoch's seeded order, each sample prepared on data_threads
+  // threads. The next batch is prepared while the current one trains (a GPU step is shorter than
+  // preparing a batch on one thread).
+  auto make_batch = [&](int64_t it) {
+    const int64_t pos = it % per_epoch;
+    const std::vector<int64_t> order =
+        EpochOrder(n, static_cast<uint64_t>(train_.seed), it / per_epoch);
+    const std::vector<int64_t> idx(order.begin() + pos * batch, order.begin() + (pos + 1) * batch);
     std::vector<Sample> prepared(idx.size());
-    auto prepare = [&](size_t k) {
-      const int64_t i = idx[k];
-      const uint64_t synth_seed = DeriveSeed(train_.seed, kSynthesisStream, iteration_);
-      const uint64_t augment_seed = DeriveSeed(train_.seed, kAugmentStream, iteration_);
-      std::mt19937_64 synth_rng(DeriveSeed(synth_seed, k, 0));
-      std::mt19937_64 augment_rng(DeriveSeed(augment_seed, k, 0));
-      Sample sample{
-          train_data.images[i],
-          train_data.instance_map.defined() ? train_data.instance_map[i] : torch::Tensor(),
-          train_data.boxes[i], train_data.instance_ids[i]};
-      if (synthesis_bases != nullptr && train_.synthesis_p > 0 &&
-          static_cast<double>(synth_rng() >> 11) * 0x1.0p-53 < train_.synthesis_p) {
-        const int64_t base = static_cast<int64_t>(synth_rng() % synthesis_bases->size());
-        SynthesizedScene scene =
-            SynthesizeScene(synthesis_bases->images[base], train_data, synthesis, synth_rng);
-        sample = {scene.image, scene.instance_map, std::move(scene.boxes),
-                  std::move(scene.instance_ids)};
-      }
-      prepared[k] = Augment(sample, augment, augment_rng);
-    };
-    ParallelFor(prepared.size(), data_threads, prepare);
+    ParallelFor(prepared.size(), data_threads, [&](size_t k) {
+      prepared[k] = PrepareTrainingSample(train_, train_data, synthesis_bases, idx[k], it, k);
+    });
     Batch b;
     std::vector<torch::Tensor> images;
     for (Sample& sample : prepared) {
@@ -264,9 +271,28 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
       b.boxes.push_back(std::move(sample.boxes));
     }
     b.images = torch::stack(images);
+    return b;
+  };
+  std::future<Batch> next;
+  if (iteration_ < total) next = std::async(std::launch::async, make_batch, iteration_);
+  while (iteration_ < total) {
+    const Batch b = next.get();
+    if (iteration_ + 1 < total) next = std::async(std::launch::async, make_batch, iteration_ + 1);
     SetLr(LrAt(iteration_, total));
     const StepStats s = Step(b);
     ++iteration_;
+    if (budgeted && iteration_ == start_iteration + kRateIterations) {
+      const double elapsed = MsSince(start) / 1000.0, per_iteration = elapsed / kRateIterations;
+      // 8 % held back for validation passes and checkpoints.
+      const double left = 0.92 * train_.time_budget_s - elapsed;
+      total = std::clamp<int64_t>(iteration_ + static_cast<int64_t>(left / per_iteration),
+                                  iteration_ + 1, total);
+      train_.max_iterations = static_cast<int>(total);
+      std::fprintf(stderr,
+                   "%stime_budget_s %d: %.1f ms per iteration, the run is %lld iterations\n",
+                   tty ? "\n" : "", train_.time_budget_s, 1000.0 * per_iteration,
+                   static_cast<long long>(total));
+    }
     smoothed = smoothed < 0 ? s.loss : 0.9 * smoothed + 0.1 * s.loss;
     const bool epoch_end = iteration_ % per_epoch == 0;
     const int64_t epoch_done = iteration_ / per_epoch;

@@ -7,10 +7,12 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "detector/augment.h"
 #include "detector/config.h"
 #include "detector/dataset.h"
 #include "detector/matcher.h"
@@ -68,6 +70,17 @@ class Trainer {
   std::unique_ptr<torch::optim::Adam> optimizer_;
   int64_t iteration_ = 0;
 };
+
+// One training sample as Fit prepares it for slot `slot` of iteration `iteration`: dataset image
+// `index`, replaced with probability synthesis_p by a scene synthesized from a random base (when
+// `synthesis_bases` is given), then augmented. Deterministic in (train.seed, iteration, slot), so
+// samples can be prepared on any number of threads.
+Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data,
+                             const PackedDataset* synthesis_bases, int64_t index, int64_t iteration,
+                             size_t slot);
+
+// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling thread included).
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn);
 
 // All-point interpolated average precision at IoU >= 0.5 (VOC style), one class; detections of
 // each image are greedily matched to its ground truth in descending score order.

@@ -2,7 +2,8 @@
 # Trains the shipped FFD and the results tables' runs on the bare GPU machine (CUDA, LibTorch,
 # CMake; none of our Debian packages): docs/results.md says which run made which number.
 #   bash scripts/device_train.sh prepare   build ffdtb (renders) and ffd_train, render datasets
-#   bash scripts/device_train.sh launch    start every training run in the background (setsid)
+#   bash scripts/device_train.sh launch    start every training run in the background (setsid);
+#                                          each fits $BUDGET seconds (time_budget_s, default 1200)
 #   bash scripts/device_train.sh status    progress of each run
 #   bash scripts/device_train.sh finish    predict + COCO AP on the test sets, bundle into $OUT
 # The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
@@ -21,30 +22,33 @@ ffd_train() { "$work/det/ffd_train" "$@"; }
 
 # name preset split images
 DATASETS=(
-  "tree_train tree train 1500" "harvest_train harvest train 1500"
+  "tree_train tree train 4000" "harvest_train harvest train 4000"
   "tree_val tree val 100" "harvest_val harvest val 100"
   "tree_test tree test 300" "harvest_test harvest test 300"
   "harvest_small harvest train 150" "harvest_bases25 harvest train 25"
 )
 
-# name iterations batch key=value... (assets/models/ffd_train.cfg holds the recipe)
+# name key=value... (assets/models/ffd_train.cfg holds the recipe). Every run trains for the same
+# wall-clock budget; its iteration count is fixed after 30 iterations and logged (time_budget_s).
+# The 16 CPU cores prepare the samples: data_threads per run, most for the shipped model.
 d="$data"
-MAIN="batch_size=32 val_every=5 checkpoint_every=5"
-SMALL="train_data=$d/harvest_small/data.safetensors val_data=$d/harvest_val/data.safetensors batch_size=16 val_every=50 checkpoint_every=50"
+budget="${BUDGET:-1200}"
+MAIN="batch_size=32 val_every=5 checkpoint_every=5 time_budget_s=$budget"
+SMALL="train_data=$d/harvest_small/data.safetensors val_data=$d/harvest_val/data.safetensors batch_size=16 val_every=50 checkpoint_every=50 time_budget_s=$budget data_threads=1"
 SS="synthesis_bases=$d/harvest_bases25/base.safetensors"
 NOAUG="augment_colour_p=0 mirror=false augment_rotate_deg=0 augment_translate_px=0 augment_scale=0"
 RUNS=(
-  "both ${BOTH_ITERS:-1500} $MAIN train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
-  "tree ${MAIN_ITERS:-1000} $MAIN train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
-  "harvest ${MAIN_ITERS:-1000} $MAIN train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
-  "abl_colour_scale ${SMALL_ITERS:-600} $SMALL mirror=false augment_rotate_deg=0"
-  "abl_mirror ${SMALL_ITERS:-600} $SMALL augment_rotate_deg=0"
-  "abl_rotate ${SMALL_ITERS:-600} $SMALL"
-  "abl_synthesis ${SMALL_ITERS:-600} $SMALL $SS"
-  "abl_synthesis_only ${SMALL_ITERS:-600} $SMALL $SS $NOAUG"
-  "tile16 ${SMALL_ITERS:-600} $SMALL $SS model.tile_size=16"
-  "tile64 ${SMALL_ITERS:-600} $SMALL $SS model.tile_size=64"
-  "softmax ${SMALL_ITERS:-600} $SMALL $SS model.ccgc_gate=softmax"
+  "both $MAIN data_threads=5 train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
+  "tree $MAIN data_threads=3 train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
+  "harvest $MAIN data_threads=3 train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
+  "abl_colour_scale $SMALL mirror=false augment_rotate_deg=0"
+  "abl_mirror $SMALL augment_rotate_deg=0"
+  "abl_rotate $SMALL"
+  "abl_synthesis $SMALL $SS"
+  "abl_synthesis_only $SMALL $SS $NOAUG"
+  "tile16 $SMALL $SS model.tile_size=16"
+  "tile64 $SMALL $SS model.tile_size=64"
+  "softmax $SMALL $SS model.ccgc_gate=softmax"
 )
 
 prepare() {
@@ -69,14 +73,17 @@ prepare() {
     grep -E "^wrote" "$data/$name.log" || { tail -5 "$data/$name.log"; exit 1; }
   done
   ffd_train bench device=cuda | tee "$work/bench_train_step.txt"
+  ffd_train bench-data assets/models/ffd_train.cfg train_data="$data/harvest_train/data.safetensors" \
+    synthesis_bases="$data/harvest_train/base.safetensors" data_threads=5 threads=1 |
+    tee "$work/bench_data.txt"
 }
 
 launch() {
   for spec in "${RUNS[@]}"; do
-    read -r name iters rest <<<"$spec"
+    read -r name rest <<<"$spec"
     # shellcheck disable=SC2086
     setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg device=cuda threads=1 \
-      max_iterations="$iters" out_dir="$runs/$name" $rest >"$runs/$name.log" 2>&1 </dev/null &
+      out_dir="$runs/$name" $rest >"$runs/$name.log" 2>&1 </dev/null &
   done
   sleep 2
   echo "launched ${#RUNS[@]} runs"
@@ -104,6 +111,18 @@ wait_all() {  # until every run wrote its weights, at most $1 seconds
   echo "wait_all: $left runs still training"
 }
 
+# GPU inference speed of the shipped model (issue 6): LibTorch CUDA and PyTorch eager on the same
+# weights and GPU, after the training runs have stopped.
+bench_gpu() {
+  local w="$runs/both/ffd.safetensors" r="$work/results"
+  mkdir -p "$r"
+  [ -f "$w" ] || { echo "bench_gpu: no $w"; return 0; }
+  ffd_train reference "$w" "$work/reference.safetensors" batch=4 >/dev/null
+  { ffd_train bench-infer weights="$w" device=cuda batches=1,64 iterations=200
+    python3 scripts/ffd_pytorch_eager.py --weights "$w" --reference "$work/reference.safetensors" \
+      --device cuda --batches 1,64 --iterations 200; } 2>&1 | tee "$r/bench_gpu_inference.txt"
+}
+
 finish() {
   local out="${OUT:-$work/out}" r="$work/results"
   mkdir -p "$out" "$r"
@@ -121,7 +140,7 @@ finish() {
     cp "$runs/$name/train_log.jsonl" "$r/${name}.train_log.jsonl"
     cp "$runs/$name.log" "$r/${name}.log"
   done
-  cp "$work"/bench_train_step.txt "$data"/*.log "$r/" 2>/dev/null || true
+  cp "$work"/bench_train_step.txt "$work"/bench_data.txt "$data"/*.log "$r/" 2>/dev/null || true
   tar -C "$work" -czf "$out/results.tgz" results
   for name in both tree harvest; do
     [ -f "$runs/$name/ffd.safetensors" ] && cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
@@ -129,4 +148,4 @@ finish() {
   ls -la "$out"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|finish}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish}" "${@:2}"

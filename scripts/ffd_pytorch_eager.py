@@ -67,6 +67,8 @@ def model_config(metadata, source):
         "query_dim": int(get("query_dim")), "lor_repeats": int(get("lor_repeats")),
         "ccgc_expansion": int(get("ccgc_expansion")), "ccgc_gate": get("ccgc_gate"),
         "box_ffn_layers": int(get("box_ffn_layers")),
+        # Files written before model.downsample existed pooled after every stage.
+        "downsample": metadata.get("model.downsample", "pool"),
     }
 
 
@@ -100,13 +102,16 @@ class FFD(nn.Module):
         c_in = 3
         for layers, c_out, stride in zip(cfg["backbone_layers"], cfg["backbone_channels"],
                                          stage_strides(cfg)):
+            # ModelConfig::Sampling: "conv" strides the stage's first conv (at most 2), pools the rest.
+            conv_stride = min(stride, 2) if cfg["downsample"] == "conv" else 1
+            pool = stride // conv_stride
             stage = []
-            for _ in range(layers):
-                stage += [nn.Conv2d(c_in, c_out, 3, padding=1, bias=False), nn.BatchNorm2d(c_out),
-                          nn.ReLU()]
+            for layer in range(layers):
+                stage += [nn.Conv2d(c_in, c_out, 3, stride=conv_stride if layer == 0 else 1,
+                                    padding=1, bias=False), nn.BatchNorm2d(c_out), nn.ReLU()]
                 c_in = c_out
-            if stride > 1:
-                stage.append(nn.MaxPool2d(stride))
+            if pool > 1:
+                stage.append(nn.MaxPool2d(pool))
             self.backbone.append(nn.Sequential(*stage))
         d, n_g, r = cfg["query_dim"], cfg["queries_per_tile"], cfg["ccgc_expansion"]
         c = d * n_g

@@ -5,6 +5,7 @@
 //                                                 out_dir/ffd.safetensors
 //   ffd_train summary [CONFIG] [key=value ...]    model summary: layers, shapes, parameter count
 //   ffd_train bench [CONFIG] [key=value ...]      time per training iteration, tiled vs global
+//   ffd_train bench-data CONFIG [key=value ...] [samples=N]   data pipeline ms per sample
 //   ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] [iterations=N]
 //                                                 inference forward time per batch size
 //   ffd_train init-weights OUT [CONFIG] [key=value ...]   untrained weights (seed = `seed`)
@@ -44,6 +45,7 @@ int Usage() {
       "usage: ffd_train train CONFIG [key=value ...]\n"
       "       ffd_train summary [CONFIG] [key=value ...]\n"
       "       ffd_train bench [CONFIG] [key=value ...]\n"
+      "       ffd_train bench-data CONFIG [key=value ...] [samples=N]\n"
       "       ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] "
       "[iterations=N]\n"
       "       ffd_train init-weights OUT [CONFIG] [key=value ...]\n"
@@ -286,6 +288,10 @@ int Run(int argc, char** argv) {
     return Bench(model, train);
   }
   if (cmd == "bench-infer") return BenchInfer(args);
+  if (cmd == "bench-data") {
+    RunBenchDataCommand(args);
+    return 0;
+  }
   if (cmd == "reference") return Reference(args);
   if (cmd == "init-weights") {
     if (args.empty()) return Usage();

@@ -36,8 +36,9 @@ std::string TempPath(const std::string& name) {
 }
 
 // A small FFD whose image is a whole number of 16, 32 and 64 px tiles.
-ModelConfig SmallConfig(int tile, const std::string& gate) {
+ModelConfig SmallConfig(int tile, const std::string& gate, const std::string& downsample = "conv") {
   ModelConfig c;
+  c.downsample = downsample;
   c.image_width = 192;
   c.image_height = 128;
   c.backbone_layers = {1, 1, 2, 1, 2};
@@ -144,15 +145,18 @@ cv::Mat ToBlob(const std::vector<uint8_t>& rgb, int width, int height) {
 struct ExportCase {
   int tile;
   const char* gate;
+  const char* downsample;
 };
 
-void PrintTo(const ExportCase& c, std::ostream* os) { *os << "tile " << c.tile << ", " << c.gate; }
+void PrintTo(const ExportCase& c, std::ostream* os) {
+  *os << "tile " << c.tile << ", " << c.gate << ", downsample " << c.downsample;
+}
 
 class OnnxExportMatchTest : public ::testing::TestWithParam<ExportCase> {};
 
 TEST_P(OnnxExportMatchTest, OpenCvDnnMatchesLibTorch) {
   const ExportCase param = GetParam();
-  const ModelConfig config = SmallConfig(param.tile, param.gate);
+  const ModelConfig config = SmallConfig(param.tile, param.gate, param.downsample);
   const std::string weights = WriteRandomModel(config, "match.safetensors", 7 + param.tile);
   const std::string bytes = ExportFfdOnnx(weights);
   const std::vector<uint8_t> rgb = RandomImage(config.image_width, config.image_height, 3);
@@ -187,13 +191,15 @@ TEST_P(OnnxExportMatchTest, OpenCvDnnMatchesLibTorch) {
   std::filesystem::remove(weights);
 }
 
-INSTANTIATE_TEST_SUITE_P(TilesAndGates, OnnxExportMatchTest,
-                         ::testing::Values(ExportCase{32, "sigmoid"}, ExportCase{16, "sigmoid"},
-                                           ExportCase{64, "sigmoid"}, ExportCase{32, "softmax"}),
-                         [](const ::testing::TestParamInfo<ExportCase>& case_info) {
-                           return "tile" + std::to_string(case_info.param.tile) + "_" +
-                                  case_info.param.gate;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    TilesAndGates, OnnxExportMatchTest,
+    ::testing::Values(ExportCase{32, "sigmoid", "conv"}, ExportCase{16, "sigmoid", "conv"},
+                      ExportCase{64, "sigmoid", "conv"}, ExportCase{32, "softmax", "conv"},
+                      ExportCase{32, "sigmoid", "pool"}, ExportCase{64, "sigmoid", "pool"}),
+    [](const ::testing::TestParamInfo<ExportCase>& case_info) {
+      return "tile" + std::to_string(case_info.param.tile) + "_" + case_info.param.gate + "_" +
+             case_info.param.downsample;
+    });
 
 TEST(OnnxExportTest, FoldingUsesTheRunningStatistics) {
   // The same weights with batch-norm statistics reset give other outputs: the export reads them.

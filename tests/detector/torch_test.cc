@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -41,17 +42,25 @@ std::string TempPath(const std::string& name) {
 
 TEST(ModelTest, OutputShapesFollowTheTileSize) {
   torch::manual_seed(0);
-  for (int tile : {16, 32, 64}) {
-    ModelConfig c;
-    c.tile_size = tile;
-    FfdModel model(c);
-    model->eval();
-    torch::NoGradGuard no_grad;
-    const ModelOutput out = model->forward(torch::zeros({1, 3, 256, 320}));
-    const int64_t nq = c.Layout().NumQueries();
-    EXPECT_EQ(nq, (320 / tile) * (256 / tile) * 10);
-    EXPECT_EQ(out.logits.sizes(), (std::vector<int64_t>{1, nq, 2}));
-    EXPECT_EQ(out.boxes.sizes(), (std::vector<int64_t>{1, nq, 4}));
+  for (const char* downsample : {"conv", "pool"}) {
+    for (int tile : {16, 32, 64}) {
+      ModelConfig c;
+      c.tile_size = tile;
+      c.downsample = downsample;
+      for (size_t s = 0; s < c.backbone_layers.size(); ++s) {
+        const ModelConfig::StageSampling sampling = c.Sampling(s);
+        EXPECT_EQ(sampling.conv_stride * sampling.pool, c.StageStrides()[s]);
+        EXPECT_EQ(sampling.conv_stride, c.downsample == "conv" && c.StageStrides()[s] > 1 ? 2 : 1);
+      }
+      FfdModel model(c);
+      model->eval();
+      torch::NoGradGuard no_grad;
+      const ModelOutput out = model->forward(torch::zeros({1, 3, 256, 320}));
+      const int64_t nq = c.Layout().NumQueries();
+      EXPECT_EQ(nq, (320 / tile) * (256 / tile) * 10);
+      EXPECT_EQ(out.logits.sizes(), (std::vector<int64_t>{1, nq, 2}));
+      EXPECT_EQ(out.boxes.sizes(), (std::vector<int64_t>{1, nq, 4}));
+    }
   }
 }
 
@@ -259,6 +268,29 @@ TEST(WeightsTest, SaveLoadIsBitExact) {
   for (const auto& buf : model->named_buffers()) {
     EXPECT_TRUE(torch::equal(buf.value(), loaded->named_buffers()[buf.key()])) << buf.key();
   }
+  model->eval();
+  loaded->eval();
+  const torch::Tensor x = torch::randn({1, 3, 64, 64});
+  EXPECT_TRUE(torch::equal(model->forward(x).boxes, loaded->forward(x).boxes));
+}
+
+TEST(WeightsTest, FilesWithoutDownsampleKeyLoadAsPooled) {
+  // Weights written before model.downsample existed (the first shipped model) pooled after each
+  // stage; they must keep loading as that architecture.
+  ModelConfig c = TinyConfig();
+  c.downsample = "pool";
+  FfdModel model(c);
+  const std::string path = TempPath("old.safetensors");
+  SaveModel(path, model);
+  TensorFile file = ReadSafetensors(path);
+  const auto before = file.metadata.size();
+  file.metadata.erase(std::remove_if(file.metadata.begin(), file.metadata.end(),
+                                     [](const auto& kv) { return kv.first == "model.downsample"; }),
+                      file.metadata.end());
+  ASSERT_EQ(file.metadata.size(), before - 1);
+  WriteSafetensors(path, file);
+  FfdModel loaded = LoadModel(path);
+  EXPECT_EQ(loaded->config().downsample, "pool");
   model->eval();
   loaded->eval();
   const torch::Tensor x = torch::randn({1, 3, 64, 64});
