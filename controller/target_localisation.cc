@@ -18,12 +18,14 @@ const char* LocalisationStatusName(LocalisationStatus status) {
       return "partial";
     case LocalisationStatus::kSizeMismatch:
       return "size_mismatch";
+    case LocalisationStatus::kMixedDepth:
+      return "mixed_depth";
   }
   return "unknown";
 }
 
-double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
-                   double max_depth, int min_valid, int* count) {
+std::vector<float> ValidDepths(const CameraView& camera, int u0, int v0, int u1, int v1,
+                               double min_depth, double max_depth) {
   u0 = std::max(u0, 0);
   v0 = std::max(v0, 0);
   u1 = std::min(u1, camera.width);
@@ -35,6 +37,12 @@ double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, dou
       if (d >= min_depth && d <= max_depth) values.push_back(d);
     }
   }
+  return values;
+}
+
+double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
+                   double max_depth, int min_valid, int* count) {
+  std::vector<float> values = ValidDepths(camera, u0, v0, u1, v1, min_depth, max_depth);
   if (count) *count = static_cast<int>(values.size());
   if (values.empty() || static_cast<int>(values.size()) < min_valid) return 0;
   const auto mid = values.begin() + values.size() / 2;
@@ -66,11 +74,19 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     out.status = LocalisationStatus::kPartial;
     return out;
   }
-  int count = 0;
-  out.depth = MedianDepth(camera, u0, v0, std::max(u1, u0 + 1), std::max(v1, v0 + 1),
-                          params.min_depth, params.max_depth, params.min_valid_pixels, &count);
-  if (out.depth <= 0) {
+  std::vector<float> depths = ValidDepths(camera, u0, v0, std::max(u1, u0 + 1),
+                                          std::max(v1, v0 + 1), params.min_depth, params.max_depth);
+  if (depths.empty() || static_cast<int>(depths.size()) < params.min_valid_pixels) {
     out.status = LocalisationStatus::kNoDepth;
+    return out;
+  }
+  std::sort(depths.begin(), depths.end());
+  const auto quantile = [&](double q) {
+    return static_cast<double>(depths[static_cast<size_t>(q * (depths.size() - 1) + 0.5)]);
+  };
+  out.depth = depths[depths.size() / 2];  // the median, as MedianDepth
+  if (quantile(0.9) - quantile(0.1) > params.max_depth_spread) {
+    out.status = LocalisationStatus::kMixedDepth;
     return out;
   }
   const double expected = 2 * params.centre_behind_surface * camera.K(0, 0) /

@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include <vector>
+
 #include "controller/detection.h"
 #include "controller/observation.h"
 #include "controller/rigid_state.h"
@@ -24,6 +26,10 @@ struct LocalisationParams {
   // more than this relative difference means the depth is of something else (a leaf in front,
   // the canopy behind a small fruit) and the position would be wrong by decimetres.
   double size_tolerance = 0.4;
+  // m, largest spread (10th to 90th percentile) of the central region's depths: a fruit's own
+  // surface there spans a few millimetres, so more is a leaf or branch across part of it, and the
+  // median mixed the two (orchard fruit seen through leaves were placed 5-15 cm off).
+  double max_depth_spread = 0.03;
 };
 
 enum class LocalisationStatus {
@@ -32,6 +38,7 @@ enum class LocalisationStatus {
   kNoDepth,       // too few valid depth readings in it
   kPartial,       // the box is far from square (min_box_aspect) away from the border: partly hidden
   kSizeMismatch,  // box size and depth disagree for a fruit of the expected radius
+  kMixedDepth,    // the central region's depths spread wider than a fruit's surface
 };
 const char* LocalisationStatusName(LocalisationStatus status);
 
@@ -52,6 +59,11 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
 // Median of the valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0,
 // v1), clipped to the image; 0 when fewer than `min_valid` are valid. `count` gets the number of
 // valid.
+// The valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0, v1), clipped
+// to the image.
+std::vector<float> ValidDepths(const CameraView& camera, int u0, int v0, int u1, int v1,
+                               double min_depth, double max_depth);
+
 double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
                    double max_depth, int min_valid, int* count);
 

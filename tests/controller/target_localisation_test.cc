@@ -94,5 +94,28 @@ TEST(TargetLocalisationTest, RefusesFlatBoxesOfPartlyHiddenFruit) {
             LocalisationStatus::kPartial);
 }
 
+// A leaf 10 cm in front of the fruit across part of the box: the median alone would take the
+// leaf's depth (or split the two), so the detection is refused rather than placed 5-10 cm off.
+TEST(TargetLocalisationTest, RefusesBoxesWhoseDepthMixesAFruitAndALeafInFront) {
+  const Eigen::Vector3d fruit(1.0 + 1.2 * std::cos(0.7), 2.0 + 1.2 * std::sin(0.7), 1.3);
+  SphereScene scene(fruit, 0.04, 4.0);
+  LocalisationParams params;
+  params.centre_behind_surface = 0.04;
+  ASSERT_TRUE(LocaliseDetection(scene.box, scene.camera, scene.odometry, params).ok());
+  const int u_mid = static_cast<int>(0.5 * (scene.box.x0 + scene.box.x1));
+  const int cover_to[] = {u_mid - 2, u_mid + 3};  // the leaf reaches just short of, or past, half
+  for (int to : cover_to) {
+    SphereScene leafy(fruit, 0.04, 4.0);
+    for (int v = static_cast<int>(leafy.box.y0); v < static_cast<int>(leafy.box.y1); ++v) {
+      for (int u = static_cast<int>(leafy.box.x0); u < to; ++u) {
+        float& d = leafy.depth[v * SphereScene::kWidth + u];
+        d = std::min(d, static_cast<float>(scene.depth[v * SphereScene::kWidth + u_mid] - 0.1));
+      }
+    }
+    const LocalisedTarget t = LocaliseDetection(leafy.box, leafy.camera, leafy.odometry, params);
+    EXPECT_EQ(t.status, LocalisationStatus::kMixedDepth) << "leaf to u = " << to;
+  }
+}
+
 }  // namespace
 }  // namespace ffd::controller
