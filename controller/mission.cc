@@ -117,7 +117,19 @@ void Mission::EndAttempt(Outcome outcome, double t) {
 }
 
 void Mission::Abort(Outcome outcome, const MissionInput& in) {
-  EndAttempt(outcome, in.time);
+  // Retried: a grasp that missed, slipped or did not settle (the fruit is still there, the
+  // estimate was off). Not retried: a lost track (nothing to go back for), a collision, a stem
+  // that held, the attempt's own timeout.
+  const bool retryable = outcome == Outcome::kMissedGrasp || outcome == Outcome::kSlipped ||
+                         (outcome == Outcome::kTimeout && phase_ == MissionPhase::kReach);
+  retry_pending_ = attempt_open_ && retryable && retries_ < params_.max_retries;
+  if (retry_pending_) {
+    ++retries_;
+    retried_.push_back({target_id_, target_, attempt_start_, in.time, outcome});
+    arm_targets_ = pre_grasp_angles_;
+  } else {
+    EndAttempt(outcome, in.time);
+  }
   gripper_ = 0;
   holding_ = false;
   retreat_with_fruit_ = false;
@@ -133,8 +145,13 @@ void Mission::ResumeSearch(const MissionInput& in) {
   if (i >= 0) FlyTo(params_.scan[i].position, params_.scan[i].yaw, in);
 }
 
-bool Mission::Pickable(const Track& track) const {
-  return track.score >= params_.min_score && !tried_.count(track.id) &&
+bool Mission::Pickable(const Track& track, double t) const {
+  // A fruit passed over stays passed over when its track is re-created (it left the view).
+  for (const Attempt& s : skipped_) {
+    if ((s.target - track.position).norm() < params_.reacquire_distance) return false;
+  }
+  return track.score >= params_.min_score && track.hits >= params_.min_track_hits &&
+         t - track.last_seen <= params_.max_unseen_to_select && !tried_.count(track.id) &&
          (params_.work_area.isEmpty() || params_.work_area.contains(track.position));
 }
 
@@ -142,7 +159,7 @@ bool Mission::SelectTarget(const MissionInput& in) {
   if (!in.tracker) return false;
   std::vector<const Track*> candidates;
   for (const Track* track : in.tracker->Confirmed()) {
-    if (Pickable(*track)) candidates.push_back(track);
+    if (Pickable(*track, in.time)) candidates.push_back(track);
   }
   // Confident first, then near.
   std::sort(candidates.begin(), candidates.end(), [&](const Track* a, const Track* b) {
@@ -169,14 +186,18 @@ bool Mission::SelectTarget(const MissionInput& in) {
       plan.stop = query.fruit - R * query.fruit_in_body;
       plan.start = plan.stop - query.corridor_length * R.col(0);
     }
-    target_id_ = track->id;
-    target_ = track->position;
     if (plan.status != ApproachStatus::kFound || !arm_.Inverse(params_.grasp_pose, {}).ok()) {
-      attempts_.push_back({track->id, track->position, in.time, in.time, Outcome::kUnreachable});
+      // Passed over before committing: the next candidate may be reachable.
+      skipped_.push_back({track->id, track->position, in.time, in.time, Outcome::kUnreachable});
       continue;
     }
+    target_id_ = track->id;
+    target_ = track->position;
     plan_ = plan;
     unseen_since_ = -1;
+    at_stop_since_ = -1;
+    retries_ = 0;
+    retry_pending_ = false;
     attempt_open_ = true;
     attempt_start_ = in.time;
     Enter(MissionPhase::kApproach, in.time);
@@ -261,7 +282,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
     case MissionPhase::kSearch:
       if (in.tracker) {
         for (const Track* track : in.tracker->Confirmed()) {
-          if (Pickable(*track)) {
+          if (Pickable(*track, in.time)) {
             Enter(MissionPhase::kSelect, in.time);
             break;
           }
@@ -273,7 +294,10 @@ MissionOutput Mission::Step(const MissionInput& in) {
         if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
           FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
         } else {
-          if (attempts_.empty()) {
+          if (attempts_.empty() && !skipped_.empty()) {
+            // Fruit were found, and none could be reached.
+            attempts_.push_back(skipped_.front());
+          } else if (attempts_.empty()) {
             attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
           }
           Enter(MissionPhase::kDone, in.time);
@@ -310,7 +334,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
           servo_.position += step * to_stop.normalized();
         } else {
           servo_.position += to_stop;
+          // At the stop: dwell there while the close-range detections refine the target.
           if ((in.state.position - servo_.position).norm() < params_.stop_tolerance) {
+            if (at_stop_since_ < 0) at_stop_since_ = in.time;
+          } else {
+            at_stop_since_ = -1;
+          }
+          if (at_stop_since_ >= 0 && in.time - at_stop_since_ >= params_.stop_dwell && seen) {
+            at_stop_since_ = -1;
             Enter(MissionPhase::kReach, in.time);
           }
         }
@@ -420,7 +451,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
 
     case MissionPhase::kRetreat:
       if (SegmentArrived(in)) {
-        if (retreat_with_fruit_) {
+        if (retry_pending_) {
+          // Again from the corridor's start: the servo takes over from here and follows the
+          // fruit as it is re-detected.
+          retry_pending_ = false;
+          unseen_since_ = -1;
+          at_stop_since_ = -1;
+          Enter(MissionPhase::kApproach, in.time);
+        } else if (retreat_with_fruit_) {
           // Grasp centre (the fruit) over the bin's opening.
           const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
           Enter(MissionPhase::kDrop, in.time);

@@ -51,13 +51,21 @@ struct MissionParams {
   std::vector<ScanWaypoint> scan;  // the search pattern, flown in order
   // m, world: only fruit inside it are picked (the faces being harvested); empty: anywhere.
   Eigen::AlignedBox3d work_area;
-  Eigen::Vector3d bin = {0, 0, 0.5};        // m, world, the bin's opening centre
-  double drop_height = 0.5;                 // m, release above the bin's opening
-  TrajectoryLimits limits;                  // transit flights
-  double servo_speed = 0.25;                // m/s, PBVS set point speed along the corridor
-  double min_score = 0.5;                   // tracks below this mean score are not picked
-  double arrive_tolerance = 0.05;           // m, waypoint reached
-  double stop_tolerance = 0.02;             // m, at the grasping stop
+  Eigen::Vector3d bin = {0, 0, 0.5};  // m, world, the bin's opening centre
+  double drop_height = 0.5;           // m, release above the bin's opening
+  TrajectoryLimits limits;            // transit flights
+  double servo_speed = 0.25;          // m/s, PBVS set point speed along the corridor
+  double min_score = 0.5;             // tracks below this mean score are not picked
+  // A track is picked only once seen in this many frames and seen lately: a handful of
+  // mis-localised frames (a fruit seen through leaves) made tracks that the corridor never
+  // confirmed (orchard `lost_track` in the episodes).
+  int min_track_hits = 10;
+  double max_unseen_to_select = 0.2;  // s
+  double arrive_tolerance = 0.05;     // m, waypoint reached
+  double stop_tolerance = 0.02;       // m, at the grasping stop
+  // s, held at the stop, still re-detecting the fruit, before the arm reaches: the track settles
+  // on close-range measurements (the nearest and most accurate) before the target is frozen.
+  double stop_dwell = 0.5;
   double lost_track_timeout = 1.0;          // s without re-detection once at the corridor
   double reacquire_distance = 0.08;         // m, a new track this near the target is the target
   ArmPose grasp_pose = {0.55, -0.10, 0.0};  // body frame grasp centre at the stop (fruit there)
@@ -82,9 +90,12 @@ struct MissionParams {
   double release_time = 1.0;                // s, gripper open over the bin
   double fruit_mass = 0.2;                  // kg, assumed payload once held
   double attempt_timeout = 60.0;            // s, select to drop
-  double crash_tilt = 1.2;                  // rad
-  double min_altitude = 0.15;               // m, above the start height less this is a crash
-  double collision_accel = 40.0;            // m/s^2, specific force jump felt as an impact
+  // A missed grasp, a slip or a reach that did not settle backs off to the corridor's start and
+  // approaches again (the fruit re-detected, the target unfrozen), this many times per attempt.
+  int max_retries = 1;
+  double crash_tilt = 1.2;        // rad
+  double min_altitude = 0.15;     // m, above the start height less this is a crash
+  double collision_accel = 40.0;  // m/s^2, specific force jump felt as an impact
 };
 
 // What the mission reads each tick.
@@ -124,6 +135,12 @@ class Mission {
 
   MissionPhase phase() const { return phase_; }
   const std::vector<Attempt>& attempts() const { return attempts_; }
+  // Fruit passed over before committing: no collision-free corridor with a line of sight to them
+  // (outcome kUnreachable). They are not attempts; a scan that ends having only skipped fruit
+  // records one unreachable attempt.
+  const std::vector<Attempt>& skipped() const { return skipped_; }
+  // Failures that were retried within an attempt (the attempt's outcome is its last try's).
+  const std::vector<Attempt>& retried() const { return retried_; }
   int target_id() const { return target_id_; }
   const Eigen::Vector3d& target() const { return target_; }  // m, world, as last tracked
   bool attempt_open() const { return attempt_open_; }        // an attempt under way
@@ -134,12 +151,15 @@ class Mission {
   void Enter(MissionPhase phase, double t);
   void FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in);
   void EndAttempt(Outcome outcome, double t);
-  void Abort(Outcome outcome, const MissionInput& in);  // ends the attempt, retreats empty
+  // Ends the attempt and retreats empty, or, for a retryable failure with retries left, backs off
+  // to the corridor's start to approach the same fruit again.
+  void Abort(Outcome outcome, const MissionInput& in);
   void ResumeSearch(const MissionInput& in);
   bool SegmentArrived(const MissionInput& in) const;
   ArmAngles ArmFor(const ArmPose& pose) const;  // IK, or the last good targets when infeasible
   bool SelectTarget(const MissionInput& in);
-  bool Pickable(const Track& track) const;  // confident, untried, inside the work area
+  // Confident, seen often and lately, untried, inside the work area.
+  bool Pickable(const Track& track, double t) const;
   // The target's track: by id, else a confirmed track within reacquire_distance of the last known
   // position (the fruit left the view in transit, and its old track was deleted); may be null.
   const Track* FindTarget(const MissionInput& in);
@@ -171,6 +191,11 @@ class Mission {
   ApproachPlan plan_;
   std::set<int> tried_;
   std::vector<Attempt> attempts_;
+  std::vector<Attempt> skipped_;
+  std::vector<Attempt> retried_;
+  int retries_ = 0;             // of the attempt under way
+  bool retry_pending_ = false;  // backing off to approach again
+  double at_stop_since_ = -1;   // s, set point at the stop since (approach)
   bool attempt_open_ = false;
   double attempt_start_ = 0;
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,7 +35,12 @@ class MissionTest : public ::testing::Test {
       in_.time = t_;
       if (i % 3 == 0) {
         std::vector<TargetMeasurement> m;
-        if (fruit_visible_) m.push_back({fruit_, 1.0, 0.9});
+        // Seen from farther than near_range_: off by far_bias_ (the far views' error).
+        const double range = (fruit_ - in_.state.position).norm();
+        if (fruit_visible_)
+          m.push_back({fruit_ + (range > near_range_ ? far_bias_ : Eigen::Vector3d::Zero().eval()),
+                       1.0, 0.9});
+        for (const Eigen::Vector3d& other : others_) m.push_back({other, 1.0, 0.9});
         tracker_.Update(t_, m);
       }
       in_.tracker = &tracker_;
@@ -67,6 +73,9 @@ class MissionTest : public ::testing::Test {
   MissionInput in_;
   TargetTracker tracker_;
   Eigen::Vector3d fruit_ = {1.6, 0.1, 1.4};
+  Eigen::Vector3d far_bias_ = Eigen::Vector3d::Zero();
+  double near_range_ = 0;
+  std::vector<Eigen::Vector3d> others_;  // more fruit, always visible
   bool fruit_visible_ = true, fruit_in_gripper_ = true, slip_ = false, follow_ = true;
   double t_ = 0;
   std::vector<std::string> phases_;
@@ -114,14 +123,63 @@ TEST_F(MissionTest, MissedGraspWhenTheFingersCloseOnNothing) {
   Mission mission(vehicle_, params_);
   Run(&mission, 60, [&](MissionPhase) { return !mission.attempts().empty(); });
   EXPECT_EQ(OnlyOutcome(mission), Outcome::kMissedGrasp);
+  // Tried twice: the first miss backed off to the corridor and approached again.
+  ASSERT_EQ(mission.retried().size(), static_cast<size_t>(params_.max_retries));
+  EXPECT_EQ(mission.retried()[0].outcome, Outcome::kMissedGrasp);
+  EXPECT_EQ(std::count(phases_.begin(), phases_.end(), "grasp"), 1 + params_.max_retries);
 }
 
 TEST_F(MissionTest, SlippedWhenTouchIsLostWhilePulling) {
+  params_.max_retries = 0;
   Mission mission(vehicle_, params_);
   Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kPull; });
   slip_ = true;
   Run(&mission, 2, [&](MissionPhase) { return !mission.attempts().empty(); });
   EXPECT_EQ(OnlyOutcome(mission), Outcome::kSlipped);
+  EXPECT_TRUE(mission.retried().empty());
+}
+
+// A slip is retried within the same attempt: back to the corridor's start, approach, grasp, pull.
+TEST_F(MissionTest, ASlipIsRetriedAndTheSecondTryCanSucceed) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kPull; });
+  slip_ = true;
+  Run(&mission, 2, [](MissionPhase p) { return p == MissionPhase::kRetreat; });
+  ASSERT_EQ(mission.phase(), MissionPhase::kRetreat);
+  EXPECT_TRUE(mission.attempts().empty()) << "the attempt stays open for the retry";
+  EXPECT_TRUE(mission.attempt_open());
+  slip_ = false;
+  Run(&mission, 60, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  ASSERT_EQ(mission.retried().size(), 1u);
+  EXPECT_EQ(mission.retried()[0].outcome, Outcome::kSlipped);
+  const std::vector<std::string> expected = {"take_off", "search", "select",  "approach", "reach",
+                                             "grasp",    "pull",   "retreat", "approach", "reach",
+                                             "grasp",    "pull",   "retreat", "drop",     "search"};
+  EXPECT_EQ(phases_, expected);
+}
+
+// Far views place the fruit 2 cm off; the dwell at the stop lets the close-range detections
+// correct the target before the arm reaches (and the target is frozen).
+TEST_F(MissionTest, TheDwellAtTheStopRefinesTheTargetFromCloseRangeDetections) {
+  far_bias_ = {0, 0.02, 0.0};
+  near_range_ = 0.6;  // the stop is 0.56 m from the fruit: only the last few centimetres are near
+  auto error_at_reach = [&](double dwell) {
+    MissionParams params = params_;
+    params.stop_dwell = dwell;
+    Mission mission(vehicle_, params);
+    Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kReach; });
+    EXPECT_EQ(mission.phase(), MissionPhase::kReach);
+    return (mission.target() - fruit_).norm();
+  };
+  const double with_dwell = error_at_reach(params_.stop_dwell);
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  const double without = error_at_reach(0);
+  EXPECT_LT(with_dwell, 0.006);
+  EXPECT_GT(without, with_dwell + 0.003);
 }
 
 TEST_F(MissionTest, StemNotBrokenWhenThePullStaysAboveTheForceLimit) {
@@ -147,7 +205,32 @@ TEST_F(MissionTest, UnreachableWhenEveryCorridorIsBlocked) {
   const CollisionWorld world(cage);
   Mission mission(vehicle_, params_, &world);
   Run(&mission, 30, [&](MissionPhase) { return !mission.attempts().empty(); });
+  // Passed over at selection, and, as the scan found nothing else, the mission's one attempt.
   EXPECT_EQ(OnlyOutcome(mission), Outcome::kUnreachable);
+  ASSERT_EQ(mission.skipped().size(), 1u);
+  EXPECT_EQ(mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(std::count(phases_.begin(), phases_.end(), "approach"), 0);
+}
+
+// Of two fruit, the nearer one is caged: it is skipped before committing, and the other picked.
+TEST_F(MissionTest, SkipsAnUnreachableFruitAndPicksAReachableOne) {
+  const Eigen::Vector3d caged = {1.2, -0.9, 1.4};
+  ASSERT_LT((caged - params_.scan[0].position).norm(), (fruit_ - params_.scan[0].position).norm());
+  others_ = {caged};
+  std::vector<StaticObstacle> cage;
+  for (int i = 0; i < 4; ++i) {
+    const double a = i * M_PI / 2;
+    cage.push_back(StaticObstacle::Box(
+        caged + 0.3 * Eigen::Vector3d(std::cos(a), std::sin(a), 0),
+        {0.02 + 0.3 * std::abs(std::sin(a)), 0.02 + 0.3 * std::abs(std::cos(a)), 1}));
+  }
+  const CollisionWorld world(cage);
+  Mission mission(vehicle_, params_, &world);
+  Run(&mission, 60, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  ASSERT_EQ(mission.skipped().size(), 1u);
+  EXPECT_LT((mission.skipped()[0].target - caged).norm(), 0.02);
+  EXPECT_LT((mission.attempts()[0].target - fruit_).norm(), 0.02);
 }
 
 TEST_F(MissionTest, CrashWhenTheVehicleTipsOver) {
