@@ -325,6 +325,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     judge.AddAttempt(open);
   }
   result.attempts = judge.Judge(state);
+  result.skipped_unreachable = static_cast<int>(mission.skipped().size());
+  for (const controller::Attempt& a : mission.retried()) {
+    ++result.retried_outcomes[controller::OutcomeName(a.outcome)];
+  }
   result.end = end;
   result.health = state.health();
   result.final_position = ReadTruth(vehicle, state).position;

@@ -118,6 +118,9 @@ struct EpisodeResult {
   int successes = 0;  // judged from truth
   int picked = 0;
   std::map<std::string, int> outcome_counts;  // mission outcome name -> attempts
+  // Fruit the mission passed over before committing (no corridor): not attempts.
+  int skipped_unreachable = 0;
+  std::map<std::string, int> retried_outcomes;  // failures retried within an attempt
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
   sim::SimHealth health;
   // Attachment violations found in the model (must be empty: fruit held by contact only).

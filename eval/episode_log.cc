@@ -68,6 +68,8 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
           {"successes", r.successes},
           {"picked", r.picked},
           {"outcome_counts", r.outcome_counts},
+          {"skipped_unreachable", r.skipped_unreachable},
+          {"retried_outcomes", r.retried_outcomes},
           {"attachment_violations", r.attachment_violations},
           {"health",
            {{"unstable_steps", r.health.unstable_steps},

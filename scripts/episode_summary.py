@@ -16,6 +16,8 @@ def main(dirs):
         sys.exit(f"episode_summary: no episode.json under {' '.join(dirs)}")
     attempts = successes = picked = 0
     outcomes = collections.Counter()
+    retried = collections.Counter()
+    skipped = 0
     stage_wall = collections.Counter()
     sim = wall = 0.0
     for f in files:
@@ -25,6 +27,8 @@ def main(dirs):
         successes += e["successes"]
         picked += e["picked"]
         outcomes.update(e["outcome_counts"])
+        retried.update(e.get("retried_outcomes", {}))
+        skipped += e.get("skipped_unreachable", 0)
         sim += e["sim_time"]
         wall += e["wall_time"]
         for name, s in e["stages"].items():
@@ -35,6 +39,8 @@ def main(dirs):
     print(f"total: {len(files)} episodes, {attempts} attempts, {successes} successes ({rate:.1f} %), "
           f"{picked} picked")
     print("mission outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(outcomes.items())))
+    print(f"fruit skipped as unreachable before an attempt: {skipped}; retried within attempts: "
+          + (", ".join(f"{k} {v}" for k, v in sorted(retried.items())) or "none"))
     print(f"{sim:.1f} s simulated in {wall:.1f} s wall: real-time factor {sim / wall:.2f}")
     for name, s in stage_wall.items():
         print(f"  {name:8s} {s:8.1f} s  {100 * s / wall:5.1f} %  real-time factor "
