@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "controller/flight_controller.h"
 
@@ -108,6 +109,35 @@ Eigen::Vector3d Mission::GraspCentreWorld(const MissionInput& in) const {
 Eigen::Vector3d Mission::StopFor(const Eigen::Vector3d& fruit) const {
   return fruit -
          YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+}
+
+bool Mission::TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  if (!world_) return true;
+  ApproachQuery query;  // the arm at its grasp pose, the held fruit at its end
+  query.fruit_in_body = {params_.grasp_pose.x, 0, params_.grasp_pose.z};
+  query.shoulder_in_body = vehicle_.shoulder_position;
+  query.arm_clear_of_fruit = -params_.held_fruit_radius;
+  return !world_->SweepVehicle(VehicleEnvelope{}, query, plan_.yaw, from, to).hit;
+}
+
+bool Mission::ChooseDropVia(const Eigen::Vector3d& from, Eigen::Vector3d* via) const {
+  if (TransitFree(from, drop_goal_)) return false;
+  // Back away from the face and up: of the via points whose two legs are free, the shortest path.
+  const Eigen::Vector3d back = -YawRotation(plan_.yaw).col(0), up = Eigen::Vector3d::UnitZ();
+  double best = std::numeric_limits<double>::infinity();
+  for (const double a : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    for (const double h : {-0.4, 0.0, 0.4, 0.8, 1.2}) {
+      const Eigen::Vector3d p = from + a * back + h * up;
+      const double length = (p - from).norm() + (drop_goal_ - p).norm();
+      if (length >= best || (a == 0 && h == 0)) continue;
+      if (TransitFree(from, p) && TransitFree(p, drop_goal_)) {
+        *via = p;
+        best = length;
+      }
+    }
+  }
+  if (best < std::numeric_limits<double>::infinity()) return true;
+  return false;  // none found: straight there, as before
 }
 
 void Mission::EndAttempt(Outcome outcome, double t) {
@@ -311,10 +341,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
       const Track* track = FindTarget(in);
       const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
       const bool in_transit = !servoing_ && !SegmentArrived(in);
+      // In the corridor's last stretch the open fingers hide part of the fruit and its boxes are
+      // refused (flat, or depths mixed with the fingers'): the target is then kept as last seen.
+      const bool hidden_by_gripper =
+          servoing_ && (StopFor(target_) - servo_.position).norm() < params_.gripper_hides_within;
       if (seen) {
         target_ = track->position;  // re-detected every frame: the servo follows it
         unseen_since_ = -1;
-      } else if (!in_transit) {
+      } else if (!in_transit && !hidden_by_gripper) {
         if (unseen_since_ < 0) unseen_since_ = in.time;
         if (in.time - unseen_since_ > params_.lost_track_timeout) {
           Abort(Outcome::kLostTrack, in);
@@ -340,7 +374,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
           } else {
             at_stop_since_ = -1;
           }
-          if (at_stop_since_ >= 0 && in.time - at_stop_since_ >= params_.stop_dwell && seen) {
+          if (at_stop_since_ >= 0 && in.time - at_stop_since_ >= params_.stop_dwell) {
             at_stop_since_ = -1;
             Enter(MissionPhase::kReach, in.time);
           }
@@ -459,12 +493,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
           at_stop_since_ = -1;
           Enter(MissionPhase::kApproach, in.time);
         } else if (retreat_with_fruit_) {
-          // Grasp centre (the fruit) over the bin's opening.
+          // Grasp centre (the fruit) over the bin's opening, by way of a via point when the
+          // straight flight there would sweep through known structure.
           const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
+          drop_goal_ = above - YawRotation(plan_.yaw) *
+                                   Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+          via_pending_ = ChooseDropVia(in.state.position, &drop_via_);
           Enter(MissionPhase::kDrop, in.time);
-          FlyTo(above - YawRotation(plan_.yaw) *
-                            Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z),
-                plan_.yaw, in);
+          FlyTo(via_pending_ ? drop_via_ : drop_goal_, plan_.yaw, in);
         } else {
           ResumeSearch(in);
         }
@@ -472,6 +508,13 @@ MissionOutput Mission::Step(const MissionInput& in) {
       break;
 
     case MissionPhase::kDrop:
+      if (via_pending_) {
+        if (SegmentArrived(in)) {
+          via_pending_ = false;
+          FlyTo(drop_goal_, plan_.yaw, in);
+        }
+        break;
+      }
       if (!released_ && SegmentArrived(in)) {
         released_ = true;
         gripper_ = 0;

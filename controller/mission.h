@@ -65,7 +65,11 @@ struct MissionParams {
   double stop_tolerance = 0.02;       // m, at the grasping stop
   // s, held at the stop, still re-detecting the fruit, before the arm reaches: the track settles
   // on close-range measurements (the nearest and most accurate) before the target is frozen.
+  // The reach starts after it whether or not the fruit was seen there.
   double stop_dwell = 0.5;
+  // m, set point this near the stop: the fruit may go unseen (the open fingers hide part of it)
+  // without ending the attempt as lost_track; the target stays as last seen.
+  double gripper_hides_within = 0.15;
   double lost_track_timeout = 1.0;          // s without re-detection once at the corridor
   double reacquire_distance = 0.08;         // m, a new track this near the target is the target
   ArmPose grasp_pose = {0.55, -0.10, 0.0};  // body frame grasp centre at the stop (fruit there)
@@ -88,6 +92,7 @@ struct MissionParams {
   double pull_force_time = 0.5;             // s, how long above the limit before aborting
   double pull_timeout = 5.0;                // s
   double release_time = 1.0;                // s, gripper open over the bin
+  double held_fruit_radius = 0.04;          // m, swept with the arm on the flight to the bin
   double fruit_mass = 0.2;                  // kg, assumed payload once held
   double attempt_timeout = 60.0;            // s, select to drop
   // A missed grasp, a slip or a reach that did not settle backs off to the corridor's start and
@@ -170,6 +175,11 @@ class Mission {
   // IK fails.
   bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
   MissionOutput Output(const MissionInput& in) const;
+  // Whether the vehicle, arm out holding a fruit at plan_.yaw, flies from -> to clear of the known
+  // structure (always, without a collision world).
+  bool TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  // A via point for the flight to the bin when the straight one is not free; false: fly straight.
+  bool ChooseDropVia(const Eigen::Vector3d& from, Eigen::Vector3d* via) const;
 
   VehicleParams vehicle_;
   MissionParams params_;
@@ -209,6 +219,8 @@ class Mission {
   double touch_since_ = -1;      // s, both pads touching since (grasp)
   double untouched_since_ = -1;  // s, touch lost since (holding)
   bool retreat_with_fruit_ = false;
+  Eigen::Vector3d drop_goal_ = Eigen::Vector3d::Zero(), drop_via_ = Eigen::Vector3d::Zero();
+  bool via_pending_ = false;  // flying to drop_via_ first
   bool released_ = false;
 };
 

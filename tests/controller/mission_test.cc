@@ -48,6 +48,7 @@ class MissionTest : public ::testing::Test {
       if (phases_.empty() || phases_.back() != MissionPhaseName(out.phase)) {
         phases_.push_back(MissionPhaseName(out.phase));
       }
+      if (observer_) observer_(out);
       if (follow_) {
         in_.state.position = out.setpoint.position;
         in_.state.orientation = Eigen::AngleAxisd(out.setpoint.yaw, Eigen::Vector3d::UnitZ());
@@ -75,7 +76,8 @@ class MissionTest : public ::testing::Test {
   Eigen::Vector3d fruit_ = {1.6, 0.1, 1.4};
   Eigen::Vector3d far_bias_ = Eigen::Vector3d::Zero();
   double near_range_ = 0;
-  std::vector<Eigen::Vector3d> others_;  // more fruit, always visible
+  std::vector<Eigen::Vector3d> others_;                 // more fruit, always visible
+  std::function<void(const MissionOutput&)> observer_;  // every tick's output
   bool fruit_visible_ = true, fruit_in_gripper_ = true, slip_ = false, follow_ = true;
   double t_ = 0;
   std::vector<std::string> phases_;
@@ -116,6 +118,40 @@ TEST_F(MissionTest, LostTrackWhenTheFruitVanishesOnApproach) {
   Run(&mission, 5, [&](MissionPhase) { return !mission.attempts().empty(); });
   EXPECT_EQ(OnlyOutcome(mission), Outcome::kLostTrack);
   EXPECT_EQ(mission.phase(), MissionPhase::kRetreat);
+}
+
+// Close to the stop the open fingers hide the fruit: unseen there, the approach goes on to the
+// reach with the target as last seen instead of ending as lost_track (as it does when hidden
+// farther out, or with gripper_hides_within 0).
+TEST_F(MissionTest, TheFruitMayGoUnseenInTheCorridorsLastStretch) {
+  params_.lost_track_timeout = 0.3;  // shorter than the last 10 cm and the dwell take
+  auto hide_near_stop = [&](double hides_within) {
+    MissionParams params = params_;
+    params.gripper_hides_within = hides_within;
+    Mission mission(vehicle_, params);
+    auto to_stop = [&]() {
+      const Eigen::Vector3d in_body =
+          in_.state.orientation.toRotationMatrix().transpose() * (fruit_ - in_.state.position);
+      return in_body.x() - params_.grasp_pose.x;
+    };
+    fruit_visible_ = true;
+    Run(&mission, 60, [&](MissionPhase p) {
+      return p == MissionPhase::kApproach && mission.plan().status == ApproachStatus::kFound &&
+             (in_.state.position - mission.plan().start).norm() > 0.5 && to_stop() < 0.1;
+    });
+    EXPECT_EQ(mission.phase(), MissionPhase::kApproach);
+    fruit_visible_ = false;
+    Run(&mission, 10,
+        [&](MissionPhase p) { return p == MissionPhase::kReach || !mission.attempts().empty(); });
+    EXPECT_LT((mission.target() - fruit_).norm(), 0.01);
+    return mission.attempts().empty() ? mission.phase() == MissionPhase::kReach : false;
+  };
+  EXPECT_TRUE(hide_near_stop(params_.gripper_hides_within));
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  EXPECT_FALSE(hide_near_stop(0)) << "lost_track without the allowance";
 }
 
 TEST_F(MissionTest, MissedGraspWhenTheFingersCloseOnNothing) {
@@ -210,6 +246,38 @@ TEST_F(MissionTest, UnreachableWhenEveryCorridorIsBlocked) {
   ASSERT_EQ(mission.skipped().size(), 1u);
   EXPECT_EQ(mission.phase(), MissionPhase::kDone);
   EXPECT_EQ(std::count(phases_.begin(), phases_.end(), "approach"), 0);
+}
+
+// A wall between the face and the bin: the flight to the bin goes over it by a via point rather
+// than straight through it (the unswept drop flight ended orchard attempts in collision).
+TEST_F(MissionTest, TheFlightToTheBinGoesAroundKnownStructure) {
+  const Eigen::Vector3d wall_centre(-0.7, 0, 0.95), wall_half(0.05, 1.0, 0.35);
+  const CollisionWorld world({StaticObstacle::Box(wall_centre, wall_half)});
+  Mission mission(vehicle_, params_, &world);
+  const VehicleEnvelope envelope;
+  int drop_ticks = 0, inside = 0;
+  observer_ = [&](const MissionOutput& out) {
+    if (out.phase != MissionPhase::kDrop) return;
+    ++drop_ticks;
+    // The body box (with its margin) against the wall.
+    const Eigen::Vector3d c = out.setpoint.position + envelope.body_centre;
+    const Eigen::Vector3d gap =
+        (c - wall_centre).cwiseAbs() - wall_half - envelope.body_half_extents;
+    inside += (gap.array() < 0).all();
+  };
+  Run(&mission, 90, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  EXPECT_GT(drop_ticks, 100);
+  EXPECT_EQ(inside, 0) << "flew through the wall";
+  // Without the world the same flight goes straight through it.
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  drop_ticks = inside = 0;
+  Mission blind(vehicle_, params_);
+  Run(&blind, 90, [&](MissionPhase) { return !blind.attempts().empty(); });
+  EXPECT_GT(inside, 0);
 }
 
 // Of two fruit, the nearer one is caged: it is skipped before committing, and the other picked.
