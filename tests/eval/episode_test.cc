@@ -59,7 +59,10 @@ TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   const AttemptRecord& a = r.attempts[0];
   EXPECT_EQ(a.outcome, controller::Outcome::kSuccess);
   EXPECT_TRUE(a.fruit_pickable);
-  EXPECT_LT(a.target_error, 0.03) << "the tracked fruit is the one judged";
+  // Identity, not accuracy: within half the judge's 10 cm association radius of the fruit as
+  // generated (fruit move on their stems; the frozen target of 51 fresh-seed oracle successes was
+  // 17-18 mm from it in the median, up to 52 mm).
+  EXPECT_LT(a.target_error, 0.05) << "the tracked fruit is the one judged";
   EXPECT_TRUE(a.stem_released);
   EXPECT_TRUE(a.picked) << "detached and held between both pads for 2 s";
   EXPECT_TRUE(a.success) << "at rest inside the bin";
