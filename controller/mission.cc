@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "controller/flight_controller.h"
 
@@ -110,6 +111,35 @@ Eigen::Vector3d Mission::StopFor(const Eigen::Vector3d& fruit) const {
          YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
 }
 
+bool Mission::TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  if (!world_) return true;
+  ApproachQuery query;  // the arm at its grasp pose, the held fruit at its end
+  query.fruit_in_body = {params_.grasp_pose.x, 0, params_.grasp_pose.z};
+  query.shoulder_in_body = vehicle_.shoulder_position;
+  query.arm_clear_of_fruit = -params_.held_fruit_radius;
+  return !world_->SweepVehicle(VehicleEnvelope{}, query, plan_.yaw, from, to).hit;
+}
+
+bool Mission::ChooseDropVia(const Eigen::Vector3d& from, Eigen::Vector3d* via) const {
+  if (TransitFree(from, drop_goal_)) return false;
+  // Back away from the face and up: of the via points whose two legs are free, the shortest path.
+  const Eigen::Vector3d back = -YawRotation(plan_.yaw).col(0), up = Eigen::Vector3d::UnitZ();
+  double best = std::numeric_limits<double>::infinity();
+  for (const double a : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    for (const double h : {-0.4, 0.0, 0.4, 0.8, 1.2}) {
+      const Eigen::Vector3d p = from + a * back + h * up;
+      const double length = (p - from).norm() + (drop_goal_ - p).norm();
+      if (length >= best || (a == 0 && h == 0)) continue;
+      if (TransitFree(from, p) && TransitFree(p, drop_goal_)) {
+        *via = p;
+        best = length;
+      }
+    }
+  }
+  if (best < std::numeric_limits<double>::infinity()) return true;
+  return false;  // none found: straight there, as before
+}
+
 void Mission::EndAttempt(Outcome outcome, double t) {
   if (!attempt_open_) return;
   attempts_.push_back({target_id_, target_, attempt_start_, t, outcome});
@@ -117,7 +147,19 @@ void Mission::EndAttempt(Outcome outcome, double t) {
 }
 
 void Mission::Abort(Outcome outcome, const MissionInput& in) {
-  EndAttempt(outcome, in.time);
+  // Retried: a grasp that missed, slipped or did not settle (the fruit is still there, the
+  // estimate was off). Not retried: a lost track (nothing to go back for), a collision, a stem
+  // that held, the attempt's own timeout.
+  const bool retryable = outcome == Outcome::kMissedGrasp || outcome == Outcome::kSlipped ||
+                         (outcome == Outcome::kTimeout && phase_ == MissionPhase::kReach);
+  retry_pending_ = attempt_open_ && retryable && retries_ < params_.max_retries;
+  if (retry_pending_) {
+    ++retries_;
+    retried_.push_back({target_id_, target_, attempt_start_, in.time, outcome});
+    arm_targets_ = pre_grasp_angles_;
+  } else {
+    EndAttempt(outcome, in.time);
+  }
   gripper_ = 0;
   holding_ = false;
   retreat_with_fruit_ = false;
@@ -133,8 +175,13 @@ void Mission::ResumeSearch(const MissionInput& in) {
   if (i >= 0) FlyTo(params_.scan[i].position, params_.scan[i].yaw, in);
 }
 
-bool Mission::Pickable(const Track& track) const {
-  return track.score >= params_.min_score && !tried_.count(track.id) &&
+bool Mission::Pickable(const Track& track, double t) const {
+  // A fruit passed over stays passed over when its track is re-created (it left the view).
+  for (const Attempt& s : skipped_) {
+    if ((s.target - track.position).norm() < params_.reacquire_distance) return false;
+  }
+  return track.score >= params_.min_score && track.hits >= params_.min_track_hits &&
+         t - track.last_seen <= params_.max_unseen_to_select && !tried_.count(track.id) &&
          (params_.work_area.isEmpty() || params_.work_area.contains(track.position));
 }
 
@@ -142,7 +189,7 @@ bool Mission::SelectTarget(const MissionInput& in) {
   if (!in.tracker) return false;
   std::vector<const Track*> candidates;
   for (const Track* track : in.tracker->Confirmed()) {
-    if (Pickable(*track)) candidates.push_back(track);
+    if (Pickable(*track, in.time)) candidates.push_back(track);
   }
   // Confident first, then near.
   std::sort(candidates.begin(), candidates.end(), [&](const Track* a, const Track* b) {
@@ -169,14 +216,18 @@ bool Mission::SelectTarget(const MissionInput& in) {
       plan.stop = query.fruit - R * query.fruit_in_body;
       plan.start = plan.stop - query.corridor_length * R.col(0);
     }
-    target_id_ = track->id;
-    target_ = track->position;
     if (plan.status != ApproachStatus::kFound || !arm_.Inverse(params_.grasp_pose, {}).ok()) {
-      attempts_.push_back({track->id, track->position, in.time, in.time, Outcome::kUnreachable});
+      // Passed over before committing: the next candidate may be reachable.
+      skipped_.push_back({track->id, track->position, in.time, in.time, Outcome::kUnreachable});
       continue;
     }
+    target_id_ = track->id;
+    target_ = track->position;
     plan_ = plan;
     unseen_since_ = -1;
+    at_stop_since_ = -1;
+    retries_ = 0;
+    retry_pending_ = false;
     attempt_open_ = true;
     attempt_start_ = in.time;
     Enter(MissionPhase::kApproach, in.time);
@@ -261,7 +312,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
     case MissionPhase::kSearch:
       if (in.tracker) {
         for (const Track* track : in.tracker->Confirmed()) {
-          if (Pickable(*track)) {
+          if (Pickable(*track, in.time)) {
             Enter(MissionPhase::kSelect, in.time);
             break;
           }
@@ -273,7 +324,10 @@ MissionOutput Mission::Step(const MissionInput& in) {
         if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
           FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
         } else {
-          if (attempts_.empty()) {
+          if (attempts_.empty() && !skipped_.empty()) {
+            // Fruit were found, and none could be reached.
+            attempts_.push_back(skipped_.front());
+          } else if (attempts_.empty()) {
             attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
           }
           Enter(MissionPhase::kDone, in.time);
@@ -287,10 +341,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
       const Track* track = FindTarget(in);
       const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
       const bool in_transit = !servoing_ && !SegmentArrived(in);
+      // In the corridor's last stretch the open fingers hide part of the fruit and its boxes are
+      // refused (flat, or depths mixed with the fingers'): the target is then kept as last seen.
+      const bool hidden_by_gripper =
+          servoing_ && (StopFor(target_) - servo_.position).norm() < params_.gripper_hides_within;
       if (seen) {
         target_ = track->position;  // re-detected every frame: the servo follows it
         unseen_since_ = -1;
-      } else if (!in_transit) {
+      } else if (!in_transit && !hidden_by_gripper) {
         if (unseen_since_ < 0) unseen_since_ = in.time;
         if (in.time - unseen_since_ > params_.lost_track_timeout) {
           Abort(Outcome::kLostTrack, in);
@@ -310,7 +368,14 @@ MissionOutput Mission::Step(const MissionInput& in) {
           servo_.position += step * to_stop.normalized();
         } else {
           servo_.position += to_stop;
+          // At the stop: dwell there while the close-range detections refine the target.
           if ((in.state.position - servo_.position).norm() < params_.stop_tolerance) {
+            if (at_stop_since_ < 0) at_stop_since_ = in.time;
+          } else {
+            at_stop_since_ = -1;
+          }
+          if (at_stop_since_ >= 0 && in.time - at_stop_since_ >= params_.stop_dwell) {
+            at_stop_since_ = -1;
             Enter(MissionPhase::kReach, in.time);
           }
         }
@@ -420,13 +485,22 @@ MissionOutput Mission::Step(const MissionInput& in) {
 
     case MissionPhase::kRetreat:
       if (SegmentArrived(in)) {
-        if (retreat_with_fruit_) {
-          // Grasp centre (the fruit) over the bin's opening.
+        if (retry_pending_) {
+          // Again from the corridor's start: the servo takes over from here and follows the
+          // fruit as it is re-detected.
+          retry_pending_ = false;
+          unseen_since_ = -1;
+          at_stop_since_ = -1;
+          Enter(MissionPhase::kApproach, in.time);
+        } else if (retreat_with_fruit_) {
+          // Grasp centre (the fruit) over the bin's opening, by way of a via point when the
+          // straight flight there would sweep through known structure.
           const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
+          drop_goal_ = above - YawRotation(plan_.yaw) *
+                                   Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+          via_pending_ = ChooseDropVia(in.state.position, &drop_via_);
           Enter(MissionPhase::kDrop, in.time);
-          FlyTo(above - YawRotation(plan_.yaw) *
-                            Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z),
-                plan_.yaw, in);
+          FlyTo(via_pending_ ? drop_via_ : drop_goal_, plan_.yaw, in);
         } else {
           ResumeSearch(in);
         }
@@ -434,6 +508,13 @@ MissionOutput Mission::Step(const MissionInput& in) {
       break;
 
     case MissionPhase::kDrop:
+      if (via_pending_) {
+        if (SegmentArrived(in)) {
+          via_pending_ = false;
+          FlyTo(drop_goal_, plan_.yaw, in);
+        }
+        break;
+      }
       if (!released_ && SegmentArrived(in)) {
         released_ = true;
         gripper_ = 0;
