@@ -2,6 +2,10 @@
 // errors. Only eval/ has ground truth (scenes::Label of the rendered frame), so eval hands the
 // frame's boxes to the oracle with SetGroundTruth before each Detect; detector/ itself never sees
 // the simulator. uses_ground_truth() is true, and every result must label the oracle as such.
+// Config key `recall` (0..1, default 1) makes it a deliberately imperfect oracle that returns that
+// fraction of the boxes it is handed, spread evenly over the stream of boxes (box k of the stream
+// is kept when floor((k + 1) * recall) > floor(k * recall)): the controller's sensitivity to missed
+// fruit, or a planted detector regression for the CI gate.
 #ifndef FFD_DETECTOR_ORACLE_DETECTOR_H_
 #define FFD_DETECTOR_ORACLE_DETECTOR_H_
 
@@ -15,6 +19,7 @@ namespace ffd::detector {
 
 class OracleDetector : public Detector {
  public:
+  explicit OracleDetector(double recall = 1.0);
   std::string name() const override { return "oracle"; }
   bool uses_ground_truth() const override { return true; }
 
@@ -29,7 +34,12 @@ class OracleDetector : public Detector {
 
  private:
   std::vector<Detection> ground_truth_;
+  double recall_;
+  long long boxes_seen_ = 0;  // boxes handed to Detect so far, the stream `recall` thins
 };
+
+// Parses the oracle's config (detector_config.h): `recall`; returns the recall.
+double ParseOracleDetectorConfig(const std::string& config);
 
 }  // namespace ffd::detector
 

@@ -44,8 +44,7 @@ const std::vector<std::pair<std::string, Factory>>& Registry() {
        }},
       {"oracle",
        [](const DetectorSpec& spec) -> std::unique_ptr<Detector> {
-         RequireNoConfig(spec);
-         return std::make_unique<OracleDetector>();
+         return std::make_unique<OracleDetector>(ParseOracleDetectorConfig(spec.config));
        }},
   };
   return *registry;

@@ -7,7 +7,8 @@
 //           predictions thresholded by score only (no NMS)
 //   onnx    OnnxDetector: any ONNX detector through OpenCV dnn, its layout (ffd, yolov5, yolov8)
 //           declared in the config
-//   oracle  OracleDetector: returns the ground truth eval hands it (uses_ground_truth() is true)
+//   oracle  OracleDetector: returns the ground truth eval hands it (uses_ground_truth() is true);
+//           config recall=0.5 returns half of it
 #ifndef FFD_DETECTOR_REGISTRY_H_
 #define FFD_DETECTOR_REGISTRY_H_
 

@@ -218,6 +218,27 @@ TEST(OracleDetectorTest, ReproducesGroundTruthExactly) {
   EXPECT_GT(oracle.last_latency_ms(), 0.0);
 }
 
+TEST(OracleDetectorTest, RecallConfigReturnsThatShareOfTheBoxes) {
+  const Frame frame = DrawFrame({});
+  std::unique_ptr<Detector> half = MakeDetector({"oracle", "", 0.5f, "recall=0.5"});
+  auto* oracle = dynamic_cast<OracleDetector*>(half.get());
+  ASSERT_NE(oracle, nullptr);
+  const Detection box{{1, 2, 30, 40}, 1.0f};
+  size_t returned = 0;
+  for (int frame_index = 0; frame_index < 9; ++frame_index) {
+    oracle->SetGroundTruth({box, box, box});  // 27 boxes in all
+    returned += oracle->Detect(frame.View()).size();
+  }
+  EXPECT_EQ(returned, 13u);  // floor(27 * 0.5)
+  try {
+    MakeDetector({"oracle", "", 0.5f, "recall=1.5"});
+    FAIL() << "recall 1.5 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("recall = '1.5'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(MakeDetector({"oracle", "", 0.5f, "precision=1"}), std::invalid_argument);
+}
+
 TEST(ColorDetectorTest, FindsARedDiscOnGreen) {
   const Disc disc{140.3f, 110.6f, 22.0f};
   const Frame frame = DrawFrame({disc});
