@@ -30,7 +30,8 @@ if(TARGET ffd_scenes)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENES)
   target_link_libraries(ffd_eval PUBLIC ffd_scenes)
   if(OpenCV_FOUND)
-    target_sources(ffd_eval PRIVATE cli_dataset_stats.cc)
+    # Camera and wind effects: scenarios set them, the episode runner applies them.
+    target_sources(ffd_eval PRIVATE cli_dataset_stats.cc sensor_effects.cc wind.cc)
   endif()
 endif()
 
@@ -54,8 +55,8 @@ if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOU
   target_sources(ffd_eval PRIVATE
     cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc config_fields.cc episode_adapter.cc
     episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_outputs.cc
-    scenario.cc sensor_effects.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc
-    sweep_plot.cc wind.cc world_effects.cc)
+    scenario.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc sweep_plot.cc
+    world_effects.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS
                                       PRIVATE FFDTB_VERSION="${PROJECT_VERSION}")
   target_link_libraries(ffd_eval PUBLIC ffd_controller yaml-cpp)

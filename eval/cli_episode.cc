@@ -20,7 +20,6 @@ namespace {
 struct EpisodeArgs {
   EpisodeConfig config;
   std::vector<std::uint64_t> seeds = {0};
-  bool no_ground_truth = false;
   bool quiet = false;
 };
 
@@ -33,7 +32,6 @@ void PrintEpisode(const EpisodeResult& r) {
                 a.stem_released ? "yes" : "no", a.picked ? "yes" : "no", a.in_bin ? "yes" : "no",
                 a.success ? "YES" : "no", a.start_time, a.end_time);
   }
-  const StageTimes& s = r.stages;
   std::printf(
       "%s seed %llu: %zu attempts, %d successes (truth), %d picked; end %s; %.1f s "
       "simulated in %.1f s (real-time factor %.2f; setup %.1f s)\n",
@@ -41,10 +39,7 @@ void PrintEpisode(const EpisodeResult& r) {
       r.picked, EpisodeEndName(r.end), r.sim_time, r.wall_time, r.RealTimeFactor(r.wall_time),
       r.setup_time);
   std::printf("%-8s %9s %10s %12s\n", "stage", "wall_s", "share", "real-time x");
-  const std::pair<const char*, double> stages[] = {
-      {"physics", s.physics}, {"render", s.render}, {"label", s.label}, {"detect", s.detect},
-      {"control", s.control}, {"video", s.video},   {"log", s.log},     {"judge", s.judge}};
-  for (const auto& [name, seconds] : stages) {
+  for (const auto& [name, seconds] : r.stages.Named()) {
     std::printf("%-8s %9.2f %9.1f%% %12.2f\n", name, seconds,
                 r.wall_time > 0 ? 100 * seconds / r.wall_time : 0.0, r.RealTimeFactor(seconds));
   }
@@ -66,7 +61,6 @@ void RunEpisodes(const EpisodeArgs& args) {
   for (const std::uint64_t seed : args.seeds) {
     EpisodeConfig config = args.config;
     config.seed = seed;
-    config.ground_truth = !args.no_ground_truth;
     if (!config.out_dir.empty() && args.seeds.size() > 1) {
       const std::string stem = std::filesystem::path(config.scene).stem().string();
       config.out_dir =
@@ -139,8 +133,11 @@ void AddEpisodeCommand(CLI::App& app) {
   cmd->add_option("--out", c.out_dir,
                   "Output folder: frames.jsonl, attempts.jsonl, episode.json (and the video); "
                   "one subfolder per seed when several");
-  cmd->add_flag("--no-ground-truth", args->no_ground_truth,
-                "Do not label frames (no segmentation render) unless the detector is the oracle");
+  cmd->add_option("--ground-truth-every", c.ground_truth_every,
+                  "Label every Nth frame for in-loop AP (a segmentation render); 0: none (the "
+                  "oracle is labelled every frame regardless)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->callback([args] { RunEpisodes(*args); });
 }

@@ -22,7 +22,6 @@ struct RunArgs {
 
 void RunRun(const RunArgs& args) {
   const ResolvedScenario scenario = LoadScenario(ResolveAssetPath(args.scenario));
-  CheckEpisodeSupport(scenario);
   const EpisodeFn fn = MakeEpisodeFn();
   RunOptions options;
   options.out_dir = SafeJoin(args.out, scenario.name);

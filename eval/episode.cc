@@ -1,6 +1,9 @@
 #include "eval/episode.h"
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +61,8 @@ void Validate(const EpisodeConfig& c) {
     bad("camera_hz", c.camera_hz, "(0, physics_hz]");
   if (c.width < 16 || c.width > 4096) bad("width", c.width, "[16, 4096] px");
   if (c.height < 16 || c.height > 4096) bad("height", c.height, "[16, 4096] px");
+  if (c.ground_truth_every < 0)
+    bad("ground_truth_every", c.ground_truth_every, ">= 0 (0: no in-loop ground truth)");
   if (c.video && c.out_dir.empty())
     throw std::invalid_argument("video: needs out_dir (the folder the MP4 is written to)");
 }
@@ -85,6 +90,62 @@ std::vector<detector::Detection> OracleBoxes(const scenes::GroundTruth& truth) {
   return out;
 }
 
+// In-loop AP's ground truth: every fruit with a visible pixel; slivers (ignore) and fallen fruit
+// (not picking targets, and not what the oracle reports) are ignore regions.
+std::vector<GroundTruthBox> EvaluationBoxes(const scenes::GroundTruth& truth) {
+  std::vector<GroundTruthBox> out;
+  for (const scenes::FruitLabel& l : truth.fruit) {
+    if (l.visible_pixels == 0) continue;
+    GroundTruthBox g;
+    g.bbox = {l.box[0], l.box[1], l.box[2], l.box[3]};
+    g.area = l.visible_pixels;
+    g.ignore = l.ignore || l.on_ground;
+    g.visible_fraction = l.visible_fraction;
+    g.distance_m = l.distance;
+    out.push_back(g);
+  }
+  return out;
+}
+
+FrameRecord EvaluatedFrame(int index, double time, const scenes::GroundTruth& truth,
+                           const std::vector<detector::Detection>& detections) {
+  FrameRecord f;
+  f.frame = index;
+  f.time = time;
+  f.gt = EvaluationBoxes(truth);
+  for (const detector::Detection& d : detections) {
+    Detection e;
+    e.bbox = {d.box.x0, d.box.y0, d.box.x1, d.box.y1};
+    e.score = d.score;
+    f.detections.push_back(e);
+  }
+  return f;
+}
+
+// The onboard camera's velocity (OpenCV camera axes) at `frame`, for motion blur.
+CameraMotion OnboardCameraMotion(const sim::Vehicle& vehicle, const sim::WorldState& state,
+                                 const sim::Frame& frame, double frame_interval) {
+  mjtNum v[6];  // rotation then translation, world orientation, at the camera
+  mj_objectVelocity(state.mj_model(), state.mj_data(), mjOBJ_CAMERA, vehicle.onboard_camera, v, 0);
+  const Eigen::Matrix3d R_camera_world = frame.T_world_camera.linear().transpose();
+  const Eigen::Vector3d w = R_camera_world * Eigen::Vector3d(v[0], v[1], v[2]);
+  const Eigen::Vector3d u = R_camera_world * Eigen::Vector3d(v[3], v[4], v[5]);
+  CameraMotion m;
+  m.angular_velocity = {w.x(), w.y(), w.z()};
+  m.linear_velocity = {u.x(), u.y(), u.z()};
+  m.frame_interval = frame_interval;
+  return m;
+}
+
+// Applies the sensor effects to `frame->rgb` in place.
+void PerturbFrame(const SensorEffectParams& params, const CameraMotion& motion, uint64_t seed,
+                  sim::Frame* frame) {
+  const cv::Mat rgb(frame->height(), frame->width(), CV_8UC3, frame->rgb.data());
+  const cv::Mat out =
+      ApplySensorEffects(rgb, params, motion, {frame->intrinsics.fx, frame->intrinsics.fy}, seed);
+  out.copyTo(rgb);
+}
+
 std::vector<controller::Detection> ToController(const std::vector<detector::Detection>& in) {
   std::vector<controller::Detection> out;
   out.reserve(in.size());
@@ -108,6 +169,12 @@ const char* EpisodeEndName(EpisodeEnd end) {
       return "diverged";
   }
   return "unknown";
+}
+
+std::vector<std::pair<const char*, double>> StageTimes::Named() const {
+  return {{"physics", physics}, {"render", render}, {"label", label},
+          {"effects", effects}, {"detect", detect}, {"control", control},
+          {"video", video},     {"log", log},       {"judge", judge}};
 }
 
 double EpisodeResult::RealTimeFactor(double stage_seconds) const {
@@ -135,7 +202,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       ControllerConfigForScene(info, spec, config);  // checks the spawn index
   sim::WorldState state(model);
   const scenes::SpawnPose& spawn = info.spawn[config.spawn];
-  scenes::SetVehiclePose(model, &state, spawn.position, spawn.yaw, 0);
+  scenes::SetVehiclePose(model, &state, spawn.position + config.start_offset,
+                         spawn.yaw + config.start_yaw_offset, 0);
   SetHoverStart(vehicle, params, &state);
   mj_forward(state.mj_model(), state.mj_data());  // sensors for the first observation
 
@@ -147,7 +215,7 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   auto* oracle = dynamic_cast<detector::OracleDetector*>(detector.get());
   result.detector = detector->name();
   result.detector_uses_ground_truth = detector->uses_ground_truth();
-  const bool label = config.ground_truth || oracle != nullptr;
+  WindProcess wind(config.wind, config.seed);
 
   sim::RendererOptions render_options;
   render_options.backend = config.backend;
@@ -174,8 +242,6 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   // at or after it), physics, then the truth checks.
   const Clock::time_point loop_start = Clock::now();
   const double dt = model.timestep();
-  const unsigned channels =
-      sim::kRgb | sim::kDepth | (label ? static_cast<unsigned>(sim::kSegmentation) : 0u);
   sim::Frame frame, chase;
   scenes::GroundTruth truth;
   std::vector<detector::Detection> detections;
@@ -200,20 +266,34 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       obs.gripper = ReadGripper(vehicle, state);
     }
     if (t >= result.frames / config.camera_hz - 1e-9) {
+      const bool evaluate =
+          config.ground_truth_every > 0 && result.frames % config.ground_truth_every == 0;
+      const bool label = evaluate || oracle != nullptr;
       {
         StageTimer timer(&st.render);
-        renderer.Render(state, sim::CameraSpec::Named("onboard"), channels, &frame);
+        renderer.Render(state, sim::CameraSpec::Named("onboard"),
+                        sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
       }
       if (label) {
         StageTimer timer(&st.label);
         truth = labeler.Label(frame, state);
       }
       {
+        StageTimer timer(&st.effects);
+        PerturbFrame(
+            config.sensor, OnboardCameraMotion(vehicle, state, frame, 1.0 / config.camera_hz),
+            scenes::DeriveSeed(config.seed, "sensor_noise", static_cast<uint64_t>(result.frames)),
+            &frame);
+      }
+      if (callbacks && callbacks->frame) callbacks->frame(frame);
+      {
         StageTimer timer(&st.detect);
         if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
         detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
         frame_detections = ToController(detections);
       }
+      if (evaluate)
+        result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
       latency_sum += detector->last_latency_ms();
       result.detector_latency_max_ms =
           std::max(result.detector_latency_max_ms, detector->last_latency_ms());
@@ -253,6 +333,9 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     }
     {
       StageTimer timer(&st.physics);
+      const std::array<double, 3> force = wind.Force(t);
+      mjtNum* applied = state.mj_data()->xfrc_applied + 6 * vehicle.root_body;
+      for (int i = 0; i < 3; ++i) applied[i] = force[i];
       sim::Step(model, &state);
     }
     ++step;

@@ -19,7 +19,11 @@
 #include "controller/odometry_error_model.h"
 #include "controller/outcome.h"
 #include "detector/registry.h"
+#include "eval/episode_record.h"
+#include "eval/sensor_effects.h"
+#include "eval/wind.h"
 #include "scenes/scene_spec.h"
+#include "sim/frame.h"
 #include "sim/world_state.h"
 
 namespace ffd::eval {
@@ -31,6 +35,7 @@ struct ControllerOverrides {
   std::optional<double> min_track_score;      // tracks below this mean score are not picked
   std::optional<double> servo_speed;          // m/s, visual-servo approach speed
   std::optional<double> max_pull_force;       // N, sustained pull above this aborts
+  std::optional<double> pull_timeout;         // s, pulling without the stem breaking
   std::optional<double> attempt_timeout;      // s, select to drop
   std::optional<double> drop_height;          // m, grasp centre above the bin's rim at release
 };
@@ -45,6 +50,8 @@ struct EpisodeConfig {
   std::optional<scenes::SceneSpec> scene_spec;
   std::uint64_t seed = 0;  // scene seed; odometry and every other stream derive from it
   int spawn = 0;           // index into SceneInfo::spawn: where the vehicle starts, hovering
+  Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();  // m, world, added to the spawn position
+  double start_yaw_offset = 0;                             // rad, added to the spawn yaw
 
   // Detector (detector/registry.h); "oracle" is fed each frame's ground truth by eval.
   detector::DetectorSpec detector{"oracle", "", 0.5f, ""};
@@ -52,6 +59,14 @@ struct EpisodeConfig {
   // Onboard odometry: truth through this error model, seeded from `seed` (controller/README.md).
   controller::OdometryErrorParams odometry;
   ControllerOverrides controller;
+
+  // Camera effects on every onboard RGB frame before the detector sees it (the controller, the
+  // video and the logs get the same perturbed frame; depth is not perturbed). Noise is seeded from
+  // `seed` and the frame index; motion blur follows the onboard camera's velocity at the frame.
+  SensorEffectParams sensor;
+  // Wind: its drag force on the vehicle body (xfrc_applied at the body's centre of mass, world),
+  // updated every physics step; the gust process is seeded from `seed`.
+  WindParams wind;
 
   int targets = 1;          // the episode ends once this many attempts ended (any outcome)
   double time_limit = 120;  // s, simulated; the episode ends here at the latest
@@ -62,9 +77,10 @@ struct EpisodeConfig {
   int width = 320;          // px, onboard camera
   int height = 256;         // px
   std::string backend = "osmesa";  // renderer: osmesa (CPU) or egl
-  // Label every frame (a segmentation render) and log ground truth next to the detections, for
-  // AP in the loop. Always on for the oracle, which needs the labels as its input.
-  bool ground_truth = true;
+  // In-loop AP: every Nth camera frame (0, N, 2N, ...) is labelled (a segmentation render) and
+  // its ground truth and detections kept in EpisodeResult::evaluated_frames; 0: none. The oracle
+  // is labelled every frame regardless (the labels are its input), at no extra cost.
+  int ground_truth_every = 3;
 
   // Output folder for frames.jsonl, attempts.jsonl, episode.json and the videos; empty: nothing
   // is written. Nothing is written outside it.
@@ -98,12 +114,14 @@ struct StageTimes {
   double physics = 0;  // sim::Step
   double render = 0;   // onboard RGB + depth (+ segmentation when labelling)
   double label = 0;    // scenes::Labeler
+  double effects = 0;  // sensor effects on the frame
   double detect = 0;   // Detector::Detect
   double control = 0;  // odometry model, Observation, Controller::Update, actuators
   double video = 0;    // chase-camera render, drawing, encoding
   double log = 0;      // JSON Lines
   double judge = 0;    // per-step truth checks (held, attachment)
-  double Total() const { return physics + render + label + detect + control + video + log + judge; }
+  // Every stage by name, in the order above.
+  std::vector<std::pair<const char*, double>> Named() const;
 };
 
 enum class EpisodeEnd { kTargetsDone, kMissionDone, kTimeLimit, kDiverged };
@@ -129,8 +147,11 @@ struct EpisodeResult {
   double wall_time = 0;   // s, the whole loop (scene generation and compilation excluded)
   double setup_time = 0;  // s, scene generation, compilation, renderer and detector start
   long physics_steps = 0;
-  int frames = 0;                  // camera frames
-  StageTimes stages;               // s, wall
+  int frames = 0;     // camera frames
+  StageTimes stages;  // s, wall
+  // The labelled frames (EpisodeConfig::ground_truth_every): ground truth (fallen fruit marked
+  // ignore: they are not picking targets) and the detections the controller got.
+  std::vector<FrameRecord> evaluated_frames;
   double detector_latency_ms = 0;  // mean of Detector::last_latency_ms over frames
   double detector_latency_max_ms = 0;
   // Real-time factor of the stage: sim_time / stage wall time (> 1: faster than real time).
@@ -147,6 +168,7 @@ struct EpisodeProgress {
 struct EpisodeCallbacks {
   std::function<void(const EpisodeProgress&)> progress;  // about once per simulated second
   std::function<void(const AttemptRecord&)> attempt;     // as each attempt ends (not yet judged)
+  std::function<void(const sim::Frame&)> frame;  // each onboard frame as the detector gets it
 };
 
 // Runs one episode. Throws std::invalid_argument / scenes::SpecError / sim::ModelError for bad

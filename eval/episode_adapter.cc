@@ -1,6 +1,7 @@
 #include "eval/episode_adapter.h"
 
-#include <stdexcept>
+#include <cmath>
+#include <string>
 
 #include "controller/outcome.h"
 #include "eval/cli.h"
@@ -10,36 +11,14 @@
 namespace ffd::eval {
 namespace {
 
-// Effects the scenario format holds but the episode loop does not apply yet: refuse them rather
-// than report results that silently ignored them.
-void RequireUnsupportedEffectsOff(const Scenario& s) {
-  const SensorEffectParams sensor_defaults;
-  const bool sensor = s.sensor.exposure_ev != sensor_defaults.exposure_ev ||
-                      s.sensor.gaussian_noise != sensor_defaults.gaussian_noise ||
-                      s.sensor.shot_noise_full_well != sensor_defaults.shot_noise_full_well ||
-                      s.sensor.motion_blur != sensor_defaults.motion_blur ||
-                      s.sensor.jpeg_quality != sensor_defaults.jpeg_quality;
-  if (sensor)
-    throw std::invalid_argument(
-        "sensor.*: sensor effects are not applied inside episodes yet (detector-only use: "
-        "eval/sensor_effects.h); leave them at their defaults for ffdtb run");
-  if (s.wind.mean_speed != 0 || s.wind.turbulence != 0 || s.wind.gust_rate != 0)
-    throw std::invalid_argument(
-        "wind.*: wind forces are not applied inside episodes yet; leave wind at 0 for ffdtb run");
-  if (s.controller.pull_timeout != ControllerSection{}.pull_timeout)
-    throw std::invalid_argument("controller.pull_timeout: not passed to the controller yet");
-  if (s.vehicle.offset != std::array<double, 3>{0, 0, 0} || s.vehicle.yaw_offset_deg != 0)
-    throw std::invalid_argument(
-        "vehicle.offset / vehicle.yaw_offset_deg: episodes start at the spawn pose itself yet");
-}
-
 EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed) {
   const Scenario& s = r.scenario;
-  RequireUnsupportedEffectsOff(s);
   EpisodeConfig c;
   c.scene_spec = r.scene_spec;
   c.seed = r.SceneSeed(seed);
   c.spawn = static_cast<int>(s.vehicle.spawn);
+  c.start_offset = {s.vehicle.offset[0], s.vehicle.offset[1], s.vehicle.offset[2]};
+  c.start_yaw_offset = s.vehicle.yaw_offset_deg * M_PI / 180;
   c.detector = {s.detector.name, s.detector.weights, static_cast<float>(s.detector.score_threshold),
                 s.detector.config};
   if (c.detector.name == "ffd" && c.detector.weights.empty())
@@ -49,10 +28,14 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed) {
                 s.odometry.yaw_drift_rate, s.odometry.rate_noise};
   c.controller.servo_speed = s.controller.approach_speed;
   c.controller.max_pull_force = s.controller.max_pull_force;
+  c.controller.pull_timeout = s.controller.pull_timeout;
   c.controller.attempt_timeout = s.controller.attempt_timeout;
   c.controller.min_track_score = s.controller.min_track_score;
+  c.sensor = s.sensor;
+  c.wind = s.wind;
   c.targets = static_cast<int>(s.task.target_fruit);
   c.time_limit = s.task.time_limit;
+  c.ground_truth_every = static_cast<int>(s.record.ground_truth_every);
   c.video = false;  // record.video needs an output folder per episode: `ffdtb episode --video`
   c.out_dir.clear();
   return c;
@@ -77,21 +60,16 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
     s.duration = a.end_time - a.start_time;
     record.attempts.push_back(s);
   }
+  record.frames = result.evaluated_frames;
   if (result.frames > 0)
     record.detector_latency_ms.assign(static_cast<size_t>(result.frames),
                                       result.detector_latency_ms);
-  record.stage_seconds = {{"physics", result.stages.physics}, {"render", result.stages.render},
-                          {"label", result.stages.label},     {"detect", result.stages.detect},
-                          {"control", result.stages.control}, {"log", result.stages.log},
-                          {"judge", result.stages.judge}};
+  for (const auto& [stage, seconds] : result.stages.Named())
+    if (std::string(stage) != "video") record.stage_seconds[stage] = seconds;
   return record;
 }
 
 }  // namespace
-
-void CheckEpisodeSupport(const ResolvedScenario& scenario) {
-  RequireUnsupportedEffectsOff(scenario.scenario);
-}
 
 EpisodeFn MakeEpisodeFn() {
   return [](const ResolvedScenario& scenario, uint64_t seed) {

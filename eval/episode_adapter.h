@@ -8,14 +8,9 @@
 namespace ffd::eval {
 
 // An EpisodeFn backed by RunEpisode: maps ResolvedScenario to EpisodeConfig (scene spec, seed,
-// spawn, detector, odometry model, controller, task) and EpisodeResult to EpisodeRecord. Fields
-// the episode loop does not apply yet (sensor effects, wind, vehicle start offsets, pull timeout)
-// are refused with std::invalid_argument when set, never silently ignored. Frames (in-loop AP)
-// are not carried over yet: the runner logs them to frames.jsonl only.
+// vehicle start, detector, sensor effects, odometry model, wind, controller, task, in-loop ground
+// truth) and EpisodeResult to EpisodeRecord (attempts, the evaluated frames for in-loop AP,
+// latency and stage times).
 EpisodeFn MakeEpisodeFn();
-
-// Throws std::invalid_argument naming the first field MakeEpisodeFn would refuse, so `ffdtb run`
-// fails at once instead of recording every episode as an exception.
-void CheckEpisodeSupport(const ResolvedScenario& scenario);
 
 }  // namespace ffd::eval

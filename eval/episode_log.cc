@@ -40,12 +40,8 @@ nlohmann::json AttemptToJson(const AttemptRecord& a) {
 }
 
 nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& c) {
-  const StageTimes& s = r.stages;
   nlohmann::json stages = nlohmann::json::object();
-  const std::pair<const char*, double> named[] = {
-      {"physics", s.physics}, {"render", s.render}, {"label", s.label}, {"detect", s.detect},
-      {"control", s.control}, {"video", s.video},   {"log", s.log},     {"judge", s.judge}};
-  for (const auto& [name, seconds] : named) {
+  for (const auto& [name, seconds] : r.stages.Named()) {
     stages[name] = {{"wall_s", Rounded(seconds)},
                     {"real_time_factor", Rounded(r.RealTimeFactor(seconds), 100)}};
   }

@@ -141,6 +141,7 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
   if (o.min_track_score) c.mission.min_score = *o.min_track_score;
   if (o.servo_speed) c.mission.servo_speed = *o.servo_speed;
   if (o.max_pull_force) c.mission.max_pull_force = *o.max_pull_force;
+  if (o.pull_timeout) c.mission.pull_timeout = *o.pull_timeout;
   if (o.attempt_timeout) c.mission.attempt_timeout = *o.attempt_timeout;
   if (o.drop_height) c.mission.drop_height = *o.drop_height;
   return c;

@@ -116,6 +116,8 @@ void Visit(EpisodesSection& s, FieldVisitor& v) {
 void Visit(RecordSection& s, FieldVisitor& v) {
   v.Boolean("video", s.video, "write the onboard video");
   v.Integer("sample_frames", s.sample_frames, 0, 1000, "frames with boxes written as PNG");
+  v.Integer("ground_truth_every", s.ground_truth_every, 0, 1000,
+            "in-loop AP: label every Nth camera frame (a segmentation render each); 0 = off");
 }
 
 std::string ResolvePath(const std::string& path, const std::string& base_dir) {

@@ -76,6 +76,9 @@ struct EpisodesSection {
 struct RecordSection {
   bool video = false;         // onboard video (MP4)
   int64_t sample_frames = 0;  // frames with boxes written as PNG, evenly spaced
+  // In-loop AP: camera frames 0, N, 2N, ... are labelled (a segmentation render each, about a
+  // quarter more render time per labelled frame) and scored; 0: no in-loop AP.
+  int64_t ground_truth_every = 3;
 };
 
 struct Scenario {

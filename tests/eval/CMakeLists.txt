@@ -50,4 +50,12 @@ if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
   ffdtb_add_gtest(eval_cli_scenario_test SOURCES cli_scenario_test.cc LABELS unit)
   target_compile_definitions(eval_cli_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_cli_scenario_test ffdtb)
+  if(TARGET ffd_vehicle_io AND TARGET ffd_detector)
+    ffdtb_add_gtest(eval_episode_scenario_test
+      SOURCES episode_scenario_test.cc
+      LIBS ffd_eval
+      LABELS render slow)
+    target_compile_definitions(eval_episode_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+    add_dependencies(eval_episode_scenario_test ffdtb)
+  endif()
 endif()

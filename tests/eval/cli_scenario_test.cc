@@ -57,14 +57,12 @@ TEST_F(CliScenarioTest, CheckSweepsAndSuites) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
-TEST_F(CliScenarioTest, RunChecksTheScenarioAndRefusesEffectsEpisodesDoNotApplyYet) {
-  Result r = RunTool("run " + Write("bad.yaml", "version: 1\nbogus: 1\n"));
-  EXPECT_NE(r.output.find("unknown key 'bogus'"), std::string::npos) << r.output;
-  r = RunTool("run " + Write("noisy.yaml", "version: 1\nsensor: {gaussian_noise: 4}\n") +
-              " --out " + (dir_ / "out").string());
+TEST_F(CliScenarioTest, RunChecksTheScenarioBeforeRunningAnything) {
+  const Result r = RunTool("run " + Write("bad.yaml", "version: 1\nbogus: 1\n") + " --out " +
+                           (dir_ / "out").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("sensor effects are not applied inside episodes yet"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("unknown key 'bogus'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
 TEST_F(CliScenarioTest, EmitSlurmWritesScriptsWithoutRunning) {

@@ -81,6 +81,19 @@ TEST(EpisodeSetupTest, ScanLooksAtTheFaceFromTheSpawnPose) {
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(scan[k].yaw, bundle.info.spawn[0].yaw);
 }
 
+TEST(EpisodeSetupTest, ControllerOverridesReachTheMission) {
+  const scenes::SceneBundle bundle = SmallOrchard(7);
+  const scenes::SceneSpec spec = scenes::DefaultSpec("orchard");
+  EpisodeConfig config;
+  const auto defaults = ControllerConfigForScene(bundle.info, spec, config);
+  config.controller.pull_timeout = 2.5;
+  config.controller.max_pull_force = 7;
+  const auto c = ControllerConfigForScene(bundle.info, spec, config);
+  EXPECT_NE(defaults.mission.pull_timeout, 2.5);
+  EXPECT_EQ(c.mission.pull_timeout, 2.5);
+  EXPECT_EQ(c.mission.max_pull_force, 7);
+}
+
 TEST(EpisodeConfigTest, BadValuesNameTheFieldAndValue) {
   EpisodeConfig config;
   config.targets = 0;
@@ -92,6 +105,9 @@ TEST(EpisodeConfigTest, BadValuesNameTheFieldAndValue) {
   }
   config = EpisodeConfig();
   config.spawn = 1000;
+  EXPECT_THROW(RunEpisode(config), std::invalid_argument);
+  config = EpisodeConfig();
+  config.ground_truth_every = -1;
   EXPECT_THROW(RunEpisode(config), std::invalid_argument);
   config = EpisodeConfig();
   config.video = true;

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "eval/episode.h"
 
@@ -87,6 +90,71 @@ TEST(EpisodeTest, SameConfigAndSeedGiveTheSameEpisode) {
   // A different seed is a different scene and different odometry errors.
   c.seed = kPickSeed + 1;
   EXPECT_NE(RunEpisode(c).final_position, a.final_position);
+}
+
+// The onboard frames (RGB and depth) the detector got, from the frame callback.
+struct SeenFrames {
+  std::vector<std::vector<std::uint8_t>> rgb;
+  std::vector<std::vector<float>> depth;
+  std::vector<Eigen::Vector3d> camera;  // m, world, the camera's position
+};
+SeenFrames RunAndWatch(const EpisodeConfig& c) {
+  SeenFrames seen;
+  EpisodeCallbacks callbacks;
+  callbacks.frame = [&](const sim::Frame& f) {
+    seen.rgb.push_back(f.rgb);
+    seen.depth.push_back(f.depth);
+    seen.camera.push_back(f.T_world_camera.translation());
+  };
+  RunEpisode(c, &callbacks);
+  return seen;
+}
+
+TEST(EpisodeTest, SensorEffectsChangeTheDetectorInputDeterministically) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 0.1;  // 3 frames
+  const SeenFrames clean = RunAndWatch(c);
+  c.sensor.gaussian_noise = 8;
+  c.sensor.jpeg_quality = 40;
+  const SeenFrames noisy = RunAndWatch(c), again = RunAndWatch(c);
+  ASSERT_EQ(clean.rgb.size(), 3u);
+  ASSERT_EQ(noisy.rgb.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NE(noisy.rgb[i], clean.rgb[i]) << "frame " << i;
+    EXPECT_EQ(noisy.rgb[i], again.rgb[i]) << "frame " << i << ": same seed, same bytes";
+    EXPECT_EQ(noisy.depth[i], clean.depth[i]) << "frame " << i << ": depth is not perturbed";
+  }
+  EXPECT_NE(noisy.rgb[0], noisy.rgb[1]) << "each frame draws its own noise";
+  double sum = 0;  // Gaussian noise of 8 DN plus JPEG at 40: a few DN per byte on average
+  for (size_t k = 0; k < clean.rgb[0].size(); ++k)
+    sum += std::abs(int{noisy.rgb[0][k]} - int{clean.rgb[0][k]});
+  EXPECT_GT(sum / clean.rgb[0].size(), 2.0);
+}
+
+TEST(EpisodeTest, VehicleStartOffsetMovesTheFirstFrame) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 0.01;
+  const SeenFrames at_spawn = RunAndWatch(c);
+  c.start_offset = {0.2, -0.1, 0.3};
+  const SeenFrames offset = RunAndWatch(c);
+  ASSERT_FALSE(at_spawn.camera.empty());
+  ASSERT_FALSE(offset.camera.empty());
+  EXPECT_LT((offset.camera[0] - at_spawn.camera[0] - c.start_offset).norm(), 1e-9);
+}
+
+TEST(EpisodeTest, WindPushesTheHoverDownwindAndIsSeeded) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 2;
+  const EpisodeResult calm = RunEpisode(c);
+  c.wind.mean_speed = 8;  // 1/2 rho CdA w^2 = 2.4 N towards +y
+  c.wind.direction_deg = 90;
+  c.wind.turbulence = 1;
+  const EpisodeResult windy = RunEpisode(c), again = RunEpisode(c);
+  const Eigen::Vector3d drift = windy.final_position - calm.final_position;
+  std::cout << "drift after 2 s in 8 m/s wind: " << drift.transpose() << " m\n";
+  EXPECT_GT(drift.y(), 0.02) << "pushed downwind";
+  EXPECT_GT(drift.y(), 2 * std::abs(drift.x())) << "mostly along the wind";
+  EXPECT_EQ(windy.final_position, again.final_position) << "same seed, same gusts";
 }
 
 }  // namespace

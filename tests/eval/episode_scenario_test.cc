@@ -1,0 +1,111 @@
+// Scenarios through the real episode runner (MakeEpisodeFn): in-loop AP end to end, from the
+// labelled frames to summary.json and the COCO files that external tools re-score.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "eval/coco_io.h"
+#include "eval/coco_summary.h"
+#include "eval/episode_adapter.h"
+#include "eval/run_outputs.h"
+#include "eval/scenario.h"
+#include "tests/eval/run_tool.h"
+
+namespace ffd::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One tree, the oracle, a few seconds at the spawn pose looking at the face: fruit in view.
+constexpr const char* kOracleScenario = R"(version: 1
+name: oracle_ap
+scene: {type: orchard, overrides: ["orchard.rows=1", "orchard.trees_per_row=1",
+        "orchard.background_trees=0", "fruit.max_pickable=20"]}
+detector: {name: oracle}
+task: {target_fruit: 1, time_limit: 3}
+episodes: {seeds: [1, 2]}
+record: {ground_truth_every: 4}
+)";
+
+TEST(EpisodeScenarioTest, OracleScoresApOneInTheLoopAndTheCocoFilesReadBack) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ffdtb_oracle_ap_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const ResolvedScenario scenario = ScenarioFromYaml(kOracleScenario, "oracle_ap.yaml");
+  RunOptions options;
+  options.out_dir = dir.string();
+  const auto episodes = RunScenario(scenario, MakeEpisodeFn(), options);
+  ASSERT_EQ(episodes.size(), 2u);
+  size_t boxes = 0;
+  for (const EpisodeRecord& e : episodes) {
+    EXPECT_EQ(e.status, "ok") << e.message;
+    ASSERT_EQ(e.frames.size(), 23u) << "frames 0, 4, ..., 88 of 3 s at 30 Hz";
+    for (size_t i = 0; i < e.frames.size(); ++i) EXPECT_EQ(e.frames[i].frame, 4 * int64_t(i));
+    for (const FrameRecord& f : e.frames) boxes += f.gt.size();
+  }
+  EXPECT_GT(boxes, 20u) << "fruit in view";
+  WriteRunOutputs(options.out_dir, scenario, episodes);
+
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile((dir / "summary.json").string()));
+  EXPECT_EQ(summary["frames"], 46);
+  for (const char* preset : {"paper", "coco"}) {
+    EXPECT_DOUBLE_EQ(summary["ap"][preset]["AP"].get<double>(), 1.0) << preset;
+    EXPECT_DOUBLE_EQ(summary["ap"][preset]["AP50"].get<double>(), 1.0) << preset;
+  }
+  // The files a COCO tool would read give the same AP through our reader.
+  const CocoGroundTruth gt = ReadCocoGroundTruth((dir / "ground_truth.json").string());
+  const auto dt = ReadCocoDetections((dir / "detections.json").string(), gt);
+  EXPECT_EQ(gt.image_ids.size(), 46u);
+  EXPECT_FALSE(dt.empty());
+  EXPECT_DOUBLE_EQ(Summarize(EvaluateCoco(gt, dt, EvalParams{}))[0].value, 1.0);
+  fs::remove_all(dir);
+}
+
+// The gate end to end through `ffdtb regress`: a baseline made with --update, the unchanged build
+// passes against it, and a planted regression set by a scenario knob (an oracle that drops half its
+// boxes: detector.config "recall=0.5") fails it on AP, with the table saying what dropped.
+TEST(EpisodeScenarioTest, GatePassesAnUnchangedBuildAndFailsAPlantedRegression) {
+  const fs::path dir = fs::temp_directory_path() / ("ffdtb_gate_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    fs::create_directories((dir / name).parent_path());
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string scenario = R"(version: 1
+name: tiny
+scene: {type: orchard, overrides: ["orchard.rows=1", "orchard.trees_per_row=1",
+        "orchard.background_trees=0", "fruit.max_pickable=20"]}
+task: {target_fruit: 1, time_limit: 2}
+episodes: {seeds: [1]}
+record: {ground_truth_every: 2}
+)";
+  write("good/tiny.yaml", scenario + "detector: {name: oracle}\n");
+  write("bad/tiny.yaml", scenario + "detector: {name: oracle, config: \"recall=0.5\"}\n");
+  const std::string suite = "version: 1\nname: tiny_suite\nscenarios: [tiny.yaml]\n";
+  const std::string good = write("good/suite.yaml", suite), bad = write("bad/suite.yaml", suite);
+  const std::string baseline = (dir / "baseline.json").string();
+  using testing::RunTool;
+
+  testing::Result r = RunTool("regress " + good + " --baseline " + baseline + " --update");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(baseline));
+  EXPECT_DOUBLE_EQ(b["scenarios"]["tiny"]["AP"].get<double>(), 1.0) << b.dump();
+
+  r = RunTool("regress " + good + " --baseline " + baseline);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("FAIL"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("regression gate: passed"), std::string::npos) << r.output;
+
+  r = RunTool("regress " + bad + " --baseline " + baseline);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL  tiny"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("regression gate failed"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ffd::eval
