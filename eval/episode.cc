@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -186,6 +187,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   const Clock::time_point setup_start = Clock::now();
   EpisodeResult result;
   result.seed = config.seed;
+  // MuJoCo 2.2.2's XML compiler and GL loader (mjr_makeContext) keep global state, and parallel
+  // episodes (`-j N`) crashed in them: setup and the renderer's teardown take turns.
+  static std::mutex setup_mutex;
+  std::unique_lock<std::mutex> setup_lock(setup_mutex);
 
   // Scene, model, vehicle at its spawn pose hovering.
   const scenes::SceneSpec spec = SpecFor(config);
@@ -221,7 +226,16 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   render_options.backend = config.backend;
   render_options.width = config.width;
   render_options.height = config.height;
-  sim::Renderer renderer(model, render_options);
+  auto renderer = std::make_unique<sim::Renderer>(model, render_options);
+  // The renderer goes under the setup lock too, however the episode ends.
+  struct Teardown {
+    std::unique_ptr<sim::Renderer>* renderer;
+    std::unique_lock<std::mutex>* lock;
+    ~Teardown() {
+      if (!lock->owns_lock()) lock->lock();
+      renderer->reset();
+    }
+  } teardown{&renderer, &setup_lock};
   scenes::LabelOptions label_options;
   label_options.keep_pixels = false;
   const scenes::Labeler labeler(model, info, label_options);
@@ -237,6 +251,7 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     std::filesystem::create_directories(std::filesystem::path(config.out_dir) / "snapshots");
   }
   result.setup_time = Since(setup_start);
+  setup_lock.unlock();
 
   // The loop: control every physics tick, a camera frame every 1/camera_hz s (at the first tick
   // at or after it), physics, then the truth checks.
@@ -271,8 +286,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       const bool label = evaluate || oracle != nullptr;
       {
         StageTimer timer(&st.render);
-        renderer.Render(state, sim::CameraSpec::Named("onboard"),
-                        sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
+        renderer->Render(state, sim::CameraSpec::Named("onboard"),
+                         sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
       }
       if (label) {
         StageTimer timer(&st.label);
@@ -307,8 +322,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         StageTimer timer(&st.video);
         const controller::RigidState body = ReadTruth(vehicle, state);
         const Eigen::Vector3d x = body.orientation * Eigen::Vector3d::UnitX();
-        renderer.Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())),
-                        sim::kRgb, &chase);
+        renderer->Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())),
+                         sim::kRgb, &chase);
         std::ostringstream caption;
         caption.setf(std::ios::fixed);
         caption.precision(2);
