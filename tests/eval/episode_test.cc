@@ -139,22 +139,29 @@ TEST(EpisodeTest, VehicleStartOffsetMovesTheFirstFrame) {
   const SeenFrames offset = RunAndWatch(c);
   ASSERT_FALSE(at_spawn.camera.empty());
   ASSERT_FALSE(offset.camera.empty());
-  EXPECT_LT((offset.camera[0] - at_spawn.camera[0] - c.start_offset).norm(), 1e-9);
+  EXPECT_LT((offset.camera[0] - at_spawn.camera[0] - c.start_offset).norm(), 1e-6);  // float poses
 }
 
 TEST(EpisodeTest, WindPushesTheHoverDownwindAndIsSeeded) {
   EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
   c.time_limit = 2;
-  const EpisodeResult calm = RunEpisode(c);
+  const SeenFrames calm = RunAndWatch(c);
   c.wind.mean_speed = 8;  // 1/2 rho CdA w^2 = 2.4 N towards +y
   c.wind.direction_deg = 90;
   c.wind.turbulence = 1;
-  const EpisodeResult windy = RunEpisode(c), again = RunEpisode(c);
-  const Eigen::Vector3d drift = windy.final_position - calm.final_position;
-  std::cout << "drift after 2 s in 8 m/s wind: " << drift.transpose() << " m\n";
-  EXPECT_GT(drift.y(), 0.02) << "pushed downwind";
-  EXPECT_GT(drift.y(), 2 * std::abs(drift.x())) << "mostly along the wind";
-  EXPECT_EQ(windy.final_position, again.final_position) << "same seed, same gusts";
+  const SeenFrames windy = RunAndWatch(c), again = RunAndWatch(c);
+  ASSERT_EQ(windy.camera.size(), calm.camera.size());
+  // Before the position loop pushes back, the vehicle is blown downwind: the largest deviation
+  // from the calm flight in the first half second is along +y.
+  Eigen::Vector3d largest = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < windy.camera.size(); ++i) {
+    const Eigen::Vector3d d = windy.camera[i] - calm.camera[i];
+    if (i % 10 == 0) std::cout << "t " << i / 30.0 << " s: drift " << d.transpose() << " m\n";
+    if (i <= 15 && d.norm() > largest.norm()) largest = d;
+  }
+  EXPECT_GT(largest.y(), 0.005) << "pushed downwind";
+  EXPECT_GT(largest.y(), 2 * std::abs(largest.x())) << "mostly along the wind";
+  EXPECT_EQ(windy.camera, again.camera) << "same seed, same gusts";
 }
 
 }  // namespace
