@@ -1,7 +1,8 @@
-# CI: a short farm pick, 4 episodes x 3 fruit (12 attempts), one fixed scene.
+# CI: a short farm pick with the colour detector (a real detector's AP and its picks in the loop),
+# one rack, 4 episodes x 2 fruit (8 attempts), a new scene each episode.
 version: 1
 name: farm_short
-scene: {type: farm, seed: 100, overrides: ["farm.racks=1", "fruit.max_pickable=20"]}
-detector: {name: ffd}
-task: {target_fruit: 3, time_limit: 90}
+scene: {type: farm, overrides: ["farm.racks=1", "fruit.max_pickable=20"]}
+detector: {name: color}
+task: {target_fruit: 2, time_limit: 45}
 episodes: {seeds: [100, 101, 102, 103]}
