@@ -36,8 +36,6 @@ void ValidateEpisodeRecord(const EpisodeRecord& r) {
     const std::string where = "episode " + std::to_string(r.seed) + " attempt " + std::to_string(i);
     if (!controller::OutcomeFromName(a.outcome))
       throw std::invalid_argument(where + ": unknown outcome '" + a.outcome + "'");
-    if (a.success != (a.outcome == "success"))
-      throw std::invalid_argument(where + ": success flag contradicts outcome '" + a.outcome + "'");
     if (a.success && !a.picked)
       throw std::invalid_argument(where + ": a success must also be picked");
     if (!(a.duration >= 0) || !(a.start_time >= 0))

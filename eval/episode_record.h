@@ -23,8 +23,10 @@ struct ResolvedScenario;
 const std::vector<std::string>& EpisodeStatuses();  // ok, exception, unstable, nan
 
 struct AttemptSummary {
-  std::string outcome;    // a controller::OutcomeName ("success", "missed_grasp", ...)
-  bool success = false;   // fruit carried and released over the bin
+  std::string outcome;  // the mission's verdict, a controller::OutcomeName ("success", ...)
+  // Judged from sim truth: stem released and the fruit at rest in the bin. It may disagree with
+  // the mission's verdict (a "success" whose fruit bounced out of the bin).
+  bool success = false;
   bool picked = false;    // fruit detached from its stem (may have been dropped later)
   double start_time = 0;  // s, simulated
   double duration = 0;    // s, select to end
