@@ -78,4 +78,8 @@ if(TARGET ffd_controller)
     target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_EPISODE)
     target_link_libraries(ffd_eval PUBLIC ffd_vehicle_io ffd_detector)
   endif()
+  # Detector-only sweeps (issue 8): rendered evaluation sets through the detector registry.
+  if(TARGET ffd_scenes AND TARGET ffd_detector AND OpenCV_FOUND AND yaml-cpp_FOUND)
+    target_sources(ffd_eval PRIVATE detector_sweep.cc)
+  endif()
 endif()

@@ -6,6 +6,7 @@
 
 #include "eval/cli.h"
 #include "eval/cli_progress.h"
+#include "eval/detector_sweep.h"
 #include "eval/episode_adapter.h"
 #include "eval/output_paths.h"
 #include "eval/slurm.h"
@@ -32,6 +33,13 @@ void RunSweepCommand(const SweepArgs& args) {
   const std::string out = args.out.empty() ? SafeJoin("out/sweeps", plan.name) : args.out;
   std::printf("sweep          %s: %zu points x seeds = %zu runs\n", plan.name.c_str(),
               plan.points.size(), plan.runs.size());
+  if (plan.DetectorOnly()) {
+    std::string labels;
+    for (const SweepDetector& d : plan.detectors) labels += (labels.empty() ? "" : ", ") + d.label;
+    std::printf("detector-only  %lld images per run (preset %s): %s\n",
+                static_cast<long long>(plan.eval_set.views_per_scene), plan.eval_set.preset.c_str(),
+                labels.c_str());
+  }
   if (args.emit_slurm) {
     SlurmOptions options;
     options.ffdtb = fs::absolute("/proc/self/exe").string();
@@ -55,8 +63,9 @@ void RunSweepCommand(const SweepArgs& args) {
     options.shard = ParseShard(args.shard);
     options.jobs = args.jobs;
     options.progress = [&](int64_t done, int64_t total) { PrintProgress(plan.name, done, total); };
-    const EpisodeFn fn = MakeEpisodeFn();
-    const SweepRunStats stats = RunSweep(plan, fn, options);
+    const SweepRunStats stats = plan.DetectorOnly()
+                                    ? RunDetectorSweep(plan, MakeDetectorSetFn(), options)
+                                    : RunSweep(plan, MakeEpisodeFn(), options);
     std::printf("shard %s       %lld runs: %lld resumed, %lld run now\n", args.shard.c_str(),
                 static_cast<long long>(stats.total), static_cast<long long>(stats.skipped),
                 static_cast<long long>(stats.ran));

@@ -193,6 +193,8 @@ uint64_t ResolvedScenario::SceneSeed(uint64_t episode_seed) const {
   return scenario.scene.seed >= 0 ? static_cast<uint64_t>(scenario.scene.seed) : episode_seed;
 }
 
+void VisitDetectorSection(DetectorSection& s, FieldVisitor& v) { Visit(s, v); }
+
 ResolvedScenario ScenarioFromNode(const YAML::Node& root, const std::string& file,
                                   const std::string& base_dir) {
   if (!root.IsMap()) throw ConfigError(file + ": a scenario must be a YAML mapping");

@@ -112,6 +112,8 @@ const std::vector<std::string>& ScenarioDetectorNames();
 
 // The visitor over every field (for loaders and writers in eval/).
 void VisitScenario(Scenario& s, FieldVisitor& v);
+// The visitor over the detector section alone (detector-only sweeps list several).
+void VisitDetectorSection(DetectorSection& s, FieldVisitor& v);
 
 // Loads and resolves a scenario file; throws ConfigError naming file, line, key and valid values.
 ResolvedScenario LoadScenario(const std::string& path);

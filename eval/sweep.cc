@@ -9,6 +9,7 @@
 #include "eval/output_paths.h"
 #include "eval/parallel.h"
 #include "eval/results_log.h"
+#include "scenes/dataset.h"
 #include "scenes/rng.h"
 #include "scenes/seeds.h"
 
@@ -129,18 +130,103 @@ std::vector<uint64_t> ParseSeeds(const YAML::Node& node, const std::string& file
   return {list.begin(), list.end()};
 }
 
+// detectors: a list of detector sections with an optional label each.
+std::vector<SweepDetector> ParseDetectors(const YAML::Node& node, const std::string& file,
+                                          const std::string& dir) {
+  if (!node.IsSequence() || node.size() == 0)
+    throw ConfigError(
+        Where(file, node) +
+        ": detectors: expected a list of detectors, e.g. [{name: ffd}, {name: color}]");
+  std::vector<SweepDetector> out;
+  std::set<std::string> labels;
+  for (size_t i = 0; i < node.size(); ++i) {
+    SweepDetector d;
+    d.detector.score_threshold = 0.05;
+    const std::string prefix = "detectors[" + std::to_string(i) + "].";
+    if (!node[i].IsMap())
+      throw ConfigError(Where(file, node[i]) + ": " + prefix.substr(0, prefix.size() - 1) +
+                        ": expected a mapping {name: ..., label: ..., weights: ...}");
+    if (!node[i]["name"])
+      throw ConfigError(Where(file, node[i]) + ": " + prefix + "name: missing; expected one of " +
+                        [] {
+                          std::string names;
+                          for (const auto& n : ScenarioDetectorNames())
+                            names += (names.empty() ? "" : ", ") + n;
+                          return names;
+                        }());
+    LoadFields(node[i], file, prefix, [&](FieldVisitor& v) {
+      v.Text("label", d.label, {}, "CSV and plot label; \"\" = the name");
+      VisitDetectorSection(d.detector, v);
+    });
+    if (d.label.empty()) d.label = d.detector.name;
+    if (SanitizeName(d.label) != d.label)
+      throw ConfigError(Where(file, node[i]) + ": " + prefix + "label: '" + d.label +
+                        "': expected letters, digits, '-', '_' or '.' only");
+    if (!labels.insert(d.label).second)
+      throw ConfigError(Where(file, node[i]) + ": " + prefix + "label: '" + d.label +
+                        "' is listed twice; give each entry a unique label");
+    for (std::string* path : {&d.detector.weights, &d.detector.config}) {
+      const bool inline_config = path == &d.detector.config && path->find('=') != std::string::npos;
+      if (!path->empty() && !inline_config && !fs::path(*path).is_absolute())
+        *path = (fs::path(dir) / *path).lexically_normal().string();
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+EvalSetSpec ParseEvalSet(const YAML::Node& node, const std::string& file,
+                         const std::string& scene_type) {
+  EvalSetSpec set;
+  std::vector<std::string> presets;
+  for (const auto& p : scenes::DatasetPresets()) presets.push_back(p.name);
+  if (node)
+    LoadFields(node, file, "eval_set.", [&](FieldVisitor& v) {
+      v.Text("preset", set.preset, presets,
+             "render-dataset preset for viewpoints and image size; absent = by scene type");
+      v.Integer("views_per_scene", set.views_per_scene, 0, 10000,
+                "images per run (seed); 0 = the preset's");
+    });
+  if (set.preset.empty()) {
+    for (const auto& p : scenes::DatasetPresets())
+      if (p.scene_type == scene_type) set.preset = p.name;
+    if (set.preset.empty())
+      throw ConfigError(file + ": eval_set.preset: no preset for scene type '" + scene_type +
+                        "'; name one of the presets");
+  }
+  if (set.views_per_scene == 0)
+    set.views_per_scene = scenes::FindDatasetPreset(set.preset).views_per_scene;
+  return set;
+}
+
+// Axes a detector-only sweep can vary: what changes the rendered images.
+void CheckDetectorAxis(const SweepAxis& axis, const std::string& file, const YAML::Node& node) {
+  const std::string& k = axis.key;
+  const bool image =
+      k.rfind("scene.", 0) == 0 || k.rfind("world.", 0) == 0 || k.rfind("sensor.", 0) == 0;
+  const bool blur =
+      k == "sensor.motion_blur" || k == "sensor.shutter_fraction" || k == "sensor.blur_depth";
+  if (!image || blur)
+    throw ConfigError(Where(file, node) + ": axes." + k + ": a detector-only sweep (detectors: " +
+                      "given) renders static views without the controller; its axes vary " +
+                      "scene.*, world.* or sensor.* (not motion blur), and detectors are listed " +
+                      "under detectors:");
+}
+
 SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::string& dir) {
   if (!root.IsMap()) throw ConfigError(file + ": a sweep must be a YAML mapping");
-  const std::set<std::string> known = {"version", "name",  "base",    "mode",
-                                       "axes",    "seeds", "samples", "sample_seed"};
+  const std::set<std::string> known = {"version",   "name",    "base",    "mode",
+                                       "axes",      "seeds",   "samples", "sample_seed",
+                                       "detectors", "eval_set"};
   YAML::Node scalars(YAML::NodeType::Map);
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     if (!known.count(key))
       throw ConfigError(Where(file, kv.first) + ": unknown key '" + key +
-                        "'; valid keys: axes, base, mode, name, sample_seed, samples, seeds, "
-                        "version");
-    if (key != "axes" && key != "seeds") scalars.force_insert(kv.first, kv.second);
+                        "'; valid keys: axes, base, detectors, eval_set, mode, name, sample_seed, "
+                        "samples, seeds, version");
+    if (key != "axes" && key != "seeds" && key != "detectors" && key != "eval_set")
+      scalars.force_insert(kv.first, kv.second);
   }
   SweepFields f;
   LoadFields(scalars, file, "", [&](FieldVisitor& v) { VisitSweep(f, v); });
@@ -160,6 +246,15 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
                       ": axes: expected a mapping of scenario keys to values");
   for (const auto& kv : axes)
     plan.axes.push_back(ParseAxis(kv.first.Scalar(), kv.second, file, random));
+  if (root["eval_set"] && !root["detectors"])
+    throw ConfigError(Where(file, root["eval_set"]) +
+                      ": eval_set: only for detector-only sweeps; list detectors: too");
+  if (root["detectors"]) {
+    plan.detectors = ParseDetectors(root["detectors"], file, dir);
+    for (const auto& kv : axes)
+      for (const SweepAxis& axis : plan.axes)
+        if (axis.key == kv.first.Scalar()) CheckDetectorAxis(axis, file, kv.first);
+  }
 
   const fs::path base_path =
       fs::path(f.base).is_absolute() ? fs::path(f.base) : fs::path(dir) / f.base;
@@ -219,6 +314,9 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
     if (!seeds.empty()) point.scenario.seeds = seeds;
     plan.points.push_back(std::move(point));
   }
+  if (plan.DetectorOnly())
+    plan.eval_set =
+        ParseEvalSet(root["eval_set"], file, plan.points.front().scenario.scene_spec.type);
   for (const SweepPoint& point : plan.points) {
     for (uint64_t seed : point.scenario.seeds) {
       SweepRun run;
@@ -278,7 +376,11 @@ nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
           {"episode", EpisodeRecordToJson(record)}};
 }
 
-SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options) {
+namespace {
+
+// The shard's runs not yet in its results file, each turned into its results line by `line`.
+SweepRunStats RunShard(const SweepPlan& plan, const SweepRunOptions& options,
+                       const std::function<nlohmann::json(const SweepRun&)>& line) {
   EnsureDirectory(options.out_dir);
   ResultsLog log(SafeJoin(options.out_dir, ShardResultsName(options.shard)));
   const std::vector<SweepRun> runs = ShardRuns(plan, options.shard);
@@ -296,16 +398,60 @@ SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRu
   std::mutex progress_mutex;
   int64_t done = stats.skipped;
   ParallelFor(pending.size(), options.jobs, [&](size_t i) {
-    const SweepRun& run = pending[i];
-    const ResolvedScenario& scenario = plan.points.at(static_cast<size_t>(run.point)).scenario;
-    const EpisodeRecord record = RunEpisodeSafely(fn, scenario, run.seed);
-    log.Append(SweepResultLine(plan, run, record));
+    log.Append(line(pending[i]));
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (options.progress) options.progress(done, stats.total);
   });
   stats.ran = static_cast<int64_t>(pending.size());
   return stats;
+}
+
+}  // namespace
+
+SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options) {
+  if (plan.DetectorOnly())
+    throw std::invalid_argument(plan.source +
+                                ": a detector-only sweep runs through "
+                                "RunDetectorSweep");
+  return RunShard(plan, options, [&](const SweepRun& run) {
+    const ResolvedScenario& scenario = plan.points.at(static_cast<size_t>(run.point)).scenario;
+    return SweepResultLine(plan, run, RunEpisodeSafely(fn, scenario, run.seed));
+  });
+}
+
+SweepRunStats RunDetectorSweep(const SweepPlan& plan, const DetectorSetFn& fn,
+                               const SweepRunOptions& options) {
+  if (!plan.DetectorOnly())
+    throw std::invalid_argument(plan.source + ": not a detector-only sweep (no detectors:)");
+  return RunShard(plan, options, [&](const SweepRun& run) {
+    const ResolvedScenario& scenario = plan.points.at(static_cast<size_t>(run.point)).scenario;
+    std::vector<EpisodeRecord> records;
+    std::exception_ptr error;
+    try {
+      records = fn(scenario, run.seed, plan);
+      if (records.size() != plan.detectors.size())
+        throw std::logic_error("detector set returned " + std::to_string(records.size()) +
+                               " records for " + std::to_string(plan.detectors.size()) +
+                               " detectors");
+    } catch (...) {
+      error = std::current_exception();
+    }
+    // Each detector's record through the episode checks (validation, seeds, exception status).
+    nlohmann::json line = SweepResultLine(plan, run, EpisodeRecord{});
+    line.erase("episode");
+    nlohmann::json& detectors = line["detectors"] = nlohmann::json::object();
+    for (size_t d = 0; d < plan.detectors.size(); ++d) {
+      const EpisodeFn one = [&](const ResolvedScenario&, uint64_t) {
+        if (error) std::rethrow_exception(error);
+        return records[d];
+      };
+      EpisodeRecord record = RunEpisodeSafely(one, scenario, run.seed);
+      record.target_fruit = 0;  // no picking here
+      detectors[plan.detectors[d].label] = EpisodeRecordToJson(record);
+    }
+    return line;
+  });
 }
 
 }  // namespace ffd::eval

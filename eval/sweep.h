@@ -12,6 +12,13 @@
 //   samples: 20                      # random mode: points drawn
 //   sample_seed: 0                   # random mode: the draw's seed
 //   seeds: {first: 0, count: 5}      # or a list; absent: the base scenario's seeds
+//   detectors: [{name: ffd}, {name: color, label: colour}]   # a detector-only sweep (below)
+//   eval_set: {preset: tree, views_per_scene: 4}              # detector-only: the images
+// With `detectors`, a run renders views_per_scene images of the point's scene (its seed's scene,
+// the base scenario's scene spec after overrides and world effects, fruit static), from the
+// preset's viewpoints at its resolution, applies the point's sensor effects and runs every listed
+// detector on the same images: no controller, no physics. Axes may then vary only scene.*,
+// world.* and sensor.* (not motion blur: the views are static).
 // Point order: grid points with the last axis varying fastest, or samples in draw order; runs
 // are point-major, then seeds in order. Run id "p<point>-s<seed>".
 #pragma once
@@ -48,6 +55,20 @@ struct SweepRun {
   uint64_t seed = 0;
 };
 
+// A detector of a detector-only sweep: the scenario's detector section (weights and config
+// relative to the sweep file; score_threshold defaults to 0.05 as in `ffdtb detect`, since AP
+// needs the low-scored boxes) and the label its CSV rows and plot lines carry (default: name).
+struct SweepDetector {
+  std::string label;
+  DetectorSection detector;
+};
+
+// The images of a detector-only run: a render-dataset preset's viewpoints and image size.
+struct EvalSetSpec {
+  std::string preset;           // "" = by scene type: orchard -> tree, farm -> harvest
+  int64_t views_per_scene = 0;  // images per run (seed); 0 = the preset's
+};
+
 struct SweepPlan {
   std::string source;  // the sweep file
   std::string name;    // sanitised, for the output folder
@@ -55,6 +76,10 @@ struct SweepPlan {
   std::vector<SweepAxis> axes;
   std::vector<SweepPoint> points;
   std::vector<SweepRun> runs;
+  std::vector<SweepDetector> detectors;  // non-empty: a detector-only sweep
+  EvalSetSpec eval_set;                  // resolved (preset and views set) when detector-only
+
+  bool DetectorOnly() const { return !detectors.empty(); }
 };
 
 // Loads a sweep and resolves every point's scenario (all are checked before anything runs);
@@ -90,6 +115,15 @@ struct SweepRunStats {
 // Runs the shard's runs that are not yet in its results file, appending one line per episode.
 SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options);
 
+// A detector-only run: the records (one per plan.detectors entry, in order; frames = the rendered
+// images with their ground truth and that detector's boxes, no attempts) of one seed of a point.
+using DetectorSetFn = std::function<std::vector<EpisodeRecord>(
+    const ResolvedScenario& scenario, uint64_t seed, const SweepPlan& plan)>;
+// The same runner for a detector-only plan: one results line per run holding every detector's
+// record. An exception from `fn` gives every detector an "exception" record (the sweep goes on).
+SweepRunStats RunDetectorSweep(const SweepPlan& plan, const DetectorSetFn& fn,
+                               const SweepRunOptions& options);
+
 // One results line: run id, point, axis values, seed and the episode record.
 nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
                                const EpisodeRecord& record);
@@ -102,7 +136,9 @@ struct SweepMergeResult {
 // Reads every results-*.jsonl in out_dir, and writes sweep.csv (one row per point: axis values,
 // episodes, statuses, success and picked rates with Wilson intervals, AP and AP_S with bootstrap
 // intervals, time per pick) and, with `plots`, plots/<metric>__<axis>.png. Missing runs are an
-// error unless `allow_partial`.
+// error unless `allow_partial`. A detector-only plan writes one row per (point, detector): runs,
+// images, ground truth, detections, exceptions, AP, AP_S and AP50 with bootstrap intervals over
+// runs, median latency; its plots draw one line per detector.
 SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, bool allow_partial,
                             bool plots);
 

@@ -1,5 +1,6 @@
 // MergeSweep: results files -> sweep.csv and the plots (eval/sweep.h).
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -38,11 +39,12 @@ std::vector<std::string> AxisValues(const SweepPlan& plan, size_t axis) {
   return values;
 }
 
-}  // namespace
-
-SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, bool allow_partial,
-                            bool plots) {
-  SweepMergeResult result;
+// Every results line of the plan's runs in out_dir, each checked to belong to this definition;
+// counts in *result. Missing runs are an error unless allow_partial.
+std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const SweepPlan& plan,
+                                                                        const std::string& out_dir,
+                                                                        bool allow_partial,
+                                                                        SweepMergeResult* result) {
   std::vector<std::string> files;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(out_dir, error)) {
@@ -52,32 +54,160 @@ SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, b
   }
   if (error) throw std::runtime_error(out_dir + ": cannot list: " + error.message());
   std::sort(files.begin(), files.end());
-  const auto entries = ReadResults(files, &result.duplicates);
+  const auto entries = ReadResults(files, &result->duplicates);
 
   std::map<std::string, const SweepRun*> by_id;
   for (const SweepRun& run : plan.runs) by_id[run.id] = &run;
-  std::vector<std::vector<EpisodeRecord>> per_point(plan.points.size());
+  std::vector<std::pair<const SweepRun*, nlohmann::json>> out;
+  const char* payload = plan.DetectorOnly() ? "detectors" : "episode";
   for (const auto& [id, entry] : entries) {
     const auto it = by_id.find(id);
-    const SweepPlan* p = &plan;
-    if (it == by_id.end() ||
-        entry.value("values", nlohmann::json()) != SweepResultLine(*p, *it->second, {})["values"])
+    if (it == by_id.end() || !entry.contains(payload) ||
+        entry.value("values", nlohmann::json()) != SweepResultLine(plan, *it->second, {})["values"])
       throw std::runtime_error(out_dir + ": result '" + id +
                                "' does not belong to this sweep definition (edited since it ran?); "
                                "use a new --out folder");
-    per_point[static_cast<size_t>(it->second->point)].push_back(
-        EpisodeRecordFromJson(entry.at("episode"), out_dir + " " + id));
+    out.emplace_back(it->second, entry);
   }
-  result.expected = static_cast<int64_t>(plan.runs.size());
-  result.found = static_cast<int64_t>(entries.size());
-  if (result.found < result.expected && !allow_partial)
-    throw std::runtime_error(out_dir + ": " + std::to_string(result.found) + " of " +
-                             std::to_string(result.expected) +
+  result->expected = static_cast<int64_t>(plan.runs.size());
+  result->found = static_cast<int64_t>(entries.size());
+  if (result->found < result->expected && !allow_partial)
+    throw std::runtime_error(out_dir + ": " + std::to_string(result->found) + " of " +
+                             std::to_string(result->expected) +
                              " runs have results; run the missing shards or merge with --partial");
-  // Episodes in seed order within a point: the merge does not depend on completion order.
-  for (auto& episodes : per_point)
-    std::sort(episodes.begin(), episodes.end(),
-              [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.seed < b.seed; });
+  return out;
+}
+
+// Records in seed order: the merge does not depend on completion order.
+void SortBySeed(std::vector<EpisodeRecord>* records) {
+  std::sort(records->begin(), records->end(),
+            [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.seed < b.seed; });
+}
+
+std::string Median(std::vector<double> v) {
+  if (v.empty()) return "-1";
+  std::sort(v.begin(), v.end());
+  return Num(v[v.size() / 2]);
+}
+
+// Writes sweep.csv, then with `plots` plots/<metric>__<axis>.png of each metric: one line per
+// entry of `lines` (lines[l][point]: the records of that point; a single line has no legend),
+// marginal over the other axes. `frame` fills a plot's title and axis labels for a metric.
+void WriteCsvAndPlots(const SweepPlan& plan, const std::string& out_dir, const std::string& csv,
+                      bool plots, const std::vector<std::vector<std::vector<EpisodeRecord>>>& lines,
+                      const std::vector<std::string>& labels,
+                      const std::vector<std::string>& metrics,
+                      const std::function<void(const std::string&, PlotSeries*)>& frame,
+                      SweepMergeResult* result) {
+  const std::string csv_path = SafeJoin(out_dir, "sweep.csv");
+  WriteFileAtomic(csv_path, csv);
+  result->files.push_back(csv_path);
+  if (!plots) return;
+  const std::string plot_dir = SafeJoin(out_dir, "plots");
+  EnsureDirectory(plot_dir);
+  for (size_t a = 0; a < plan.axes.size(); ++a) {
+    // Marginal over the other axes: every record whose point has this axis value.
+    const std::vector<std::string> values = AxisValues(plan, a);
+    std::vector<std::vector<GroupMetrics>> groups(lines.size());  // [line][value]
+    for (size_t l = 0; l < lines.size(); ++l)
+      for (const std::string& value : values) {
+        std::vector<const EpisodeRecord*> group;
+        for (size_t p = 0; p < plan.points.size(); ++p)
+          if (plan.points[p].values[a] == value)
+            for (const auto& e : lines[l][p]) group.push_back(&e);
+        groups[l].push_back(ComputeGroupMetrics(group));
+      }
+    for (const std::string& metric : metrics) {
+      PlotSeries series;
+      series.x_label = plan.axes[a].key;
+      series.x_text = values;
+      frame(metric, &series);
+      series.title =
+          metric + " vs " + plan.axes[a].key + " (" + plan.name + ", " + series.title + ")";
+      std::vector<PlotLine> drawn;
+      for (size_t l = 0; l < lines.size(); ++l) {
+        drawn.push_back({lines.size() > 1 ? labels[l] : "", {}});
+        for (const GroupMetrics& g : groups[l]) drawn.back().y.push_back(Metric(g, metric));
+      }
+      const std::string path = SafeJoin(plot_dir, metric + "__" + plan.axes[a].key + ".png");
+      WriteFileAtomic(path, RenderMetricPlot(series, drawn));
+      result->files.push_back(path);
+    }
+  }
+}
+
+// A detector-only plan: rows per (point, detector), plots with one line per detector.
+SweepMergeResult MergeDetectorSweep(const SweepPlan& plan, const std::string& out_dir,
+                                    bool allow_partial, bool plots) {
+  SweepMergeResult result;
+  const size_t n_det = plan.detectors.size();
+  std::vector<std::vector<std::vector<EpisodeRecord>>> records(  // [detector][point]
+      n_det, std::vector<std::vector<EpisodeRecord>>(plan.points.size()));
+  std::vector<std::string> labels;
+  for (const SweepDetector& d : plan.detectors) labels.push_back(d.label);
+  for (const auto& [run, entry] : ReadPlanResults(plan, out_dir, allow_partial, &result)) {
+    const nlohmann::json& by_label = entry.at("detectors");
+    for (size_t d = 0; d < n_det; ++d) {
+      if (!by_label.contains(labels[d]))
+        throw std::runtime_error(out_dir + ": result '" + run->id + "' has no detector '" +
+                                 labels[d] +
+                                 "' (detectors edited since it ran?); use a new --out folder");
+      records[d][static_cast<size_t>(run->point)].push_back(
+          EpisodeRecordFromJson(by_label.at(labels[d]), out_dir + " " + run->id + " " + labels[d]));
+    }
+  }
+  std::string csv = "point";
+  for (const SweepAxis& axis : plan.axes) csv += "," + CsvField(axis.key);
+  csv +=
+      ",detector,runs,exceptions,images,gt,detections,AP,AP_lo,AP_hi,AP_S,AP_S_lo,AP_S_hi,AP50,"
+      "AP50_lo,AP50_hi,latency_ms_median\n";
+  for (size_t p = 0; p < plan.points.size(); ++p)
+    for (size_t d = 0; d < n_det; ++d) {
+      SortBySeed(&records[d][p]);
+      std::vector<const EpisodeRecord*> group;
+      int64_t exceptions = 0, images = 0, gt = 0, detections = 0;
+      std::vector<double> latency;
+      for (const EpisodeRecord& r : records[d][p]) {
+        group.push_back(&r);
+        exceptions += r.status != "ok";
+        images += static_cast<int64_t>(r.frames.size());
+        for (const FrameRecord& f : r.frames) {
+          for (const GroundTruthBox& g : f.gt) gt += !g.ignore && !g.iscrowd;
+          detections += static_cast<int64_t>(f.detections.size());
+        }
+        latency.insert(latency.end(), r.detector_latency_ms.begin(), r.detector_latency_ms.end());
+      }
+      const GroupMetrics g = ComputeGroupMetrics(group);
+      csv += std::to_string(p);
+      for (const std::string& v : plan.points[p].values) csv += "," + CsvField(v);
+      csv += "," + CsvField(labels[d]);
+      for (int64_t n : {static_cast<int64_t>(group.size()), exceptions, images, gt, detections})
+        csv += "," + std::to_string(n);
+      for (const MetricValue* m : {&g.ap, &g.ap_s, &g.ap50})
+        csv += "," + Num(m->value) + "," + Num(m->lo) + "," + Num(m->hi);
+      csv += "," + Median(latency) + "\n";
+    }
+  WriteCsvAndPlots(
+      plan, out_dir, csv, plots, records, labels, DetectorSweepMetricNames(),
+      [](const std::string& metric, PlotSeries* series) {
+        series->title = "95 % bootstrap band over runs";
+        series->y_label = metric + " (paper sizes)";
+      },
+      &result);
+  return result;
+}
+
+}  // namespace
+
+SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, bool allow_partial,
+                            bool plots) {
+  if (plan.DetectorOnly()) return MergeDetectorSweep(plan, out_dir, allow_partial, plots);
+  SweepMergeResult result;
+  std::vector<std::vector<EpisodeRecord>> per_point(plan.points.size());
+  for (const auto& [run, entry] : ReadPlanResults(plan, out_dir, allow_partial, &result))
+    per_point[static_cast<size_t>(run->point)].push_back(
+        EpisodeRecordFromJson(entry.at("episode"), out_dir + " " + run->id));
+  for (auto& episodes : per_point) SortBySeed(&episodes);
 
   std::string csv = "point";
   for (const SweepAxis& axis : plan.axes) csv += "," + CsvField(axis.key);
@@ -103,37 +233,14 @@ SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, b
       csv += "," + Num(m->value) + "," + Num(m->lo) + "," + Num(m->hi);
     csv += "," + Num(a.time_per_pick) + "\n";
   }
-  const std::string csv_path = SafeJoin(out_dir, "sweep.csv");
-  WriteFileAtomic(csv_path, csv);
-  result.files.push_back(csv_path);
-
-  if (!plots) return result;
-  const std::string plot_dir = SafeJoin(out_dir, "plots");
-  EnsureDirectory(plot_dir);
-  for (size_t a = 0; a < plan.axes.size(); ++a) {
-    // Marginal over the other axes: every episode whose point has this axis value.
-    const std::vector<std::string> values = AxisValues(plan, a);
-    std::vector<GroupMetrics> metrics;
-    for (const std::string& value : values) {
-      std::vector<const EpisodeRecord*> group;
-      for (size_t p = 0; p < plan.points.size(); ++p)
-        if (plan.points[p].values[a] == value)
-          for (const auto& e : per_point[p]) group.push_back(&e);
-      metrics.push_back(ComputeGroupMetrics(group));
-    }
-    for (const std::string& metric : SweepMetricNames()) {
-      PlotSeries series;
-      series.title = metric + " vs " + plan.axes[a].key + " (" + plan.name + ", 95 % " +
-                     (metric == "success" ? "Wilson" : "bootstrap") + " band)";
-      series.x_label = plan.axes[a].key;
-      series.y_label = metric == "success" ? "success rate" : metric + " (paper sizes)";
-      series.x_text = values;
-      for (const GroupMetrics& g : metrics) series.y.push_back(Metric(g, metric));
-      const std::string path = SafeJoin(plot_dir, metric + "__" + plan.axes[a].key + ".png");
-      WriteFileAtomic(path, RenderMetricPlot(series));
-      result.files.push_back(path);
-    }
-  }
+  WriteCsvAndPlots(
+      plan, out_dir, csv, plots, {per_point}, {""}, SweepMetricNames(),
+      [](const std::string& metric, PlotSeries* series) {
+        series->title =
+            std::string("95 % ") + (metric == "success" ? "Wilson" : "bootstrap") + " band";
+        series->y_label = metric == "success" ? "success rate" : metric + " (paper sizes)";
+      },
+      &result);
   return result;
 }
 

@@ -19,27 +19,25 @@ double Percentile(std::vector<double> v, double q) {
   return v[i] + (pos - i) * (v[i + 1] - v[i]);
 }
 
-// Percentile bootstrap over episodes of both AP values at once (one resample feeds both).
-void BootstrapAp(const std::vector<const EpisodeRecord*>& episodes, MetricValue* ap,
-                 MetricValue* ap_s) {
+// Percentile bootstrap over episodes of the AP values at once (one resample feeds all).
+void BootstrapAp(const std::vector<const EpisodeRecord*>& episodes,
+                 const std::vector<MetricValue*>& metrics) {
   if (episodes.size() < 2) return;  // no spread to resample
   scenes::Rng rng(scenes::DeriveSeed(0, "sweep_bootstrap"));
-  std::vector<double> aps, aps_s;
+  std::vector<std::vector<double>> draws(metrics.size());
   std::vector<const EpisodeRecord*> sample(episodes.size());
   for (int b = 0; b < kBootstrapResamples; ++b) {
     for (auto& e : sample)
       e = episodes[rng.UniformInt(0, static_cast<int64_t>(episodes.size()) - 1)];
     const ApValues v = PooledAp(sample, SizePreset::kPaper);
-    if (v.ap >= 0) aps.push_back(v.ap);
-    if (v.ap_s >= 0) aps_s.push_back(v.ap_s);
+    const double values[] = {v.ap, v.ap_s, v.ap50};  // the order of ComputeGroupMetrics' list
+    for (size_t m = 0; m < metrics.size(); ++m)
+      if (values[m] >= 0) draws[m].push_back(values[m]);
   }
-  if (ap->value >= 0 && !aps.empty()) {
-    ap->lo = Percentile(aps, 0.025);
-    ap->hi = Percentile(aps, 0.975);
-  }
-  if (ap_s->value >= 0 && !aps_s.empty()) {
-    ap_s->lo = Percentile(aps_s, 0.025);
-    ap_s->hi = Percentile(aps_s, 0.975);
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    if (metrics[m]->value < 0 || draws[m].empty()) continue;
+    metrics[m]->lo = Percentile(draws[m], 0.025);
+    metrics[m]->hi = Percentile(draws[m], 0.975);
   }
 }
 
@@ -50,11 +48,18 @@ const std::vector<std::string>& SweepMetricNames() {
   return kNames;
 }
 
+const std::vector<std::string>& DetectorSweepMetricNames() {
+  static const std::vector<std::string> kNames = {"AP", "AP_S", "AP50"};
+  return kNames;
+}
+
 const MetricValue& Metric(const GroupMetrics& g, const std::string& name) {
   if (name == "success") return g.success;
   if (name == "AP") return g.ap;
   if (name == "AP_S") return g.ap_s;
-  throw std::invalid_argument("unknown sweep metric '" + name + "'; valid: success, AP, AP_S");
+  if (name == "AP50") return g.ap50;
+  throw std::invalid_argument("unknown sweep metric '" + name +
+                              "'; valid: success, AP, AP_S, AP50");
 }
 
 GroupMetrics ComputeGroupMetrics(const std::vector<const EpisodeRecord*>& episodes) {
@@ -72,7 +77,8 @@ GroupMetrics ComputeGroupMetrics(const std::vector<const EpisodeRecord*>& episod
   const ApValues v = PooledAp(episodes, SizePreset::kPaper);
   g.ap = {v.ap, v.ap, v.ap};
   g.ap_s = {v.ap_s, v.ap_s, v.ap_s};
-  BootstrapAp(episodes, &g.ap, &g.ap_s);
+  g.ap50 = {v.ap50, v.ap50, v.ap50};
+  BootstrapAp(episodes, {&g.ap, &g.ap_s, &g.ap50});
   return g;
 }
 

@@ -38,10 +38,13 @@ std::string Fmt(double x) {
 
 }  // namespace
 
-std::string RenderMetricPlot(const PlotSeries& s) {
-  if (s.x_text.size() != s.y.size())
-    throw std::invalid_argument("plot: " + std::to_string(s.x_text.size()) + " x values but " +
-                                std::to_string(s.y.size()) + " y values");
+std::string RenderMetricPlot(const PlotSeries& s) { return RenderMetricPlot(s, {{"", s.y}}); }
+
+std::string RenderMetricPlot(const PlotSeries& s, const std::vector<PlotLine>& lines) {
+  for (const PlotLine& line : lines)
+    if (s.x_text.size() != line.y.size())
+      throw std::invalid_argument("plot: " + std::to_string(s.x_text.size()) + " x values but " +
+                                  std::to_string(line.y.size()) + " y values");
   cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));  // BGR
   const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   std::vector<double> xs;
@@ -84,30 +87,51 @@ std::string RenderMetricPlot(const PlotSeries& s) {
   Text(img, s.y_label, {8, kTop - 14}, 0.5);
   Text(img, s.title, {8, 22}, 0.55, {0, 0, 0});
 
-  // Band (defined points, in x order), then line and markers.
-  std::vector<size_t> order;
-  for (size_t i = 0; i < xs.size(); ++i)
-    if (s.y[i].value >= 0) order.push_back(i);
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return xs[a] < xs[b]; });
-  const cv::Scalar kBlue(180, 110, 30), kBand(245, 220, 195);
-  if (order.size() >= 2) {
+  // Per line: band (defined points, in x order), blended so bands under others stay visible;
+  // then every line and its markers on top.
+  static const cv::Scalar kPalette[] = {{180, 110, 30}, {40, 120, 230}, {60, 160, 60},
+                                        {50, 50, 200},  {170, 80, 150}, {120, 120, 120}};
+  const double band_alpha = lines.size() > 1 ? 0.22 : 1.0;
+  std::vector<std::vector<size_t>> orders;
+  for (size_t l = 0; l < lines.size(); ++l) {
+    const std::vector<MetricValue>& y = lines[l].y;
+    std::vector<size_t> order;
+    for (size_t i = 0; i < xs.size(); ++i)
+      if (y[i].value >= 0) order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return xs[a] < xs[b]; });
+    orders.push_back(order);
+    if (order.size() < 2) continue;
     std::vector<cv::Point> band;
-    for (size_t i : order)
-      band.push_back({px(xs[i]), py(s.y[i].hi >= 0 ? s.y[i].hi : s.y[i].value)});
+    for (size_t i : order) band.push_back({px(xs[i]), py(y[i].hi >= 0 ? y[i].hi : y[i].value)});
     for (auto it = order.rbegin(); it != order.rend(); ++it)
-      band.push_back({px(xs[*it]), py(s.y[*it].lo >= 0 ? s.y[*it].lo : s.y[*it].value)});
-    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{band}, kBand, cv::LINE_AA);
+      band.push_back({px(xs[*it]), py(y[*it].lo >= 0 ? y[*it].lo : y[*it].value)});
+    const cv::Scalar colour = kPalette[l % 6];
+    const cv::Scalar light = lines.size() > 1 ? colour : cv::Scalar(245, 220, 195);
+    cv::Mat layer = img.clone();
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, light, cv::LINE_AA);
+    cv::addWeighted(layer, band_alpha, img, 1 - band_alpha, 0, img);
   }
-  for (size_t k = 0; k < order.size(); ++k) {
-    const size_t i = order[k];
-    if (s.y[i].lo >= 0 && s.y[i].hi >= 0)  // error bar, visible for a single point too
-      cv::line(img, {px(xs[i]), py(s.y[i].lo)}, {px(xs[i]), py(s.y[i].hi)}, {200, 160, 120}, 1);
-    if (k > 0) {
-      const size_t j = order[k - 1];
-      cv::line(img, {px(xs[j]), py(s.y[j].value)}, {px(xs[i]), py(s.y[i].value)}, kBlue, 2,
-               cv::LINE_AA);
+  for (size_t l = 0; l < lines.size(); ++l) {
+    const std::vector<MetricValue>& y = lines[l].y;
+    const cv::Scalar colour = kPalette[l % 6];
+    const std::vector<size_t>& order = orders[l];
+    for (size_t k = 0; k < order.size(); ++k) {
+      const size_t i = order[k];
+      if (y[i].lo >= 0 && y[i].hi >= 0)  // error bar, visible for a single point too
+        cv::line(img, {px(xs[i]), py(y[i].lo)}, {px(xs[i]), py(y[i].hi)},
+                 lines.size() > 1 ? colour : cv::Scalar(200, 160, 120), 1);
+      if (k > 0) {
+        const size_t j = order[k - 1];
+        cv::line(img, {px(xs[j]), py(y[j].value)}, {px(xs[i]), py(y[i].value)}, colour, 2,
+                 cv::LINE_AA);
+      }
+      cv::circle(img, {px(xs[i]), py(y[i].value)}, 4, colour, cv::FILLED, cv::LINE_AA);
     }
-    cv::circle(img, {px(xs[i]), py(s.y[i].value)}, 4, kBlue, cv::FILLED, cv::LINE_AA);
+    if (!lines[l].label.empty()) {  // legend, top right inside the plot
+      const int ly = kTop + 16 + 18 * static_cast<int>(l), lx = kLeft + plot_w - 150;
+      cv::line(img, {lx, ly - 4}, {lx + 24, ly - 4}, colour, 2, cv::LINE_AA);
+      Text(img, lines[l].label.substr(0, 18), {lx + 30, ly});
+    }
   }
   std::vector<uint8_t> png;
   if (!cv::imencode(".png", img, png)) throw std::runtime_error("plot: PNG encoding failed");

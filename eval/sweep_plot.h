@@ -1,5 +1,7 @@
 // A metric against one sweep axis as a PNG, drawn with OpenCV: points joined by a line and the
 // 95 % interval as a shaded band. Numeric axes are placed by value, others evenly by label.
+// Several lines (detector-only sweeps: one per detector) get their own colours, translucent
+// bands and a legend.
 #pragma once
 
 #include <string>
@@ -15,7 +17,14 @@ struct PlotSeries {
   std::vector<MetricValue> y;       // value -1: not drawn
 };
 
+struct PlotLine {
+  std::string label;           // legend text
+  std::vector<MetricValue> y;  // one per x value; value -1: not drawn
+};
+
 // PNG bytes of the plot (640 x 420 pixels).
 std::string RenderMetricPlot(const PlotSeries& series);
+// The same frame (series.y unused) with several lines.
+std::string RenderMetricPlot(const PlotSeries& frame, const std::vector<PlotLine>& lines);
 
 }  // namespace ffd::eval

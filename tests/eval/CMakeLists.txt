@@ -47,7 +47,15 @@ if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
             regress_test.cc run_outputs_test.cc fake_episode.cc
     LIBS ffd_eval
     LABELS unit)
+  ffdtb_add_gtest(eval_detector_sweep_test SOURCES detector_sweep_test.cc LIBS ffd_eval LABELS unit)
   ffdtb_add_gtest(eval_cli_scenario_test SOURCES cli_scenario_test.cc LABELS unit)
   target_compile_definitions(eval_cli_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_cli_scenario_test ffdtb)
+endif()
+
+# Detector-only sweeps rendered for real through the tool (issue 8): a few seconds of OSMesa.
+if(TARGET ffd_eval AND TARGET ffd_detector AND TARGET ffd_controller AND OpenCV_FOUND)
+  ffdtb_add_gtest(eval_cli_detector_sweep_test SOURCES cli_detector_sweep_test.cc LABELS render)
+  target_compile_definitions(eval_cli_detector_sweep_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_cli_detector_sweep_test ffdtb)
 endif()
