@@ -85,7 +85,11 @@ std::string RenderMetricPlot(const PlotSeries& s, const std::vector<PlotLine>& l
   }
   Text(img, s.x_label, {kLeft, kHeight - 18}, 0.5);
   Text(img, s.y_label, {8, kTop - 14}, 0.5);
-  Text(img, s.title, {8, 22}, 0.55, {0, 0, 0});
+  // The title shrinks to fit the width (long axis keys and sweep names).
+  int baseline = 0;
+  const int title_w = cv::getTextSize(s.title, cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &baseline).width;
+  Text(img, s.title, {8, 22}, std::min(0.55, 0.55 * (kWidth - 16) / std::max(1, title_w)),
+       {0, 0, 0});
 
   // Per line: band (defined points, in x order), blended so bands under others stay visible;
   // then every line and its markers on top.
