@@ -6,6 +6,8 @@
 #                                          each fits $BUDGET seconds (time_budget_s, default 1200)
 #   bash scripts/device_train.sh status    progress of each run
 #   bash scripts/device_train.sh finish    predict + COCO AP on the test sets, bundle into $OUT
+#   bash scripts/device_train.sh ship      the shipped model (assets/models/README.md), alone on the
+#                                          machine, with its test-set AP, into $OUT
 # The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
 # `ffdtb train` (device=cpu), only slower. Datasets, runs and logs live under $FFDTB_WORK.
 set -euo pipefail
@@ -148,4 +150,25 @@ finish() {
   ls -la "$out"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish}" "${@:2}"
+# The shipped assets/models/ffd_default.safetensors: both families, 16 px tiles, the length its
+# 290 s time budget fixed on one H100 (7886 iterations, saved in the weights), every CPU core on
+# the data pipeline.
+ship() {
+  local out="${OUT:-$work/out}" r="$runs/both16"
+  mkdir -p "$out"
+  ffd_train train assets/models/ffd_train.cfg device=cuda threads=1 data_threads=15 batch_size=32 \
+    val_every=100 checkpoint_every=100 max_iterations=7886 model.tile_size=16 out_dir="$r" \
+    train_data="$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors" \
+    val_data="$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors" \
+    synthesis_bases="$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors" \
+    >"$runs/both16.log" 2>&1
+  for t in tree_test harvest_test; do
+    ffd_train predict "$r/ffd.safetensors" "$data/$t/data.safetensors" "$out/both16_$t.dt.json" device=cuda >/dev/null
+    ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$out/both16_$t.dt.json" \
+      --out "$out/both16_$t.eval.json" | sed -n 4,5p
+  done
+  cp "$r/ffd.safetensors" "$out/ffd_default.safetensors"
+  cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
+}
+
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship}" "${@:2}"
