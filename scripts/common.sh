@@ -3,6 +3,7 @@
 set -euo pipefail
 FFDTB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CCACHE_BASEDIR="$FFDTB_ROOT"   # cache hits across clones in other folders (CI)
+export CCACHE_NOHASHDIR=1             # -g would otherwise key every object on the build folder
 export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-5G}"
 
 ffdtb_build() {
