@@ -26,7 +26,8 @@ if(OpenCV_FOUND)
 endif()
 
 if(TARGET ffd_scenes)
-  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc cli_render_dataset.cc packed_dataset.cc)
+  target_sources(ffd_eval PRIVATE scene_arg.cc cli_scene.cc cli_render_dataset.cc label_boxes.cc
+                                  packed_dataset.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENES)
   target_link_libraries(ffd_eval PUBLIC ffd_scenes)
   if(OpenCV_FOUND)

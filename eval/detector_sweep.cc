@@ -11,6 +11,7 @@
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
 #include "eval/cli.h"
+#include "eval/label_boxes.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"
@@ -21,23 +22,6 @@ namespace ffd::eval {
 namespace {
 
 constexpr int kMaxDetections = 100;  // per image, as `ffdtb detect` keeps
-
-// The labels COCO files from render-dataset carry (scenes::CocoBuilder): every fruit with visible
-// pixels, the mask area for the size buckets, slivers marked ignore.
-std::vector<GroundTruthBox> GroundTruthBoxes(const scenes::GroundTruth& truth) {
-  std::vector<GroundTruthBox> out;
-  for (const scenes::FruitLabel& l : truth.fruit) {
-    if (l.visible_pixels == 0) continue;
-    GroundTruthBox g;
-    g.bbox = {l.box[0], l.box[1], l.box[2], l.box[3]};
-    g.area = l.visible_pixels;
-    g.ignore = l.ignore;
-    g.visible_fraction = l.visible_fraction;
-    g.distance_m = l.distance;
-    out.push_back(g);
-  }
-  return out;
-}
 
 struct View {
   cv::Mat rgb;  // after the sensor effects
@@ -68,7 +52,7 @@ std::vector<View> RenderViews(const ResolvedScenario& scenario, uint64_t seed,
     renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb | sim::kSegmentation,
                     &frame);
     View view;
-    view.gt = GroundTruthBoxes(labeler.Label(frame, state));
+    view.gt = LabelBoxes(labeler.Label(frame, state), /*fallen_as_ignore=*/false);
     const cv::Mat rgb(frame.height(), frame.width(), CV_8UC3, frame.rgb.data());
     // Static views: no motion, so no motion blur; the noise seed depends on scene and view only,
     // so every axis point perturbs the same images with the same noise draws.

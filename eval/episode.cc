@@ -20,6 +20,7 @@
 #include "eval/episode_log.h"
 #include "eval/episode_setup.h"
 #include "eval/episode_video.h"
+#include "eval/label_boxes.h"
 #include "eval/vehicle_io.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"
@@ -91,29 +92,12 @@ std::vector<detector::Detection> OracleBoxes(const scenes::GroundTruth& truth) {
   return out;
 }
 
-// In-loop AP's ground truth: every fruit with a visible pixel; slivers (ignore) and fallen fruit
-// (not picking targets, and not what the oracle reports) are ignore regions.
-std::vector<GroundTruthBox> EvaluationBoxes(const scenes::GroundTruth& truth) {
-  std::vector<GroundTruthBox> out;
-  for (const scenes::FruitLabel& l : truth.fruit) {
-    if (l.visible_pixels == 0) continue;
-    GroundTruthBox g;
-    g.bbox = {l.box[0], l.box[1], l.box[2], l.box[3]};
-    g.area = l.visible_pixels;
-    g.ignore = l.ignore || l.on_ground;
-    g.visible_fraction = l.visible_fraction;
-    g.distance_m = l.distance;
-    out.push_back(g);
-  }
-  return out;
-}
-
 FrameRecord EvaluatedFrame(int index, double time, const scenes::GroundTruth& truth,
                            const std::vector<detector::Detection>& detections) {
   FrameRecord f;
   f.frame = index;
   f.time = time;
-  f.gt = EvaluationBoxes(truth);
+  f.gt = LabelBoxes(truth, /*fallen_as_ignore=*/true);
   for (const detector::Detection& d : detections) {
     Detection e;
     e.bbox = {d.box.x0, d.box.y0, d.box.x1, d.box.y1};
