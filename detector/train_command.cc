@@ -129,10 +129,7 @@ void RunBenchDataCommand(const std::vector<std::string>& args) {
   PackedDataset bases;
   if (!train.synthesis_bases.empty()) bases = LoadPackedList(train.synthesis_bases);
   if (train.threads > 0) torch::set_num_threads(train.threads);
-  const int threads = train.data_threads > 0
-                          ? train.data_threads
-                          : static_cast<int>(std::min<unsigned>(
-                                8, std::max(1u, std::thread::hardware_concurrency())));
+  const int threads = DataThreads(train);
   using Clock = std::chrono::steady_clock;
   auto ms_per_sample = [&](double synthesis_p, int thread_count) {
     TrainConfig t = train;

@@ -213,6 +213,11 @@ Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data
   return Augment(sample, augment, augment_rng);
 }
 
+int DataThreads(const TrainConfig& train) {
+  if (train.data_threads > 0) return train.data_threads;
+  return static_cast<int>(std::min<unsigned>(8, std::max(1u, std::thread::hardware_concurrency())));
+}
+
 double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_data,
                     const PackedDataset* synthesis_bases) {
   train_data.Validate();
@@ -242,10 +247,7 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
   constexpr int64_t kRateIterations = 30;
   const int64_t batch = std::min<int64_t>(train_.batch_size, n);
   const bool tty = isatty(fileno(stderr)) != 0;
-  const int data_threads = train_.data_threads > 0
-                               ? train_.data_threads
-                               : static_cast<int>(std::min<unsigned>(
-                                     8, std::max(1u, std::thread::hardware_concurrency())));
+  const int data_threads = DataThreads(train_);
   std::ofstream log(train_.out_dir + "/train_log.jsonl", std::ios::app);
   double last_ap = -1.0;
   const auto start = Clock::now();

@@ -79,6 +79,9 @@ Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data
                              const PackedDataset* synthesis_bases, int64_t index, int64_t iteration,
                              size_t slot);
 
+// Threads preparing samples: train.data_threads, or when 0 the cores (at most 8).
+int DataThreads(const TrainConfig& train);
+
 // Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling thread included).
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn);
 
