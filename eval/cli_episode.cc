@@ -130,6 +130,11 @@ void AddEpisodeCommand(CLI::App& app) {
   cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
       ->capture_default_str();
   cmd->add_flag("--video", c.video, "Write OUT/episode.mp4 (chase camera | onboard with boxes)");
+  cmd->add_option("--sample-frames", c.sample_frames,
+                  "Write this many onboard frames with boxes, evenly spaced, as "
+                  "OUT/sample_<frame>.png")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   cmd->add_option("--out", c.out_dir,
                   "Output folder: frames.jsonl, attempts.jsonl, episode.json (and the video); "
                   "one subfolder per seed when several");

@@ -15,16 +15,16 @@ namespace ffd::eval {
 namespace {
 
 struct RunArgs {
-  std::string scenario;
+  std::string scenario = "assets/scenarios/farm_pick.yaml";
   std::string out = "out/runs";
   int jobs = 1;
 };
 
 void RunRun(const RunArgs& args) {
   const ResolvedScenario scenario = LoadScenario(ResolveAssetPath(args.scenario));
-  const EpisodeFn fn = MakeEpisodeFn();
   RunOptions options;
   options.out_dir = SafeJoin(args.out, scenario.name);
+  const EpisodeFn fn = MakeEpisodeFn(options.out_dir);
   options.jobs = args.jobs;
   options.progress = [&](int64_t done, int64_t total) {
     PrintProgress(scenario.name, done, total);
@@ -32,6 +32,13 @@ void RunRun(const RunArgs& args) {
   const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options);
   for (const std::string& path : WriteRunOutputs(options.out_dir, scenario, episodes))
     std::printf("wrote          %s\n", path.c_str());
+  const RecordSection& record = scenario.scenario.record;
+  if (record.video || record.sample_frames > 0) {
+    std::printf("wrote          %s/episode_<seed>/ (%s%s%s)\n", options.out_dir.c_str(),
+                record.video ? "episode.mp4, snapshots/" : "",
+                record.video && record.sample_frames > 0 ? ", " : "",
+                record.sample_frames > 0 ? "sample_*.png" : "");
+  }
   std::fputs(FormatSummaryTable(Aggregate(episodes)).c_str(), stdout);
   std::fflush(stdout);
 }
@@ -41,7 +48,10 @@ void RunRun(const RunArgs& args) {
 void AddRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario's episodes headless (resumable)");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML (docs/scenarios.md)")->required();
+  cmd->add_option("scenario", args->scenario,
+                  "Scenario YAML (docs/scenarios.md); the default picks fruit in the farm with the "
+                  "shipped FFD weights")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder; the run writes OUT/<scenario name>/")
       ->capture_default_str();
   cmd->add_option("-j,--jobs", args->jobs, "Parallel episodes (one simulation state each)")

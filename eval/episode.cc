@@ -67,6 +67,11 @@ void Validate(const EpisodeConfig& c) {
     bad("ground_truth_every", c.ground_truth_every, ">= 0 (0: no in-loop ground truth)");
   if (c.video && c.out_dir.empty())
     throw std::invalid_argument("video: needs out_dir (the folder the MP4 is written to)");
+  if (c.sample_frames < 0 || c.sample_frames > 100)
+    bad("sample_frames", c.sample_frames, "[0, 100]");
+  if (c.sample_frames > 0 && c.out_dir.empty())
+    throw std::invalid_argument(
+        "sample_frames: needs out_dir (the folder the PNGs are written to)");
 }
 
 scenes::SceneSpec SpecFor(const EpisodeConfig& c) {
@@ -234,6 +239,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         config.height, config.camera_hz);
     std::filesystem::create_directories(std::filesystem::path(config.out_dir) / "snapshots");
   }
+  std::unique_ptr<FrameSampler> sampler;
+  if (config.sample_frames > 0) sampler = std::make_unique<FrameSampler>(config.sample_frames);
   result.setup_time = Since(setup_start);
   setup_lock.unlock();
 
@@ -301,6 +308,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         log.Frame(result.frames, t, detections, label ? &truth : nullptr,
                   detector->last_latency_ms(),
                   controller::MissionPhaseName(controller.mission().phase()));
+      }
+      if (sampler) {
+        StageTimer timer(&st.video);
+        sampler->Offer(result.frames, t, frame, detections, label ? &truth : nullptr);
       }
       if (video) {
         StageTimer timer(&st.video);
@@ -422,6 +433,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     result.successes += a.success;
     result.picked += a.picked;
     ++result.outcome_counts[controller::OutcomeName(a.outcome)];
+  }
+  if (sampler) {
+    StageTimer timer(&st.video);
+    sampler->Write(config.out_dir);
   }
   {
     StageTimer timer(&st.log);

@@ -89,6 +89,9 @@ struct EpisodeConfig {
   // episode.mp4: a chase camera beside the onboard view with the boxes drawn, and
   // snapshots/*.png of that picture at each grasp, pull and drop.
   bool video = false;
+  // sample_<frame>.png: this many onboard frames with their boxes, evenly spaced over the
+  // episode (eval/episode_video.h, FrameSampler); 0: none.
+  int sample_frames = 0;
 };
 
 // One grasp attempt: the mission's own verdict and eval's judgement from sim truth.
@@ -117,7 +120,7 @@ struct StageTimes {
   double effects = 0;  // sensor effects on the frame
   double detect = 0;   // Detector::Detect
   double control = 0;  // odometry model, Observation, Controller::Update, actuators
-  double video = 0;    // chase-camera render, drawing, encoding
+  double video = 0;    // chase-camera render, drawing, encoding, sample frames
   double log = 0;      // JSON Lines
   double judge = 0;    // per-step truth checks (held, attachment)
   // Every stage by name, in the order above.

@@ -6,12 +6,14 @@
 #include "controller/outcome.h"
 #include "eval/cli.h"
 #include "eval/episode.h"
+#include "eval/output_paths.h"
 #include "eval/scenario.h"
 
 namespace ffd::eval {
 namespace {
 
-EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed) {
+EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
+                        const std::string& recordings_dir) {
   const Scenario& s = r.scenario;
   EpisodeConfig c;
   c.scene_spec = r.scene_spec;
@@ -36,8 +38,13 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed) {
   c.targets = static_cast<int>(s.task.target_fruit);
   c.time_limit = s.task.time_limit;
   c.ground_truth_every = static_cast<int>(s.record.ground_truth_every);
-  c.video = false;  // record.video needs an output folder per episode: `ffdtb episode --video`
-  c.out_dir.clear();
+  // What a person watches goes to a folder per episode; the run's own files come from the records.
+  if (!recordings_dir.empty() && (s.record.video || s.record.sample_frames > 0)) {
+    c.video = s.record.video;
+    c.sample_frames = static_cast<int>(s.record.sample_frames);
+    c.out_dir = EpisodeRecordingDir(recordings_dir, seed);
+    c.log_frames = false;  // the run's detections.json and ground_truth.json hold them
+  }
   return c;
 }
 
@@ -71,9 +78,13 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
 
 }  // namespace
 
-EpisodeFn MakeEpisodeFn() {
-  return [](const ResolvedScenario& scenario, uint64_t seed) {
-    const EpisodeConfig config = ConfigFor(scenario, seed);
+std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t episode_seed) {
+  return SafeJoin(recordings_dir, "episode_" + std::to_string(episode_seed));
+}
+
+EpisodeFn MakeEpisodeFn(const std::string& recordings_dir) {
+  return [recordings_dir](const ResolvedScenario& scenario, uint64_t seed) {
+    const EpisodeConfig config = ConfigFor(scenario, seed, recordings_dir);
     return RecordFor(RunEpisode(config), config);
   };
 }

@@ -166,7 +166,11 @@ std::string FormatSummaryTable(const EpisodeAggregate& a) {
   line("picked         %lld / %lld target fruit = %.3f  [%.3f, %.3f]\n",
        static_cast<long long>(std::min(a.picked, a.target_fruit)),
        static_cast<long long>(a.target_fruit), a.picked_rate, a.picked_ci.lo, a.picked_ci.hi);
-  line("time per pick  %.2f s\n", a.time_per_pick);
+  if (a.time_per_pick >= 0) {
+    line("time per pick  %.2f s\n", a.time_per_pick);
+  } else {
+    line("time per pick  n/a (no successful attempt)\n");
+  }
   line("AP (paper)     %.3f   AP_S %.3f   AP50 %.3f   over %lld frames\n", a.ap_paper.ap,
        a.ap_paper.ap_s, a.ap_paper.ap50, static_cast<long long>(a.frames));
   line("AP (coco)      %.3f   AP_S %.3f\n", a.ap_coco.ap, a.ap_coco.ap_s);

@@ -47,4 +47,26 @@ class EpisodeVideo {
   std::unique_ptr<Impl> impl_;
 };
 
+// `count` onboard frames with their boxes drawn (as in the video's right half), evenly spaced over
+// an episode whose length is not known in advance: every `stride`-th frame is kept, and when more
+// than 2 x count are kept, every other one is dropped and the stride doubles. At the end `count`
+// of the kept frames (between count and 2 x count once the episode has that many) are chosen
+// evenly and written as PNG. Memory: at most 2 x count pictures at 2x the camera size (about
+// 1 MB each at 320x256), hence the scenario's limit of 100.
+class FrameSampler {
+ public:
+  explicit FrameSampler(int count);
+  ~FrameSampler();
+
+  // Frames must be offered in order, index 0, 1, 2, ...; `truth` may be null.
+  void Offer(int index, double time, const sim::Frame& onboard,
+             const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth);
+  // Writes the chosen frames as `dir`/sample_<frame, 6 digits>.png; returns their paths.
+  std::vector<std::string> Write(const std::string& dir) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace ffd::eval

@@ -114,8 +114,12 @@ void Visit(EpisodesSection& s, FieldVisitor& v) {
 }
 
 void Visit(RecordSection& s, FieldVisitor& v) {
-  v.Boolean("video", s.video, "write the onboard video");
-  v.Integer("sample_frames", s.sample_frames, 0, 1000, "frames with boxes written as PNG");
+  v.Boolean("video", s.video,
+            "ffdtb run: episode_<seed>/episode.mp4 (chase camera beside the onboard view with "
+            "boxes) and snapshots/");
+  v.Integer("sample_frames", s.sample_frames, 0, 100,
+            "ffdtb run: episode_<seed>/sample_<frame>.png, onboard frames with boxes evenly "
+            "spaced over the episode");
   v.Integer("ground_truth_every", s.ground_truth_every, 0, 1000,
             "in-loop AP: label every Nth camera frame (a segmentation render each); 0 = off");
 }

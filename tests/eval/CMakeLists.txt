@@ -31,7 +31,7 @@ endif()
 # Episode runner (issue 7): setup pieces (fast), then whole episodes (rendering, a minute each).
 if(TARGET ffd_vehicle_io AND TARGET ffd_scenes AND TARGET ffd_detector)
   ffdtb_add_gtest(eval_episode_setup_test
-    SOURCES episode_setup_test.cc
+    SOURCES episode_setup_test.cc episode_video_test.cc
     LIBS ffd_eval
     LABELS unit)
   ffdtb_add_gtest(eval_episode_test

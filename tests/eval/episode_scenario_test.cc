@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "eval/coco_io.h"
 #include "eval/coco_summary.h"
@@ -104,6 +106,45 @@ record: {ground_truth_every: 2}
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("FAIL  tiny"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("regression gate failed"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// `ffdtb run` records what a scenario asks for, one folder per episode: the video, and
+// sample_frames pictures evenly spaced from the first frame on; the run's own files are unchanged.
+TEST(EpisodeScenarioTest, RunWritesEachEpisodesVideoAndSampleFrames) {
+  const fs::path dir = fs::temp_directory_path() / ("ffdtb_record_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "rec.yaml") << R"(version: 1
+name: rec
+scene: {type: orchard, overrides: ["orchard.rows=1", "orchard.trees_per_row=1",
+        "orchard.background_trees=0", "fruit.max_pickable=20"]}
+detector: {name: oracle}
+task: {target_fruit: 1, time_limit: 2}
+episodes: {seeds: [3, 4]}
+record: {video: true, sample_frames: 3, ground_truth_every: 0}
+)";
+  const testing::Result r =
+      testing::RunTool("run " + (dir / "rec.yaml").string() + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("episode_<seed>/ (episode.mp4, snapshots/, sample_*.png)"),
+            std::string::npos)
+      << r.output;
+  for (const char* seed : {"3", "4"}) {
+    const fs::path episode = dir / "rec" / (std::string("episode_") + seed);
+    ASSERT_TRUE(fs::exists(episode / "episode.mp4")) << episode;
+    EXPECT_GT(fs::file_size(episode / "episode.mp4"), 10000u) << "60 frames of video";
+    std::vector<std::string> samples;
+    for (const auto& entry : fs::directory_iterator(episode))
+      if (entry.path().filename().string().rfind("sample_", 0) == 0)
+        samples.push_back(entry.path().filename().string());
+    std::sort(samples.begin(), samples.end());
+    ASSERT_EQ(samples.size(), 3u) << episode;
+    EXPECT_EQ(samples.front(), "sample_000000.png");
+    EXPECT_GT(fs::file_size(episode / samples.front()), 1000u);
+    EXPECT_FALSE(fs::exists(episode / "frames.jsonl")) << "the run's COCO files hold the frames";
+  }
+  EXPECT_TRUE(fs::exists(dir / "rec" / "summary.json"));
   fs::remove_all(dir);
 }
 
