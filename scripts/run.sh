@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: install packages, build, render the demo scene with
-# the vehicle to out/render/*.png. (Later issues grow this into a full scenario run.)
+# the vehicle to out/render/*.png, then run the default scenario (assets/scenarios/farm_pick.yaml:
+# the shipped FFD weights in the loop) and print its summary table. Arguments go to `ffdtb run`
+# (another scenario, --out, -j).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 source scripts/common.sh
 ffdtb_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
-./build/bin/ffdtb render --scene assets/scenes/demo.xml --out out/render "$@"
+./build/bin/ffdtb render --scene assets/scenes/demo.xml --out out/render
+if [ "$#" -eq 0 ]; then set -- -j 2; fi
+./build/bin/ffdtb run "$@"
