@@ -6,3 +6,4 @@ ap_margin: 0.05
 scenarios:
   - ../ci/orchard_short.yaml
   - ../ci/farm_short.yaml
+  - ../ci/farm_short_ffd.yaml
