@@ -1,9 +1,14 @@
 // A one-line progress bar on stderr for runs, sweeps and suites.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <map>
+#include <mutex>
 #include <string>
+#include <utility>
 
 namespace ffd::eval {
 
@@ -16,5 +21,62 @@ inline void PrintProgress(const std::string& what, int64_t done, int64_t total) 
   if (done >= total) std::fputc('\n', stderr);
   std::fflush(stderr);
 }
+
+// The bar for a run of episodes, finer than whole episodes: a running episode counts by its
+// simulated time over the time limit (an upper bound on its length: episodes end early once their
+// fruit are picked), and the line names the running episodes. Thread-safe; redraws at most four
+// times a second, and always when an episode ends.
+class EpisodeProgressBar {
+ public:
+  EpisodeProgressBar(std::string what, int64_t total, double time_limit)
+      : what_(std::move(what)), total_(total), time_limit_(time_limit) {}
+
+  // From the worker threads, about once per simulated second of each episode.
+  void Running(uint64_t seed, double sim_time) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_[seed] = sim_time;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_draw_ < std::chrono::milliseconds(250)) return;
+    last_draw_ = now;
+    Draw();
+  }
+  void Finished(uint64_t seed) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_.erase(seed);
+  }
+  // After each episode (RunOptions::progress).
+  void Done(int64_t done) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = done;
+    Draw();
+    if (done_ >= total_) std::fputc('\n', stderr);
+  }
+
+ private:
+  void Draw() {
+    double units = static_cast<double>(done_);
+    std::string detail;
+    for (const auto& [seed, t] : running_) {
+      units += time_limit_ > 0 ? std::min(1.0, t / time_limit_) : 0.0;
+      detail += (detail.empty() ? "; running s" : ", s") + std::to_string(seed) + " at " +
+                std::to_string(static_cast<int>(t)) + " s";
+    }
+    const int width = 30;
+    const int filled =
+        total_ > 0 ? std::min(width, static_cast<int>(width * units / total_)) : width;
+    std::fprintf(stderr, "\r%s [%s%s] %lld/%lld episodes%s\033[K", what_.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                 static_cast<long long>(done_), static_cast<long long>(total_), detail.c_str());
+    std::fflush(stderr);
+  }
+
+  std::string what_;
+  int64_t total_;
+  double time_limit_;
+  std::mutex mutex_;
+  int64_t done_ = 0;
+  std::map<uint64_t, double> running_;  // seed -> simulated seconds so far
+  std::chrono::steady_clock::time_point last_draw_{};
+};
 
 }  // namespace ffd::eval

@@ -24,11 +24,20 @@ void RunRun(const RunArgs& args) {
   const ResolvedScenario scenario = LoadScenario(ResolveAssetPath(args.scenario));
   RunOptions options;
   options.out_dir = SafeJoin(args.out, scenario.name);
-  const EpisodeFn fn = MakeEpisodeFn(options.out_dir);
-  options.jobs = args.jobs;
-  options.progress = [&](int64_t done, int64_t total) {
-    PrintProgress(scenario.name, done, total);
+  EpisodeProgressBar bar(scenario.name, static_cast<int64_t>(scenario.seeds.size()),
+                         scenario.scenario.task.time_limit);
+  const EpisodeFn run_episode = MakeEpisodeFn(
+      options.out_dir, [&](uint64_t seed, double sim_time) { bar.Running(seed, sim_time); });
+  const EpisodeFn fn = [&](const ResolvedScenario& s, uint64_t seed) {
+    struct Finish {  // also when the episode throws (RunScenario records it as an exception)
+      EpisodeProgressBar& bar;
+      uint64_t seed;
+      ~Finish() { bar.Finished(seed); }
+    } finish{bar, seed};
+    return run_episode(s, seed);
   };
+  options.jobs = args.jobs;
+  options.progress = [&](int64_t done, int64_t) { bar.Done(done); };
   const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options);
   for (const std::string& path : WriteRunOutputs(options.out_dir, scenario, episodes))
     std::printf("wrote          %s\n", path.c_str());

@@ -82,10 +82,13 @@ std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t epis
   return SafeJoin(recordings_dir, "episode_" + std::to_string(episode_seed));
 }
 
-EpisodeFn MakeEpisodeFn(const std::string& recordings_dir) {
-  return [recordings_dir](const ResolvedScenario& scenario, uint64_t seed) {
+EpisodeFn MakeEpisodeFn(const std::string& recordings_dir, EpisodeTimeFn progress) {
+  return [recordings_dir, progress](const ResolvedScenario& scenario, uint64_t seed) {
     const EpisodeConfig config = ConfigFor(scenario, seed, recordings_dir);
-    return RecordFor(RunEpisode(config), config);
+    EpisodeCallbacks callbacks;
+    if (progress)
+      callbacks.progress = [&](const EpisodeProgress& p) { progress(seed, p.sim_time); };
+    return RecordFor(RunEpisode(config, &callbacks), config);
   };
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "eval/episode_record.h"
@@ -17,7 +18,10 @@ namespace ffd::eval {
 // `record.sample_frames` go to EpisodeRecordingDir(recordings_dir, seed) (episode.mp4,
 // snapshots/, sample_*.png, attempts.jsonl, episode.json); empty: nothing is recorded (sweeps
 // and the gate).
-EpisodeFn MakeEpisodeFn(const std::string& recordings_dir = "");
+// `progress`, when set, hears each running episode about once per simulated second: its seed and
+// simulated time so far (called from the episode's worker thread; it never changes results).
+using EpisodeTimeFn = std::function<void(uint64_t episode_seed, double sim_time_s)>;
+EpisodeFn MakeEpisodeFn(const std::string& recordings_dir = "", EpisodeTimeFn progress = nullptr);
 
 // `recordings_dir`/episode_<seed>.
 std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t episode_seed);
