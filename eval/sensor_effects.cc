@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,14 +46,74 @@ double Poisson(scenes::Rng& rng, double lambda) {
   return k;
 }
 
+// The standard normal's inverse CDF: Acklam's rational approximation (relative error 1e-9),
+// then one Halley step on erfc, which brings it to double precision.
+double InverseNormalCdf(double p) {
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  auto tail = [&](double q) {
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  };
+  double x;
+  if (p < 0.02425) {
+    x = tail(std::sqrt(-2 * std::log(p)));
+  } else if (p > 1 - 0.02425) {
+    x = -tail(std::sqrt(-2 * std::log(1 - p)));
+  } else {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  }
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+// Read noise by table lookup: the N(0, 1) quantiles at (i + 0.5) / 2^16, indexed by 16 random
+// bits each (four per 64-bit draw). Box-Muller per pixel cost 12 ms a 320x256 frame, as much as
+// rendering it; this is about 1 ms. Once rounded to 8 bits the noise is the same distribution
+// (the table's standard deviation is 0.99999, its tails end at 4.3 sigma).
+constexpr int kNormalTableBits = 16;
+const std::vector<float>& NormalQuantiles() {
+  static const std::vector<float> table = [] {
+    const int n = 1 << kNormalTableBits;
+    std::vector<float> t(n);
+    for (int i = 0; i < n; ++i) t[i] = static_cast<float>(InverseNormalCdf((i + 0.5) / n));
+    return t;
+  }();
+  return table;
+}
+
 void AddNoise(cv::Mat* img, double full_well, double sigma, uint64_t seed) {
-  scenes::Rng rng(seed);
+  scenes::Rng rng(seed);                               // shot noise
+  std::mt19937_64 bits(seed ^ 0x9e3779b97f4a7c15ULL);  // read noise: a stream of its own
+  const std::vector<float>& normal = NormalQuantiles();
+  uint64_t word = 0;
+  int left = 0;  // 16-bit indices left in `word`
   for (int y = 0; y < img->rows; ++y) {
     uint8_t* row = img->ptr<uint8_t>(y);
     for (int i = 0; i < img->cols * img->channels(); ++i) {
       double v = row[i];
       if (full_well > 0) v = Poisson(rng, v / 255.0 * full_well) * 255.0 / full_well;
-      if (sigma > 0) v += rng.Normal(0, sigma);
+      if (sigma > 0) {
+        if (left == 0) {
+          word = bits();
+          left = 64 / kNormalTableBits;
+        }
+        v += sigma * normal[word & ((1u << kNormalTableBits) - 1)];
+        word >>= kNormalTableBits;
+        --left;
+      }
       row[i] = cv::saturate_cast<uint8_t>(std::round(v));
     }
   }
