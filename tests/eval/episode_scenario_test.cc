@@ -21,12 +21,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One tree, the oracle, a few seconds at the spawn pose looking at the face: fruit in view.
-constexpr const char* kOracleScenario = R"(version: 1
-name: oracle_ap
+// One tree and the oracle: a few seconds at the spawn pose looking at the face, fruit in view.
+constexpr const char* kOneTreeOracle = R"(version: 1
 scene: {type: orchard, overrides: ["orchard.rows=1", "orchard.trees_per_row=1",
         "orchard.background_trees=0", "fruit.max_pickable=20"]}
 detector: {name: oracle}
+)";
+const std::string kOracleScenario = std::string(kOneTreeOracle) + R"(name: oracle_ap
 task: {target_fruit: 1, time_limit: 3}
 episodes: {seeds: [1, 2]}
 record: {ground_truth_every: 4}
@@ -115,11 +116,7 @@ TEST(EpisodeScenarioTest, RunWritesEachEpisodesVideoAndSampleFrames) {
   const fs::path dir = fs::temp_directory_path() / ("ffdtb_record_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "rec.yaml") << R"(version: 1
-name: rec
-scene: {type: orchard, overrides: ["orchard.rows=1", "orchard.trees_per_row=1",
-        "orchard.background_trees=0", "fruit.max_pickable=20"]}
-detector: {name: oracle}
+  std::ofstream(dir / "rec.yaml") << kOneTreeOracle << R"(name: rec
 task: {target_fruit: 1, time_limit: 2}
 episodes: {seeds: [3, 4]}
 record: {video: true, sample_frames: 3, ground_truth_every: 0}
