@@ -116,9 +116,10 @@ void AddEpisodeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--spawn", c.spawn, "Index of the spawn pose the vehicle starts at")
       ->capture_default_str();
-  cmd->add_option("--detector", c.detector.name, "Detector: color, ffd or oracle")
+  cmd->add_option("--detector", c.detector.name, "Detector: color, ffd, onnx or oracle")
       ->capture_default_str();
-  cmd->add_option("--weights", c.detector.weights, "Detector weights (ffd: *.safetensors)");
+  cmd->add_option("--weights", c.detector.weights,
+                  "Detector weights (ffd: *.safetensors; onnx: *.onnx)");
   cmd->add_option("--score-threshold", c.detector.score_threshold, "Detector score threshold")
       ->capture_default_str();
   cmd->add_option("--targets", c.targets, "Attempts per episode")

@@ -5,6 +5,10 @@
 #include "scenes/registry.h"
 #include "scenes/seeds.h"
 
+#ifdef FFDTB_HAVE_DETECTORS
+#include "detector/registry.h"  // the detector names a scenario may use
+#endif
+
 #ifndef FFDTB_VERSION
 #define FFDTB_VERSION "unknown"
 #endif
@@ -175,7 +179,11 @@ scenes::SceneSpec ResolveScene(const Scenario& s, const YAML::Node& root, const 
 }  // namespace
 
 const std::vector<std::string>& ScenarioDetectorNames() {
-  static const std::vector<std::string> kNames = {"color", "ffd", "oracle"};
+#ifdef FFDTB_HAVE_DETECTORS
+  static const std::vector<std::string> kNames = detector::RegisteredDetectors();
+#else  // a build without the detector library can still check scenarios
+  static const std::vector<std::string> kNames = {"color", "ffd", "onnx", "oracle"};
+#endif
   return kNames;
 }
 

@@ -110,7 +110,7 @@ struct ResolvedScenario {
   uint64_t SceneSeed(uint64_t episode_seed) const;
 };
 
-// Valid detector names (detector::RegisteredDetectors(), checked in a test where it is built).
+// Valid detector names: detector::RegisteredDetectors() where the detector library is built.
 const std::vector<std::string>& ScenarioDetectorNames();
 
 // The visitor over every field (for loaders and writers in eval/).

@@ -1,6 +1,6 @@
 // `ffdtb sweep` on a detector-only sweep, rendering for real (assets/scenarios/sweeps/
 // detector_noise_ci.yaml: oracle and colour baseline at read noise 0 and 50 DN, 2 scenes x 2
-// views).
+// views), and an ONNX export of the shipped FFD against `ffd` itself.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -85,6 +85,31 @@ TEST_F(CliDetectorSweepTest, ABadDetectorIsOneLineNamingTheKeyAndNothingIsWritte
   EXPECT_NE(r.output.find("detectors[1].name"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("yolo"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// Any ONNX model is a sweep's detector: the shipped FFD exported to ONNX, read back by the `onnx`
+// detector, scores exactly what `ffd` scores on the same rendered images.
+TEST_F(CliDetectorSweepTest, AnOnnxExportScoresWhatFfdScores) {
+  const std::string onnx = (dir_ / "ffd.onnx").string();
+  const Result exported =
+      RunTool("export-onnx " FFDTB_SOURCE_DIR "/assets/models/ffd_default.safetensors " + onnx);
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const fs::path sweep = dir_ / "onnx.yaml";
+  std::ofstream(sweep) << "version: 1\nbase: " << kAssets << "/tree_eval.yaml\n"
+                       << "detectors: [{name: onnx, weights: " << onnx << "}, {name: ffd}]\n"
+                       << "eval_set: {preset: tree, views_per_scene: 2}\n"
+                       << "axes: {sensor.gaussian_noise: [0]}\nseeds: {first: 0, count: 1}\n";
+  const Result r = RunTool("sweep " + sweep.string() + " --out " + (dir_ / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = ParseCsv(Read(dir_ / "out" / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u) << Read(dir_ / "out" / "sweep.csv");
+  const size_t det = Column(rows[0], "detector"), ap = Column(rows[0], "AP"),
+               n = Column(rows[0], "detections");
+  EXPECT_EQ(rows[1][det], "onnx");
+  EXPECT_EQ(rows[2][det], "ffd");
+  EXPECT_GT(std::stod(rows[1][ap]), 0.3) << "the shipped model on clean images";
+  EXPECT_EQ(rows[1][ap], rows[2][ap]);
+  EXPECT_EQ(rows[1][n], rows[2][n]);
 }
 
 }  // namespace

@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "eval/coco_io.h"
 #include "eval/world_effects.h"
+
+#ifdef FFDTB_HAVE_DETECTORS
+#include "detector/registry.h"
+#endif
 
 namespace ffd::eval {
 namespace {
@@ -69,12 +74,28 @@ TEST(ScenarioTest, WrongTypeAndRangeNameKeyAndValidRange) {
             std::string::npos)
       << e;
   e = ErrorOf("version: 1\ndetector: {name: yolo}\n");
-  EXPECT_NE(e.find("detector.name: 'yolo' is not valid; choices: color, ffd, oracle"),
+  EXPECT_NE(e.find("detector.name: 'yolo' is not valid; choices: color, ffd, onnx, oracle"),
             std::string::npos)
       << e;
   e = ErrorOf("version: 1\nvehicle: {offset: [0, 0]}\n");
   EXPECT_NE(e.find("vehicle.offset: expected [x, y, z], each in [-5, 5] m"), std::string::npos)
       << e;
+}
+
+// Every registered detector is a scenario's to choose, any ONNX model included.
+TEST(ScenarioTest, AcceptsEveryRegisteredDetector) {
+  for (const std::string& name : ScenarioDetectorNames()) {
+    const ResolvedScenario r =
+        ScenarioFromYaml("version: 1\ndetector: {name: " + name +
+                             ", weights: model.onnx, config: \"layout=yolov8\"}\n",
+                         "s.yaml");
+    EXPECT_EQ(r.scenario.detector.name, name);
+  }
+#ifdef FFDTB_HAVE_DETECTORS
+  EXPECT_EQ(ScenarioDetectorNames(), detector::RegisteredDetectors());
+#endif
+  EXPECT_NE(std::find(ScenarioDetectorNames().begin(), ScenarioDetectorNames().end(), "onnx"),
+            ScenarioDetectorNames().end());
 }
 
 TEST(ScenarioTest, SeedsAsListOrFirstAndCountButNotBoth) {
