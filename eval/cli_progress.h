@@ -1,5 +1,7 @@
-// A one-line progress bar on stderr for runs, sweeps and suites.
+// Progress on stderr for runs, sweeps and suites: a bar on a terminal, plain lines elsewhere.
 #pragma once
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,7 +14,19 @@
 
 namespace ffd::eval {
 
+// Bars redraw in place on a terminal. Into a file or a CI log every redraw would be one more
+// line, so there the bars print a plain line per finished unit instead.
+inline bool StderrIsTerminal() {
+  static const bool terminal = ::isatty(::fileno(stderr)) != 0;
+  return terminal;
+}
+
 inline void PrintProgress(const std::string& what, int64_t done, int64_t total) {
+  if (!StderrIsTerminal()) {
+    std::fprintf(stderr, "%s %lld/%lld\n", what.c_str(), static_cast<long long>(done),
+                 static_cast<long long>(total));
+    return;
+  }
   const int width = 30;
   const int filled = total > 0 ? static_cast<int>(width * done / total) : width;
   std::fprintf(stderr, "\r%s [%s%s] %lld/%lld", what.c_str(), std::string(filled, '#').c_str(),
@@ -35,6 +49,7 @@ class EpisodeProgressBar {
   void Running(uint64_t seed, double sim_time) {
     std::lock_guard<std::mutex> lock(mutex_);
     running_[seed] = sim_time;
+    if (!StderrIsTerminal()) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_draw_ < std::chrono::milliseconds(250)) return;
     last_draw_ = now;
@@ -48,6 +63,11 @@ class EpisodeProgressBar {
   void Done(int64_t done) {
     std::lock_guard<std::mutex> lock(mutex_);
     done_ = done;
+    if (!StderrIsTerminal()) {
+      std::fprintf(stderr, "%s %lld/%lld episodes\n", what_.c_str(), static_cast<long long>(done_),
+                   static_cast<long long>(total_));
+      return;
+    }
     Draw();
     if (done_ >= total_) std::fputc('\n', stderr);
   }
