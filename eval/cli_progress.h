@@ -21,17 +21,22 @@ inline bool StderrIsTerminal() {
   return terminal;
 }
 
+// "[####......]", 30 cells filled for `fraction` in [0, 1].
+inline std::string BarCells(double fraction) {
+  const int width = 30;
+  const int filled = std::clamp(static_cast<int>(width * fraction), 0, width);
+  return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
+}
+
 inline void PrintProgress(const std::string& what, int64_t done, int64_t total) {
   if (!StderrIsTerminal()) {
     std::fprintf(stderr, "%s %lld/%lld\n", what.c_str(), static_cast<long long>(done),
                  static_cast<long long>(total));
     return;
   }
-  const int width = 30;
-  const int filled = total > 0 ? static_cast<int>(width * done / total) : width;
-  std::fprintf(stderr, "\r%s [%s%s] %lld/%lld", what.c_str(), std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), static_cast<long long>(done),
-               static_cast<long long>(total));
+  std::fprintf(stderr, "\r%s %s %lld/%lld", what.c_str(),
+               BarCells(total > 0 ? static_cast<double>(done) / total : 1.0).c_str(),
+               static_cast<long long>(done), static_cast<long long>(total));
   if (done >= total) std::fputc('\n', stderr);
   std::fflush(stderr);
 }
@@ -81,12 +86,9 @@ class EpisodeProgressBar {
       detail += (detail.empty() ? "; running s" : ", s") + std::to_string(seed) + " at " +
                 std::to_string(static_cast<int>(t)) + " s";
     }
-    const int width = 30;
-    const int filled =
-        total_ > 0 ? std::min(width, static_cast<int>(width * units / total_)) : width;
-    std::fprintf(stderr, "\r%s [%s%s] %lld/%lld episodes%s\033[K", what_.c_str(),
-                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                 static_cast<long long>(done_), static_cast<long long>(total_), detail.c_str());
+    std::fprintf(stderr, "\r%s %s %lld/%lld episodes%s\033[K", what_.c_str(),
+                 BarCells(total_ > 0 ? units / total_ : 1.0).c_str(), static_cast<long long>(done_),
+                 static_cast<long long>(total_), detail.c_str());
     std::fflush(stderr);
   }
 

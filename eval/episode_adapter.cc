@@ -12,6 +12,10 @@
 namespace ffd::eval {
 namespace {
 
+std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t episode_seed) {
+  return SafeJoin(recordings_dir, "episode_" + std::to_string(episode_seed));
+}
+
 EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
                         const std::string& recordings_dir) {
   const Scenario& s = r.scenario;
@@ -77,10 +81,6 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
 }
 
 }  // namespace
-
-std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t episode_seed) {
-  return SafeJoin(recordings_dir, "episode_" + std::to_string(episode_seed));
-}
 
 EpisodeFn MakeEpisodeFn(const std::string& recordings_dir, EpisodeTimeFn progress) {
   return [recordings_dir, progress](const ResolvedScenario& scenario, uint64_t seed) {

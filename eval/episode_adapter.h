@@ -15,15 +15,12 @@ namespace ffd::eval {
 // vehicle start, detector, sensor effects, odometry model, wind, controller, task, in-loop ground
 // truth) and EpisodeResult to EpisodeRecord (attempts, the evaluated frames for in-loop AP,
 // latency and stage times). With `recordings_dir` set, a scenario's `record.video` and
-// `record.sample_frames` go to EpisodeRecordingDir(recordings_dir, seed) (episode.mp4,
+// `record.sample_frames` go to `recordings_dir`/episode_<seed>/ (episode.mp4,
 // snapshots/, sample_*.png, attempts.jsonl, episode.json); empty: nothing is recorded (sweeps
 // and the gate).
 // `progress`, when set, hears each running episode about once per simulated second: its seed and
 // simulated time so far (called from the episode's worker thread; it never changes results).
 using EpisodeTimeFn = std::function<void(uint64_t episode_seed, double sim_time_s)>;
 EpisodeFn MakeEpisodeFn(const std::string& recordings_dir = "", EpisodeTimeFn progress = nullptr);
-
-// `recordings_dir`/episode_<seed>.
-std::string EpisodeRecordingDir(const std::string& recordings_dir, uint64_t episode_seed);
 
 }  // namespace ffd::eval

@@ -31,21 +31,6 @@ cv::Mat Exposure(const cv::Mat& rgb, double ev) {
   return out;
 }
 
-// Poisson(lambda) from uniforms and normals only (portable): Knuth's product method for small
-// means, the normal approximation (error below 1 % of sigma) above 30.
-double Poisson(scenes::Rng& rng, double lambda) {
-  if (lambda <= 0) return 0;
-  if (lambda > 30) return std::max(0.0, std::round(rng.Normal(lambda, std::sqrt(lambda))));
-  const double limit = std::exp(-lambda);
-  double p = rng.Uniform01();
-  int k = 0;
-  while (p > limit) {
-    p *= rng.Uniform01();
-    ++k;
-  }
-  return k;
-}
-
 // The standard normal's inverse CDF: Acklam's rational approximation (relative error 1e-9),
 // then one Halley step on erfc, which brings it to double precision.
 double InverseNormalCdf(double p) {
@@ -79,10 +64,10 @@ double InverseNormalCdf(double p) {
   return x - u / (1 + x * u / 2);
 }
 
-// Read noise by table lookup: the N(0, 1) quantiles at (i + 0.5) / 2^16, indexed by 16 random
-// bits each (four per 64-bit draw). Box-Muller per pixel cost 12 ms a 320x256 frame, as much as
-// rendering it; this is about 1 ms. Once rounded to 8 bits the noise is the same distribution
-// (the table's standard deviation is 0.99999, its tails end at 4.3 sigma).
+// Noise by table lookup: the N(0, 1) quantiles at (i + 0.5) / 2^16. Box-Muller per pixel cost
+// 12 ms a 320x256 frame, as much as rendering it; this is about 2 ms. Once rounded to 8 bits the
+// noise is the same distribution (the table's standard deviation is 0.99999, its tails end at 4.3
+// sigma).
 constexpr int kNormalTableBits = 16;
 const std::vector<float>& NormalQuantiles() {
   static const std::vector<float> table = [] {
@@ -94,26 +79,52 @@ const std::vector<float>& NormalQuantiles() {
   return table;
 }
 
+// N(0, 1) draws from the quantile table, 16 random bits each (four per 64-bit draw).
+class TableNormal {
+ public:
+  explicit TableNormal(uint64_t seed) : bits_(seed), table_(NormalQuantiles()) {}
+  double Next() {
+    if (left_ == 0) {
+      word_ = bits_();
+      left_ = 64 / kNormalTableBits;
+    }
+    const float z = table_[word_ & ((1u << kNormalTableBits) - 1)];
+    word_ >>= kNormalTableBits;
+    --left_;
+    return z;
+  }
+
+ private:
+  std::mt19937_64 bits_;
+  const std::vector<float>& table_;
+  uint64_t word_ = 0;
+  int left_ = 0;  // 16-bit indices left in `word_`
+};
+
+// Poisson(lambda), portable: Knuth's product method for small means, the normal approximation
+// (error below 1 % of sigma) above 30.
+double Poisson(scenes::Rng& rng, TableNormal& normal, double lambda) {
+  if (lambda <= 0) return 0;
+  if (lambda > 30) return std::max(0.0, std::round(lambda + std::sqrt(lambda) * normal.Next()));
+  const double limit = std::exp(-lambda);
+  double p = rng.Uniform01();
+  int k = 0;
+  while (p > limit) {
+    p *= rng.Uniform01();
+    ++k;
+  }
+  return k;
+}
+
 void AddNoise(cv::Mat* img, double full_well, double sigma, uint64_t seed) {
-  scenes::Rng rng(seed);                               // shot noise
-  std::mt19937_64 bits(seed ^ 0x9e3779b97f4a7c15ULL);  // read noise: a stream of its own
-  const std::vector<float>& normal = NormalQuantiles();
-  uint64_t word = 0;
-  int left = 0;  // 16-bit indices left in `word`
+  scenes::Rng rng(seed);                             // Knuth's uniforms
+  TableNormal normal(seed ^ 0x9e3779b97f4a7c15ULL);  // shot noise (large means) and read noise
   for (int y = 0; y < img->rows; ++y) {
     uint8_t* row = img->ptr<uint8_t>(y);
     for (int i = 0; i < img->cols * img->channels(); ++i) {
       double v = row[i];
-      if (full_well > 0) v = Poisson(rng, v / 255.0 * full_well) * 255.0 / full_well;
-      if (sigma > 0) {
-        if (left == 0) {
-          word = bits();
-          left = 64 / kNormalTableBits;
-        }
-        v += sigma * normal[word & ((1u << kNormalTableBits) - 1)];
-        word >>= kNormalTableBits;
-        --left;
-      }
+      if (full_well > 0) v = Poisson(rng, normal, v / 255.0 * full_well) * 255.0 / full_well;
+      if (sigma > 0) v += sigma * normal.Next();
       row[i] = cv::saturate_cast<uint8_t>(std::round(v));
     }
   }
