@@ -38,8 +38,12 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FfdtbDependencies)
 
-# The repository root, so tools and tests find assets/ without an install step.
+# The repository root, so tools and tests find assets/ without an install step: one generated
+# header (ffdtb/source_dir.h) for the few files that need it.
 set(FFDTB_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+configure_file(cmake/source_dir.h.in ${PROJECT_BINARY_DIR}/generated/ffdtb/source_dir.h @ONLY)
+add_library(ffdtb_source_dir INTERFACE)
+target_include_directories(ffdtb_source_dir INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
 add_subdirectory(sim)
 foreach(module scenes detector controller eval)

@@ -15,8 +15,8 @@ add_library(ffd_eval
   pr_curves.cc
 )
 target_include_directories(ffd_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(ffd_eval PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_compile_definitions(ffd_eval PRIVATE FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(ffd_eval PRIVATE ffdtb_source_dir)
 target_link_libraries(ffd_eval PUBLIC ffd_sim CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE ffdtb_warnings)
 if(OpenCV_FOUND)
   target_sources(ffd_eval PRIVATE cli_render.cc image_io.cc)
@@ -46,7 +46,7 @@ endif()
 # The Detector registry (ffd_detector: LibTorch and OpenCV dnn): detectors over datasets, ONNX
 # export and the detector benchmark.
 if(TARGET ffd_detector AND OpenCV_FOUND)
-  target_sources(ffd_eval PRIVATE bench_detector.cc cli_detect.cc cli_export_onnx.cc)
+  target_sources(ffd_eval PRIVATE bench_detector.cc cli_coco_fit.cc cli_detect.cc cli_export_onnx.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTORS)
   target_link_libraries(ffd_eval PUBLIC ffd_detector)
 endif()

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "ffdtb/source_dir.h"
+
 namespace ffd::eval {
 
 std::vector<CommandEntry> Commands() {

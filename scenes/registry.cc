@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ffdtb/source_dir.h"
 #include "scenes/generators.h"
 
 namespace ffd::scenes {

@@ -3,7 +3,7 @@
 add_library(ffd_controller_test_support STATIC sim_harness.cc)
 target_link_libraries(ffd_controller_test_support PUBLIC ffd_vehicle_io PRIVATE ffdtb_warnings)
 target_include_directories(ffd_controller_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(ffd_controller_test_support PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ffd_controller_test_support PRIVATE ffdtb_source_dir)
 
 ffdtb_add_gtest(controller_unit_test
   SOURCES arm_kinematics_test.cc collision_world_test.cc rotor_allocation_test.cc trajectory_test.cc

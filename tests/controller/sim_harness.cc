@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "eval/vehicle_io.h"
+#include "ffdtb/source_dir.h"
 
 namespace ffd::controller::testing {
 namespace {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "ffdtb/source_dir.h"
 #include "tests/eval/run_tool.h"
 #include "tests/eval/sweep_test_util.h"
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "ffdtb/source_dir.h"
 #include "tests/eval/run_tool.h"
 
 namespace {

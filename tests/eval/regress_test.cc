@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "eval/coco_io.h"
+#include "ffdtb/source_dir.h"
 #include "tests/eval/fake_episode.h"
 
 namespace ffd::eval {

@@ -11,6 +11,7 @@
 
 #ifdef FFDTB_HAVE_DETECTORS
 #include "detector/registry.h"
+#include "ffdtb/source_dir.h"
 #endif
 
 namespace ffd::eval {

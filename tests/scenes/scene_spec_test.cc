@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "ffdtb/source_dir.h"
 #include "scenes/registry.h"
 #include "scenes/scene_spec.h"
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "ffdtb/source_dir.h"
 #include "sim/vehicle.h"
 
 namespace ffd::sim {
