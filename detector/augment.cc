@@ -62,7 +62,128 @@ torch::Tensor Colour(torch::Tensor x, const AugmentOptions& o, std::mt19937_64& 
   return x.clamp(0.0, 1.0);
 }
 
+// Standard JPEG quantisation tables (ITU-T T.81 Annex K), row-major 8x8.
+constexpr int kLumaQ[64] = {16, 11, 10, 16, 24,  40,  51,  61,  12, 12, 14, 19, 26,  58,  60,  55,
+                            14, 13, 16, 24, 40,  57,  69,  56,  14, 17, 22, 29, 51,  87,  80,  62,
+                            18, 22, 37, 56, 68,  109, 103, 77,  24, 35, 55, 64, 81,  104, 113, 92,
+                            49, 64, 78, 87, 103, 121, 120, 101, 72, 92, 95, 98, 112, 100, 103, 99};
+constexpr int kChromaQ[64] = {17, 18, 24, 47, 99, 99, 99, 99, 18, 21, 26, 66, 99, 99, 99, 99,
+                              24, 26, 56, 99, 99, 99, 99, 99, 47, 66, 99, 99, 99, 99, 99, 99,
+                              99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99,
+                              99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99, 99};
+
+// libjpeg's quality scaling of a base table, entries clamped to [1, 255].
+torch::Tensor QuantTable(const int* base, int quality) {
+  const int q = std::clamp(quality, 1, 100);
+  const int scale = q < 50 ? 5000 / q : 200 - 2 * q;
+  std::vector<float> t(64);
+  for (int i = 0; i < 64; ++i)
+    t[i] = static_cast<float>(std::clamp((base[i] * scale + 50) / 100, 1, 255));
+  return torch::tensor(t).view({8, 8});
+}
+
+// Orthonormal 8-point DCT-II matrix.
+torch::Tensor DctMatrix() {
+  std::vector<float> d(64);
+  for (int k = 0; k < 8; ++k) {
+    for (int n = 0; n < 8; ++n) {
+      d[k * 8 + n] = static_cast<float>((k == 0 ? std::sqrt(1.0 / 8) : std::sqrt(2.0 / 8)) *
+                                        std::cos(kPi * (2 * n + 1) * k / 16.0));
+    }
+  }
+  return torch::tensor(d).view({8, 8});
+}
+
+// Quantises one [H, W] plane of values in 0..255 (H, W multiples of 8) blockwise.
+torch::Tensor QuantisePlane(const torch::Tensor& plane, const torch::Tensor& table) {
+  const int64_t h = plane.size(0), w = plane.size(1);
+  const torch::Tensor d = DctMatrix();
+  torch::Tensor blocks = (plane - 128).view({h / 8, 8, w / 8, 8}).permute({0, 2, 1, 3});
+  torch::Tensor coef = d.matmul(blocks).matmul(d.t());
+  coef = torch::round(coef / table) * table;
+  blocks = d.t().matmul(coef).matmul(d);
+  return blocks.permute({0, 2, 1, 3}).reshape({h, w}) + 128;
+}
+
+// A normalised 2-D kernel applied per channel with replicate padding; [3, H, W] in and out.
+torch::Tensor Convolve(const torch::Tensor& x, const torch::Tensor& kernel) {
+  namespace F = torch::nn::functional;
+  const int64_t kh = kernel.size(0), kw = kernel.size(1);
+  const torch::Tensor padded = F::pad(
+      x.unsqueeze(1), F::PadFuncOptions({kw / 2, kw / 2, kh / 2, kh / 2}).mode(torch::kReplicate));
+  return F::conv2d(padded, kernel.view({1, 1, kh, kw})).squeeze(1);
+}
+
 }  // namespace
+
+torch::Tensor JpegQuantise(const torch::Tensor& rgb, int quality) {
+  namespace F = torch::nn::functional;
+  const int64_t h = rgb.size(1), w = rgb.size(2);
+  const int64_t ph = (16 - h % 16) % 16, pw = (16 - w % 16) % 16;  // whole 4:2:0 macroblocks
+  const torch::Tensor x =
+      F::pad((rgb * 255).unsqueeze(0), F::PadFuncOptions({0, pw, 0, ph}).mode(torch::kReplicate))
+          .squeeze(0);
+  const torch::Tensor r = x[0], g = x[1], b = x[2];
+  const torch::Tensor y = 0.299 * r + 0.587 * g + 0.114 * b;
+  const torch::Tensor cb = -0.168736 * r - 0.331264 * g + 0.5 * b + 128;
+  const torch::Tensor cr = 0.5 * r - 0.418688 * g - 0.081312 * b + 128;
+  const torch::Tensor yq = QuantisePlane(y, QuantTable(kLumaQ, quality));
+  auto chroma = [&](const torch::Tensor& c) {
+    const torch::Tensor half =
+        F::avg_pool2d(c.view({1, 1, c.size(0), c.size(1)}), F::AvgPool2dFuncOptions(2));
+    const torch::Tensor q =
+        QuantisePlane(half.squeeze(0).squeeze(0), QuantTable(kChromaQ, quality));
+    return F::interpolate(q.view({1, 1, q.size(0), q.size(1)}),
+                          F::InterpolateFuncOptions()
+                              .scale_factor(std::vector<double>{2, 2})
+                              .mode(torch::kNearest))
+        .squeeze(0)
+        .squeeze(0);
+  };
+  const torch::Tensor cbq = chroma(cb) - 128, crq = chroma(cr) - 128;
+  const torch::Tensor out =
+      torch::stack({yq + 1.402 * crq, yq - 0.344136 * cbq - 0.714136 * crq, yq + 1.772 * cbq});
+  return (out.slice(1, 0, h).slice(2, 0, w) / 255).clamp(0.0, 1.0);
+}
+
+torch::Tensor SensorAugment(torch::Tensor x, const AugmentOptions& o, std::mt19937_64& rng) {
+  auto draw = [&] { return Uniform(rng, 0, 1) < o.sensor_p; };
+  if (draw() && o.blur_px > 0) {  // lens blur / defocus
+    const double sigma = Uniform(rng, 0.3, o.blur_px);
+    const int r = std::max(1, static_cast<int>(std::ceil(2.5 * sigma)));
+    const torch::Tensor t = torch::arange(-r, r + 1, torch::kFloat32);
+    const torch::Tensor g1 = torch::exp(-t * t / static_cast<float>(2 * sigma * sigma));
+    const torch::Tensor g = torch::outer(g1, g1);
+    x = Convolve(x, g / g.sum());
+  }
+  if (draw() && o.motion_px > 0) {  // motion blur: a line through the kernel's centre
+    const double length = Uniform(rng, 1, o.motion_px), angle = Uniform(rng, 0, kPi);
+    const int r = static_cast<int>(std::ceil(length / 2));
+    torch::Tensor k = torch::zeros({2 * r + 1, 2 * r + 1});
+    auto acc = k.accessor<float, 2>();
+    for (int s = 0; s <= 4 * r; ++s) {
+      const double u = -length / 2 + length * s / std::max(1, 4 * r);
+      acc[static_cast<int>(std::lround(r + u * std::sin(angle)))]
+         [static_cast<int>(std::lround(r + u * std::cos(angle)))] += 1;
+    }
+    x = Convolve(x, k / k.sum());
+  }
+  if (draw() && o.exposure_stops > 0) {  // exposure error, then the clipped sensor
+    x = (x * std::pow(2.0, Uniform(rng, -o.exposure_stops, o.exposure_stops))).clamp(0.0, 1.0);
+  }
+  if (draw() && o.noise_dn > 0) {  // read noise plus shot noise growing with the signal
+    const double sigma = Uniform(rng, 0, o.noise_dn) / 255.0;
+    std::normal_distribution<float> n01(0.f, 1.f);
+    torch::Tensor z = torch::empty(x.sizes());
+    float* p = z.data_ptr<float>();
+    for (int64_t i = 0; i < z.numel(); ++i) p[i] = n01(rng);
+    x = (x + z * static_cast<float>(sigma) * torch::sqrt(0.25 + x * 1.5)).clamp(0.0, 1.0);
+  }
+  if (draw() && o.jpeg_quality_min < 95) {
+    x = JpegQuantise(x, static_cast<int>(std::lround(Uniform(rng, o.jpeg_quality_min, 95))));
+  }
+  return x;
+}
 
 Affine MakeAffine(int width, int height, bool mirror, double angle_rad, double scale, double tx,
                   double ty) {
@@ -179,10 +300,11 @@ Sample Augment(const Sample& sample, const AugmentOptions& o, std::mt19937_64& r
   Sample out = (mirror || angle != 0 || scale != 1 || tx != 0 || ty != 0)
                    ? WarpSample(sample, MakeAffine(w, h, mirror, angle, scale, tx, ty))
                    : sample;
-  if (colour) {
-    const torch::Tensor x = out.image.permute({2, 0, 1}).to(torch::kFloat32) / 255.0;
-    out.image =
-        (Colour(x, o, rng) * 255.0).round().to(torch::kUInt8).permute({1, 2, 0}).contiguous();
+  if (colour || o.sensor_p > 0) {
+    torch::Tensor x = out.image.permute({2, 0, 1}).to(torch::kFloat32) / 255.0;
+    if (colour) x = Colour(x, o, rng);
+    if (o.sensor_p > 0) x = SensorAugment(x, o, rng);
+    out.image = (x * 255.0).round().to(torch::kUInt8).permute({1, 2, 0}).contiguous();
   }
   return out;
 }

@@ -24,6 +24,17 @@ struct AugmentOptions {
   double translate_px = 50.0;  // shift in [-t, t] px on each axis
   double scale = 0.2;          // factor in [1 - s, 1 + s]
   bool mirror = true;          // left-right with probability 0.5
+  // The real camera's look (paper's sim-to-real gap; issue 14), each part drawn per sample with
+  // probability sensor_p: lens blur (Gaussian, sigma in [0, blur_px]), motion blur (a line of
+  // length in [0, motion_px] at a random angle), exposure (gain 2^[-e, e] stops), read and shot
+  // noise (sigma in [0, noise_dn] DN at mid-grey), JPEG (8x8 DCT quantisation with the standard
+  // tables at quality in [jpeg_quality_min, 95], chroma 4:2:0).
+  double sensor_p = 0.0;
+  double blur_px = 1.5;
+  double motion_px = 6.0;
+  double exposure_stops = 0.7;
+  double noise_dn = 8.0;
+  int jpeg_quality_min = 40;
 };
 
 struct Sample {
@@ -41,6 +52,12 @@ Affine MakeAffine(int width, int height, bool mirror, double angle_rad, double s
 // Warps image (bilinear), instance map (nearest) and boxes by `forward`. Boxes narrower or lower
 // than 2 px after clipping to the image, or whose mask left the image, are dropped.
 Sample WarpSample(const Sample& sample, const Affine& forward);
+
+// The sensor part alone on [3, H, W] float RGB in [0, 1]; every draw comes from `rng`.
+torch::Tensor SensorAugment(torch::Tensor rgb, const AugmentOptions& options, std::mt19937_64& rng);
+// JPEG's lossy step on [3, H, W] float RGB in [0, 1]: YCbCr, chroma 4:2:0, 8x8 DCT quantised with
+// the standard (Annex K) tables scaled to `quality` in [1, 100] as libjpeg does, and back.
+torch::Tensor JpegQuantise(const torch::Tensor& rgb, int quality);
 
 // Draws the augmentation from `rng` and applies it.
 Sample Augment(const Sample& sample, const AugmentOptions& options, std::mt19937_64& rng);

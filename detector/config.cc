@@ -226,6 +226,18 @@ void TrainConfig::Validate() const {
   Require(augment_translate_px >= 0, "augment_translate_px", ">= 0", Format(augment_translate_px));
   Require(augment_scale >= 0 && augment_scale < 1, "augment_scale", "in [0, 1)",
           Format(augment_scale));
+  Require(augment_sensor_p >= 0 && augment_sensor_p <= 1, "augment_sensor_p", "in [0, 1]",
+          Format(augment_sensor_p));
+  Require(augment_blur_px >= 0 && augment_blur_px <= 10, "augment_blur_px", "in [0, 10]",
+          Format(augment_blur_px));
+  Require(augment_motion_px >= 0 && augment_motion_px <= 30, "augment_motion_px", "in [0, 30]",
+          Format(augment_motion_px));
+  Require(augment_exposure_stops >= 0 && augment_exposure_stops <= 3, "augment_exposure_stops",
+          "in [0, 3]", Format(augment_exposure_stops));
+  Require(augment_noise_dn >= 0 && augment_noise_dn <= 64, "augment_noise_dn", "in [0, 64]",
+          Format(augment_noise_dn));
+  Require(augment_jpeg_quality_min >= 1 && augment_jpeg_quality_min <= 95,
+          "augment_jpeg_quality_min", "in [1, 95]", std::to_string(augment_jpeg_quality_min));
   Require(synthesis_p >= 0 && synthesis_p <= 1, "synthesis_p", "in [0, 1]", Format(synthesis_p));
   Require(synthesis_max_instances >= 1, "synthesis_max_instances", ">= 1",
           std::to_string(synthesis_max_instances));

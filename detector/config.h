@@ -94,6 +94,14 @@ struct TrainConfig {
   double augment_rotate_deg = 10;    // rotation in [-r, r] deg, boxes recomputed from masks
   double augment_translate_px = 50;  // translation in [-t, t] px
   double augment_scale = 0.2;        // scale in [1 - s, 1 + s]
+  // Sensor augmentation (augment.h): each of blur, motion blur, exposure, noise, JPEG with this
+  // probability; 0 turns it off (the recipe in assets/models/ffd_train.cfg sets it).
+  double augment_sensor_p = 0.0;
+  double augment_blur_px = 1.5;    // lens blur sigma up to this, px
+  double augment_motion_px = 6.0;  // motion blur length up to this, px
+  double augment_exposure_stops = 0.7;
+  double augment_noise_dn = 8.0;  // noise sigma at mid-grey up to this, DN of 255
+  int augment_jpeg_quality_min = 40;
   std::string synthesis_bases;  // packed fruit-free images: on-the-fly scene synthesis when set
   double synthesis_p = 0.5;     // probability a training sample is a synthesized scene
   int synthesis_max_instances = 100;  // N_max
@@ -131,6 +139,12 @@ struct TrainConfig {
     v("augment_rotate_deg", augment_rotate_deg);
     v("augment_translate_px", augment_translate_px);
     v("augment_scale", augment_scale);
+    v("augment_sensor_p", augment_sensor_p);
+    v("augment_blur_px", augment_blur_px);
+    v("augment_motion_px", augment_motion_px);
+    v("augment_exposure_stops", augment_exposure_stops);
+    v("augment_noise_dn", augment_noise_dn);
+    v("augment_jpeg_quality_min", augment_jpeg_quality_min);
     v("synthesis_bases", synthesis_bases);
     v("synthesis_p", synthesis_p);
     v("synthesis_max_instances", synthesis_max_instances);

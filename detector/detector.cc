@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace ffd::detector {
@@ -43,19 +44,29 @@ std::vector<Detection> ClipToImage(std::vector<Detection> detections, int width,
   return out;
 }
 
-std::vector<Detection> ToImagePixels(std::vector<Detection> detections, int input_width,
-                                     int input_height, int width, int height) {
-  if (input_width != width || input_height != height) {
-    const float sx = static_cast<float>(width) / static_cast<float>(input_width);
-    const float sy = static_cast<float>(height) / static_cast<float>(input_height);
+Letterbox FitLetterbox(int width, int height, int input_width, int input_height) {
+  Letterbox fit{width, height, input_width, input_height, input_width, input_height, 0, 0};
+  if (fit.identity()) return fit;
+  const double scale = std::min(static_cast<double>(input_width) / width,
+                                static_cast<double>(input_height) / height);
+  fit.scaled_width = std::clamp(static_cast<int>(std::lround(width * scale)), 1, input_width);
+  fit.scaled_height = std::clamp(static_cast<int>(std::lround(height * scale)), 1, input_height);
+  fit.offset_x = (input_width - fit.scaled_width) / 2;
+  fit.offset_y = (input_height - fit.scaled_height) / 2;
+  return fit;
+}
+
+std::vector<Detection> FromLetterbox(std::vector<Detection> detections, const Letterbox& fit) {
+  if (!fit.identity()) {
+    const float sx = static_cast<float>(fit.scale_x()), sy = static_cast<float>(fit.scale_y());
     for (Detection& d : detections) {
-      d.box.x0 *= sx;
-      d.box.x1 *= sx;
-      d.box.y0 *= sy;
-      d.box.y1 *= sy;
+      d.box.x0 = (d.box.x0 - static_cast<float>(fit.offset_x)) / sx;
+      d.box.x1 = (d.box.x1 - static_cast<float>(fit.offset_x)) / sx;
+      d.box.y0 = (d.box.y0 - static_cast<float>(fit.offset_y)) / sy;
+      d.box.y1 = (d.box.y1 - static_cast<float>(fit.offset_y)) / sy;
     }
   }
-  return ClipToImage(std::move(detections), width, height);
+  return ClipToImage(std::move(detections), fit.width, fit.height);
 }
 
 }  // namespace ffd::detector

@@ -58,10 +58,24 @@ class Detector {
 
 // Clips every box to [0, width] x [0, height] and drops boxes left without area.
 std::vector<Detection> ClipToImage(std::vector<Detection> detections, int width, int height);
-// Boxes found on a network input of input_width x input_height back in pixels of the caller's
-// width x height image (scaled when the sizes differ), clipped to it.
-std::vector<Detection> ToImagePixels(std::vector<Detection> detections, int input_width,
-                                     int input_height, int width, int height);
+// How a width x height image is fitted to a network input of another size: scaled by one factor
+// to fit inside it (aspect kept), centred, the rest padded with grey kLetterboxGrey (letterbox).
+// The scaled size is rounded to whole pixels, so x and y scale by scaled_width / width and
+// scaled_height / height exactly, and boxes map back without error.
+struct Letterbox {
+  int width = 0, height = 0;                // the caller's image, px
+  int input_width = 0, input_height = 0;    // the network input, px
+  int scaled_width = 0, scaled_height = 0;  // the image inside the input, px
+  int offset_x = 0, offset_y = 0;           // its top-left corner in the input, px
+  bool identity() const { return width == input_width && height == input_height; }
+  double scale_x() const { return static_cast<double>(scaled_width) / width; }
+  double scale_y() const { return static_cast<double>(scaled_height) / height; }
+};
+constexpr uint8_t kLetterboxGrey = 114;  // the padding YOLO-style letterboxes use
+Letterbox FitLetterbox(int width, int height, int input_width, int input_height);
+
+// Boxes found on the network input back in pixels of the caller's image, clipped to it.
+std::vector<Detection> FromLetterbox(std::vector<Detection> detections, const Letterbox& fit);
 
 }  // namespace ffd::detector
 

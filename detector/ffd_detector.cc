@@ -69,19 +69,29 @@ std::vector<Detection> FfdDetector::DetectImpl(const Image& image) {
       const_cast<uint8_t*>(image.rgb), {1, image.height, image.width, 3},
       {static_cast<int64_t>(image.height) * image.RowBytes(), image.RowBytes(), 3, 1},
       torch::kUInt8);
-  torch::Tensor input = PreprocessImages(rgb);  // [1, 3, H, W] float, a copy
-  const bool resize = image.width != layout.image_width || image.height != layout.image_height;
-  if (resize) {
-    input = torch::nn::functional::interpolate(
-        input, torch::nn::functional::InterpolateFuncOptions()
-                   .size(std::vector<int64_t>{layout.image_height, layout.image_width})
-                   .mode(torch::kBilinear)
-                   .align_corners(false));
+  const Letterbox fit =
+      FitLetterbox(image.width, image.height, layout.image_width, layout.image_height);
+  torch::Tensor pixels = rgb;  // [1, H, W, 3] uint8 at the network's input size
+  if (!fit.identity()) {
+    namespace F = torch::nn::functional;
+    const torch::Tensor scaled =
+        F::interpolate(rgb.permute({0, 3, 1, 2}).to(torch::kFloat32),
+                       F::InterpolateFuncOptions()
+                           .size(std::vector<int64_t>{fit.scaled_height, fit.scaled_width})
+                           .mode(torch::kBilinear)
+                           .align_corners(false))
+            .round()
+            .clamp(0, 255)
+            .to(torch::kUInt8)
+            .permute({0, 2, 3, 1});
+    pixels =
+        torch::full({1, layout.image_height, layout.image_width, 3}, kLetterboxGrey, torch::kUInt8);
+    pixels.slice(1, fit.offset_y, fit.offset_y + fit.scaled_height)
+        .slice(2, fit.offset_x, fit.offset_x + fit.scaled_width)
+        .copy_(scaled);
   }
-  const ModelOutput output = impl_->model->forward(input);
-  std::vector<Detection> detections = DecodeDetections(output, layout, score_threshold_).at(0);
-  return ToImagePixels(std::move(detections), layout.image_width, layout.image_height, image.width,
-                       image.height);
+  const ModelOutput output = impl_->model->forward(PreprocessImages(pixels));
+  return FromLetterbox(DecodeDetections(output, layout, score_threshold_).at(0), fit);
 }
 
 void WriteUntrainedFfdWeights(const std::string& path, uint64_t seed, const ModelConfig& config) {

@@ -3,7 +3,8 @@
 //            and run through OpenCV's dnn module: the fast CPU path
 //   libtorch the network of model.h in LibTorch eager mode
 // Every query whose fruit probability reaches the threshold is returned (no NMS). Images of
-// another size than the model's input are resized bilinearly to it and the boxes scaled back.
+// another size than the model's input are letterboxed into it (detector.h, FitLetterbox) and the
+// boxes mapped back exactly.
 // LibTorch and OpenCV stay behind a pimpl, out of this header.
 #ifndef FFD_DETECTOR_FFD_DETECTOR_H_
 #define FFD_DETECTOR_FFD_DETECTOR_H_

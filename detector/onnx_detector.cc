@@ -195,11 +195,16 @@ std::vector<Detection> OnnxDetector::DetectImpl(const Image& image) {
                     static_cast<size_t>(image.RowBytes()));
   cv::Mat input = rgb;
   if (config_.bgr) cv::cvtColor(rgb, input, cv::COLOR_RGB2BGR);
-  const bool resize = image.width != impl_->width || image.height != impl_->height;
-  if (resize) {
-    cv::Mat resized;
-    cv::resize(input, resized, cv::Size(impl_->width, impl_->height), 0, 0, cv::INTER_LINEAR);
-    input = resized;
+  const Letterbox fit = FitLetterbox(image.width, image.height, impl_->width, impl_->height);
+  if (!fit.identity()) {
+    cv::Mat scaled, boxed;
+    cv::resize(input, scaled, cv::Size(fit.scaled_width, fit.scaled_height), 0, 0,
+               cv::INTER_LINEAR);
+    cv::copyMakeBorder(scaled, boxed, fit.offset_y,
+                       impl_->height - fit.scaled_height - fit.offset_y, fit.offset_x,
+                       impl_->width - fit.scaled_width - fit.offset_x, cv::BORDER_CONSTANT,
+                       cv::Scalar::all(kLetterboxGrey));
+    input = boxed;
   }
   const cv::Mat blob = cv::dnn::blobFromImage(
       input, config_.input_scale, cv::Size(),
@@ -227,8 +232,7 @@ std::vector<Detection> OnnxDetector::DetectImpl(const Image& image) {
   if (config_.layout != OutputLayout::kFfd && config_.nms_iou > 0) {
     detections = SuppressOverlaps(std::move(detections), config_.nms_iou);
   }
-  return ToImagePixels(std::move(detections), impl_->width, impl_->height, image.width,
-                       image.height);
+  return FromLetterbox(std::move(detections), fit);
 }
 
 }  // namespace ffd::detector

@@ -1,8 +1,8 @@
 // Any ONNX detector a user brings (an exported YOLO, FFD's own export), run through OpenCV's dnn
 // module on the CPU, with its input and output layout declared in a small config
 // (detector_config.h; keys in docs/detector.md, "The onnx detector"). Images of another size than
-// the network's input are resized (bilinear) and the boxes scaled back. OpenCV stays behind a
-// pimpl, out of this header.
+// the network's input are letterboxed into it (detector.h, FitLetterbox) and the boxes mapped back.
+// OpenCV stays behind a pimpl, out of this header.
 #ifndef FFD_DETECTOR_ONNX_DETECTOR_H_
 #define FFD_DETECTOR_ONNX_DETECTOR_H_
 

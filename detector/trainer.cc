@@ -195,6 +195,12 @@ Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data
   augment.rotate_deg = train.augment_rotate_deg;
   augment.translate_px = train.augment_translate_px;
   augment.scale = train.augment_scale;
+  augment.sensor_p = train.augment_sensor_p;
+  augment.blur_px = train.augment_blur_px;
+  augment.motion_px = train.augment_motion_px;
+  augment.exposure_stops = train.augment_exposure_stops;
+  augment.noise_dn = train.augment_noise_dn;
+  augment.jpeg_quality_min = train.augment_jpeg_quality_min;
   // Every sample draws from its own streams, derived from the iteration and its slot in the batch.
   const uint64_t it = static_cast<uint64_t>(iteration);
   std::mt19937_64 synth_rng(DeriveSeed(DeriveSeed(train.seed, kSynthesisStream, it), slot, 0));

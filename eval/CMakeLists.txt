@@ -11,6 +11,7 @@ add_library(ffd_eval
   coco_params.cc
   coco_summary.cc
   detection_types.cc
+  duplicate_rate.cc
   machine_info.cc
   pr_curves.cc
 )
@@ -46,7 +47,7 @@ endif()
 # The Detector registry (ffd_detector: LibTorch and OpenCV dnn): detectors over datasets, ONNX
 # export and the detector benchmark.
 if(TARGET ffd_detector AND OpenCV_FOUND)
-  target_sources(ffd_eval PRIVATE bench_detector.cc cli_coco_fit.cc cli_detect.cc cli_export_onnx.cc)
+  target_sources(ffd_eval PRIVATE bench_detector.cc cli_coco_fit.cc cli_detect.cc dataset_detect.cc cli_export_onnx.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTORS)
   target_link_libraries(ffd_eval PUBLIC ffd_detector)
 endif()
@@ -55,7 +56,7 @@ endif()
 if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOUND)
   target_sources(ffd_eval PRIVATE
     cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc config_fields.cc episode_adapter.cc
-    episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_outputs.cc
+    episode_record.cc episode_summary.cc gate_datasets.cc output_paths.cc regress.cc results_log.cc run_outputs.cc
     scenario.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc sweep_plot.cc
     world_effects.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS

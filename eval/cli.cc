@@ -24,6 +24,7 @@ std::vector<CommandEntry> Commands() {
     {"dataset-stats", AddDatasetStatsCommand},
 #endif
 #ifdef FFDTB_HAVE_DETECTORS
+    {"coco-fit", AddCocoFitCommand},
     {"detect", AddDetectCommand},
 #endif
 #ifdef FFDTB_HAVE_DETECTOR

@@ -34,6 +34,7 @@ void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
 void AddTrainCommands(CLI::App& app);  // train, synthesize, predict: with detector/ (LibTorch)
 // With the Detector registry (ffd_detector: LibTorch and OpenCV dnn).
 void AddDetectCommand(CLI::App& app);
+void AddCocoFitCommand(CLI::App& app);  // any COCO folder to the detector's input size
 void AddExportOnnxCommand(CLI::App& app);
 void AddDetectorBench(CLI::App& bench);
 

@@ -8,6 +8,7 @@
 #include "eval/cli.h"
 #include "eval/coco_io.h"
 #include "eval/coco_summary.h"
+#include "eval/duplicate_rate.h"
 #include "eval/pr_curves.h"
 
 namespace ffd::eval {
@@ -73,6 +74,14 @@ void RunEvalDetections(const EvalDetectionsArgs& args) {
               params.area_buckets[3].IntervalString().c_str(), args.max_dets,
               args.pycocotools_headline ? ", headline AP at maxDets=100 (pycocotools)" : "");
   std::fputs(FormatSummary(result, summary).c_str(), stdout);
+  for (const double min_score : {0.3, 0.5}) {
+    const DuplicateCount dup = CountDuplicates(gt, detections, min_score);
+    std::printf(
+        "duplicates    %lld of %lld detections with score >= %.1f (%.1f %%) box a fruit "
+        "already boxed by a higher score (IoU >= 0.5)\n",
+        static_cast<long long>(dup.duplicates), static_cast<long long>(dup.detections), min_score,
+        100 * dup.Rate());
+  }
   const std::string at = " (maxDets=" + std::to_string(args.max_dets) + ")";
   PrintBreakdown("AP by visible fraction" + at,
                  Breakdown(result, BucketAttribute::kVisibleFraction));

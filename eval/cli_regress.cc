@@ -5,6 +5,7 @@
 
 #include "eval/cli.h"
 #include "eval/coco_io.h"
+#include "eval/dataset_detect.h"
 #include "eval/episode_adapter.h"
 #include "eval/output_paths.h"
 #include "eval/regress.h"
@@ -18,6 +19,27 @@ struct RegressArgs {
   int jobs = 1;
 };
 
+// A detector over a dataset folder, scored as `ffdtb eval-detections` scores it by default.
+DatasetScore ScoreDataset(const GateDataset& d) {
+  const DatasetDetections r =
+      DetectDataset(d.folder, {d.detector, d.weights, 0.05f, d.config}, 100, false);
+  EvalParams params;
+  params.area_buckets = AreaBuckets(ParseSizePreset("paper"));
+  params.max_dets = {1, 10, 100};
+  const std::vector<SummaryLine> summary = Summarize(EvaluateCoco(r.gt, r.detections, params));
+  DatasetScore s;
+  s.images = static_cast<int64_t>(r.gt.image_ids.size());
+  s.annotations = static_cast<int64_t>(r.gt.annotations.size());
+  for (const SummaryLine& line : summary) {
+    if (line.key == "AP") s.ap = line.value;
+    if (line.key == "AP50") s.ap50 = line.value;
+    if (line.key == "AP_S") s.ap_s = line.value;
+  }
+  std::printf("dataset %-22s %s on %lld images: AP %.3f  AP50 %.3f  AP_S %.3f\n", d.name.c_str(),
+              d.detector.c_str(), static_cast<long long>(s.images), s.ap, s.ap50, s.ap_s);
+  return s;
+}
+
 void RunRegress(const RegressArgs& args) {
   const Suite suite = LoadSuite(ResolveAssetPath(args.suite));
   const std::string baseline_path = args.baseline.empty()
@@ -26,12 +48,16 @@ void RunRegress(const RegressArgs& args) {
   nlohmann::json baseline;
   if (!args.update) baseline = ReadBaseline(baseline_path);  // fail before running anything
   const auto results = RunSuite(suite, MakeEpisodeFn(), args.jobs);
+  const DatasetScores datasets = ScoreDatasets(suite.datasets, ScoreDataset);
   if (args.update) {
-    WriteFileAtomic(baseline_path, BaselineJson(suite, results).dump(2) + "\n");
+    nlohmann::json out = BaselineJson(suite, results);
+    out["datasets"] = DatasetScoresJson(datasets);
+    WriteFileAtomic(baseline_path, out.dump(2) + "\n");
     std::printf("wrote baseline %s\n", baseline_path.c_str());
     return;
   }
-  const GateReport report = CompareToBaseline(suite, results, baseline);
+  GateReport report = CompareToBaseline(suite, results, baseline);
+  CompareDatasets(datasets, baseline, suite.ap_margin, &report);
   std::fputs(FormatGateReport(report).c_str(), stdout);
   std::fflush(stdout);
   if (report.failed) throw std::runtime_error("regression gate failed against " + baseline_path);

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <unordered_set>
+#include <utility>
 
 namespace ffd::eval {
 namespace {
@@ -172,16 +173,23 @@ CocoGroundTruth ParseGroundTruth(Input&& input, const std::string& source) {
         return true;
       });
   const json& images = ArrayField(root, "images", source);
+  std::vector<std::pair<int64_t, std::string>> id_files;
   for (size_t i = 0; i < images.size(); ++i) {
-    gt.image_ids.push_back(
-        IntField(images[i], "id", source + ": images[" + std::to_string(i) + "]"));
-  }
-  std::sort(gt.image_ids.begin(), gt.image_ids.end());
-  for (size_t i = 1; i < gt.image_ids.size(); ++i) {
-    if (gt.image_ids[i] == gt.image_ids[i - 1]) {
-      throw std::invalid_argument(source + ": image id " + std::to_string(gt.image_ids[i]) +
-                                  " appears twice");
+    const std::string at = source + ": images[" + std::to_string(i) + "]";
+    std::string file_name;
+    if (const auto it = images[i].find("file_name"); it != images[i].end()) {
+      if (!it->is_string()) throw std::invalid_argument(at + ": \"file_name\" must be a string");
+      file_name = it->get<std::string>();
     }
+    id_files.emplace_back(IntField(images[i], "id", at), std::move(file_name));
+  }
+  std::sort(id_files.begin(), id_files.end());
+  for (auto& [id, file_name] : id_files) {
+    if (!gt.image_ids.empty() && gt.image_ids.back() == id) {
+      throw std::invalid_argument(source + ": image id " + std::to_string(id) + " appears twice");
+    }
+    gt.image_ids.push_back(id);
+    gt.file_names.push_back(std::move(file_name));
   }
   const json& categories = ArrayField(root, "categories", source);
   for (size_t i = 0; i < categories.size(); ++i) {

@@ -25,6 +25,7 @@ struct CocoCategory {
 struct CocoGroundTruth {
   std::string source;                       // path or label used in messages
   std::vector<int64_t> image_ids;           // ascending, unique
+  std::vector<std::string> file_names;      // per image_ids entry: "file_name" ("" when absent)
   std::vector<CocoCategory> categories;     // ascending id
   std::vector<GroundTruthBox> annotations;  // file order
 };

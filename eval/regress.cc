@@ -103,7 +103,9 @@ Suite LoadSuite(const std::string& path) {
   int64_t version = 1;
   std::string name;
   std::vector<std::string> files;
-  LoadFields(root, path, "", [&](FieldVisitor& v) {
+  YAML::Node fields = YAML::Clone(root);
+  if (fields.IsMap()) fields.remove("datasets");  // its own loader, below
+  LoadFields(fields, path, "", [&](FieldVisitor& v) {
     v.Integer("version", version, 1, 1, "suite format version");
     v.Text("name", name, {}, "suite name (baseline file name)");
     v.Number("alpha", suite.alpha, 1e-6, 0.5, "", "significance of the one-sided count tests");
@@ -123,6 +125,7 @@ Suite LoadSuite(const std::string& path) {
                         scenario.name + "' appears twice; names key the baseline");
     suite.scenarios.push_back(std::move(scenario));
   }
+  suite.datasets = LoadGateDatasets(root, path);
   return suite;
 }
 

@@ -6,7 +6,8 @@
 //     The same test runs on the counts pooled over the suite's scenarios (row "(all)").
 //   - in-loop AP or AP_S (paper sizes) is lower than the baseline's by more than ap_margin
 //     (default 0.05, absolute).
-// Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file).
+// Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file),
+// datasets (optional, gate_datasets.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "eval/episode_record.h"
+#include "eval/gate_datasets.h"
 #include "eval/scenario.h"
 
 namespace ffd::eval {
@@ -24,6 +26,7 @@ struct Suite {
   double alpha = 0.05;
   double ap_margin = 0.05;
   std::vector<ResolvedScenario> scenarios;  // names unique
+  std::vector<GateDataset> datasets;        // detector checks on fixed image sets (gate_datasets.h)
 };
 
 // Loads a suite and every scenario it lists; throws ConfigError naming file, line and key.

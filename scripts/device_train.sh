@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Trains the shipped FFD and the results tables' runs on the bare GPU machine (CUDA, LibTorch,
 # CMake; none of our Debian packages): docs/results.md says which run made which number.
-#   bash scripts/device_train.sh prepare   build ffdtb (renders) and ffd_train, render datasets
+#   bash scripts/device_train.sh prepare   build ffdtb (renders) and ffd_train, render datasets, bench
+#                                          (build and render alone are steps too; ONLY="a b" and
+#                                          RENDER_ARGS="..." narrow and extend the renders)
 #   bash scripts/device_train.sh launch    start every training run in the background (setsid);
 #                                          each fits $BUDGET seconds (time_budget_s, default 1200)
 #   bash scripts/device_train.sh status    progress of each run
 #   bash scripts/device_train.sh finish    predict + COCO AP on the test sets, bundle into $OUT
 #   bash scripts/device_train.sh ship      the shipped model (assets/models/README.md), alone on the
 #                                          machine, with its test-set AP, into $OUT
+#   bash scripts/device_train.sh crossings the sim-only and real-only models of issue 14, into $OUT
 # The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
 # `ffdtb train` (device=cpu), only slower. Datasets, runs and logs live under $FFDTB_WORK.
 set -euo pipefail
@@ -53,7 +56,7 @@ RUNS=(
   "softmax $SMALL $SS model.ccgc_gate=softmax"
 )
 
-prepare() {
+build() {
   bash scripts/device_build.sh "$work/b" >"$work/build_ffdtb.log" 2>&1 || { tail -30 "$work/build_ffdtb.log"; exit 1; }
   local tp
   tp=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')
@@ -61,19 +64,31 @@ prepare() {
     >"$work/build_det.log" 2>&1 && ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1 ||
     { tail -30 "$work/build_det.log"; exit 1; }
   echo "built ffdtb and ffd_train"
+}
+
+# Renders every set of $DATASETS (or those named in $ONLY, space separated) not rendered yet.
+render() {
   local pids=()
   for spec in "${DATASETS[@]}"; do
     read -r name preset split images <<<"$spec"
+    [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $name "* ]] && continue
     [ -f "$data/$name/data.safetensors" ] && continue
+    # shellcheck disable=SC2086
     ffdtb render-dataset --preset "$preset" --split "$split" --images "$images" --format packed \
-      --backend egl --out "$data/$name" --overwrite >"$data/$name.log" 2>&1 &
+      --backend egl --out "$data/$name" --overwrite ${RENDER_ARGS:-} >"$data/$name.log" 2>&1 &
     pids+=($!)
   done
   for p in "${pids[@]}"; do wait "$p"; done
   for spec in "${DATASETS[@]}"; do
     read -r name _ <<<"$spec"
+    [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $name "* ]] && continue
     grep -E "^wrote" "$data/$name.log" || { tail -5 "$data/$name.log"; exit 1; }
   done
+}
+
+prepare() {
+  build
+  render
   ffd_train bench device=cuda | tee "$work/bench_train_step.txt"
   ffd_train bench-data assets/models/ffd_train.cfg train_data="$data/harvest_train/data.safetensors" \
     synthesis_bases="$data/harvest_train/base.safetensors" data_threads=5 threads=1 |
@@ -111,6 +126,48 @@ wait_all() {  # until every run wrote its weights, at most $1 seconds
     sleep 10
   done
   echo "wait_all: $left runs still training"
+}
+
+# Issue 14's crossings (docs/results.md, "Real photos"): on one GPU at once, for $BUDGET seconds each
+#   sim   renders only (both families, synthesis, sensor augmentation): the sim-to-real model
+#   real  real_apples/train only (no render, no synthesis): the real-to-sim model and the paper's
+#         own setting
+# real_apples/train is the public AppleBBCH81 set (CC BY 4.0; ../shared/data/real_apples/README.md,
+# https://doi.org/10.5281/zenodo.10245367 for the originals), copied to .devdata/real_train (a
+# git-ignored folder named in the device call's carry) and packed here by scripts/coco_pack.py,
+# since the GPU machine has no OpenCV for C++. Both runs use the recipe in
+# assets/models/ffd_train.cfg; the real-photo AP is measured afterwards on the CPU with
+# `ffdtb detect` on assets/data/real_apples_val (JPEGs need OpenCV).
+CROSS_COMMON="device=cuda threads=1 batch_size=32 val_every=0 checkpoint_every=0 time_budget_s=$budget model.tile_size=16"
+crossings() {
+  local out="${OUT:-$work/out}" r="$work/results"
+  mkdir -p "$out" "$r"
+  [ -f "$data/real_train/data.safetensors" ] ||
+    python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors"
+  # shellcheck disable=SC2086
+  ffd_train train assets/models/ffd_train.cfg $CROSS_COMMON data_threads=7 out_dir="$runs/sim" \
+    train_data="$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors" \
+    synthesis_bases="$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors" \
+    >"$runs/sim.log" 2>&1 &
+  local sim=$!
+  # shellcheck disable=SC2086
+  ffd_train train assets/models/ffd_train.cfg $CROSS_COMMON data_threads=7 synthesis_p=0 \
+    out_dir="$runs/real" train_data="$d/real_train/data.safetensors" >"$runs/real.log" 2>&1 &
+  local real=$!
+  wait $sim $real
+  for name in sim real; do
+    for t in tree_test harvest_test; do
+      ffd_train predict "$runs/$name/ffd.safetensors" "$data/$t/data.safetensors" "$r/${name}_$t.dt.json" device=cuda >/dev/null
+      ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$r/${name}_$t.dt.json" \
+        --out "$r/${name}_$t.eval.json" >"$r/${name}_$t.eval.txt"
+      printf '%-6s %-13s %s\n' "$name" "$t" "$(sed -n 4p "$r/${name}_$t.eval.txt")"
+    done
+    cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
+    cp "$runs/$name.log" "$runs/$name/train_log.jsonl" "$r/" 2>/dev/null || true
+    mv "$r/train_log.jsonl" "$r/${name}.train_log.jsonl" 2>/dev/null || true
+  done
+  tar -C "$work" -czf "$out/crossings.tgz" results
+  ls -la "$out"
 }
 
 # GPU inference speed of the shipped model (issue 6): LibTorch CUDA and PyTorch eager on the same
@@ -171,4 +228,4 @@ ship() {
   cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings}" "${@:2}"

@@ -154,6 +154,83 @@ TEST(FfdDetectorTest, ReturnsEveryQueryAboveTheThresholdWithoutNms) {
   std::filesystem::remove(path);
 }
 
+TEST(LetterboxTest, FitsInsideKeepingAspectAndCentres) {
+  const Letterbox same = FitLetterbox(320, 256, 320, 256);
+  EXPECT_TRUE(same.identity());
+  const Letterbox square = FitLetterbox(320, 320, 320, 256);  // a real_apples crop
+  EXPECT_EQ(square.scaled_width, 256);
+  EXPECT_EQ(square.scaled_height, 256);
+  EXPECT_EQ(square.offset_x, 32);
+  EXPECT_EQ(square.offset_y, 0);
+  const Letterbox wide = FitLetterbox(640, 256, 320, 256);
+  EXPECT_EQ(wide.scaled_width, 320);
+  EXPECT_EQ(wide.scaled_height, 128);
+  EXPECT_EQ(wide.offset_y, 64);
+  // A box drawn on the input maps back to the same place in the caller's pixels.
+  const std::vector<Detection> back =
+      FromLetterbox({{{32.f + 80.f, 40.f, 32.f + 120.f, 100.f}, 0.9f}}, square);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_FLOAT_EQ(back[0].box.x0, 100.f);
+  EXPECT_FLOAT_EQ(back[0].box.y0, 50.f);
+  EXPECT_FLOAT_EQ(back[0].box.x1, 150.f);
+  EXPECT_FLOAT_EQ(back[0].box.y1, 125.f);
+}
+
+// FFD on an image of another size sees it letterboxed: a frame twice the input's size gives
+// twice the boxes, and a frame of half the input's width gives the boxes of that frame pasted
+// into the grey padding, shifted back. Both backends.
+TEST(FfdDetectorTest, LetterboxesOtherSizesAndMapsBoxesBackExactly) {
+  const std::string path = WriteFreshFfdWeights();  // 64x64 input
+  for (const std::string backend : {"libtorch", "dnn"}) {
+    SCOPED_TRACE(backend);
+    std::unique_ptr<Detector> detector = MakeDetector({"ffd", path, 0.f, "backend=" + backend});
+    const Frame small = DrawFrame({{30, 24, 9}, {12, 50, 6}}, 64, 64);
+    Frame big;  // small, each pixel repeated 2x2: bilinear halving gives small back exactly
+    big.width = big.height = 128;
+    big.rgb.resize(128 * 128 * 3);
+    for (int y = 0; y < 128; ++y)
+      for (int x = 0; x < 128; ++x)
+        for (int c = 0; c < 3; ++c)
+          big.rgb[(y * 128 + x) * 3 + c] = small.rgb[((y / 2) * 64 + x / 2) * 3 + c];
+    const std::vector<Detection> a = detector->Detect(small.View());
+    const std::vector<Detection> b = detector->Detect(big.View());
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_FALSE(a.empty());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(b[i].score, a[i].score, 1e-5);
+      EXPECT_NEAR(b[i].box.x0, 2 * a[i].box.x0, 2e-3);
+      EXPECT_NEAR(b[i].box.y1, 2 * a[i].box.y1, 2e-3);
+    }
+    Frame half;  // 32x64: letterboxed at scale 1 with 16 px of grey each side
+    half.width = 32;
+    half.height = 64;
+    Frame padded = DrawFrame({}, 64, 64);
+    for (uint8_t& v : padded.rgb) v = kLetterboxGrey;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 32; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const uint8_t v = small.rgb[(y * 64 + x + 16) * 3 + c];
+          half.rgb.push_back(v);
+          padded.rgb[(y * 64 + x + 16) * 3 + c] = v;
+        }
+    const std::vector<Detection> h = detector->Detect(half.View());
+    const std::vector<Detection> p = ClipToImage(
+        [&] {
+          std::vector<Detection> d = detector->Detect(padded.View());
+          for (Detection& x : d) x.box.x0 -= 16, x.box.x1 -= 16;
+          return d;
+        }(),
+        32, 64);
+    ASSERT_EQ(h.size(), p.size());
+    for (size_t i = 0; i < h.size(); ++i) {
+      EXPECT_NEAR(h[i].score, p[i].score, 1e-6);
+      EXPECT_NEAR(h[i].box.x0, p[i].box.x0, 1e-4);
+      EXPECT_NEAR(h[i].box.x1, p[i].box.x1, 1e-4);
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(DetectorRegistryTest, UnknownNameListsTheRegisteredOnes) {
   try {
     MakeDetector({"yolo", "", 0.5f, ""});

@@ -429,6 +429,33 @@ TEST(AugmentTest, RandomAugmentationKeepsBoxesOnTheirMasks) {
   EXPECT_GT(kept, 30u);  // most of the 60 discs stay in view after a <= 50 px shift
 }
 
+TEST(AugmentTest, JpegQuantisationIsLossyOnDetailAndKeepsFlatColour) {
+  torch::manual_seed(3);
+  const torch::Tensor flat = torch::full({3, 24, 40}, 0.5f);
+  EXPECT_LT((JpegQuantise(flat, 20) - flat).abs().max().item<float>(), 2.5f / 255);
+  const torch::Tensor detail = torch::rand({3, 32, 48});
+  const float err_q95 = (JpegQuantise(detail, 95) - detail).abs().mean().item<float>();
+  const float err_q20 = (JpegQuantise(detail, 20) - detail).abs().mean().item<float>();
+  EXPECT_LT(err_q95, err_q20);  // lower quality, larger error
+  EXPECT_GT(err_q20, 0.05f);    // white noise does not survive quality 20
+  EXPECT_EQ(JpegQuantise(detail, 50).sizes(), detail.sizes());
+}
+
+TEST(AugmentTest, SensorAugmentationIsSeededAndKeepsTheMeanOfANoisyFlatImage) {
+  AugmentOptions o;
+  o.sensor_p = 1.0;
+  o.jpeg_quality_min = 94;  // keep the statistics readable
+  o.exposure_stops = 0;
+  const torch::Tensor flat = torch::full({3, 64, 64}, 0.4f);
+  std::mt19937_64 a(7), b(7);
+  const torch::Tensor x = SensorAugment(flat, o, a), y = SensorAugment(flat, o, b);
+  EXPECT_TRUE(torch::equal(x, y));                   // same seed, same draws
+  EXPECT_NEAR(x.mean().item<float>(), 0.4f, 0.01f);  // blur and zero-mean noise keep the mean
+  o.sensor_p = 0.0;
+  std::mt19937_64 c(7);
+  EXPECT_TRUE(torch::equal(SensorAugment(flat, o, c), flat));
+}
+
 TEST(ApTest, PerfectAndPartialDetections) {
   const std::vector<std::vector<Box>> gt = {{{0, 0, 10, 10}, {20, 20, 30, 30}}};
   EXPECT_DOUBLE_EQ(AveragePrecision50({{{{0, 0, 10, 10}, 0.9f}, {{20, 20, 30, 30}, 0.8f}}}, gt),

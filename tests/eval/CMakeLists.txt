@@ -5,6 +5,15 @@ ffdtb_add_gtest(eval_cli_test
 target_compile_definitions(eval_cli_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
 add_dependencies(eval_cli_test ffdtb)
 
+if(TARGET ffd_detector AND OpenCV_FOUND)
+  ffdtb_add_gtest(eval_cli_coco_test
+    SOURCES cli_coco_test.cc
+    LIBS ffd_eval
+    LABELS unit)
+  target_compile_definitions(eval_cli_coco_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_cli_coco_test ffdtb)
+endif()
+
 ffdtb_add_gtest(eval_metrics_test
   SOURCES coco_evaluator_test.cc coco_io_test.cc
   LIBS ffd_eval

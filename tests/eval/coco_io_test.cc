@@ -10,6 +10,7 @@
 
 #include "eval/cli.h"
 #include "eval/coco_io.h"
+#include "eval/duplicate_rate.h"
 #include "eval/pr_curves.h"
 
 namespace ffd::eval {
@@ -279,6 +280,24 @@ TEST(EvalDetectionsCommand, BadInputWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "results.json"));
   EXPECT_FALSE(fs::exists(dir / "pr"));
   fs::remove_all(dir);
+}
+
+// Two fruit; detections by score: A on fruit 1 (0.9), B on fruit 1 again (0.8, a duplicate),
+// C on fruit 2 (0.7), D on nothing (0.6), E on fruit 2 again but below the threshold (0.2).
+TEST(DuplicateRateTest, CountsSecondBoxesOnAFruitAlreadyTaken) {
+  CocoGroundTruth gt;
+  gt.image_ids = {1};
+  gt.annotations = {{1, 1, 1, {10, 10, 30, 30}}, {2, 1, 1, {50, 50, 70, 70}}};
+  const std::vector<Detection> dt = {{1, 1, {11, 10, 30, 31}, 0.9},
+                                     {1, 1, {10, 12, 31, 30}, 0.8},
+                                     {1, 1, {50, 50, 70, 70}, 0.7},
+                                     {1, 1, {100, 100, 120, 120}, 0.6},
+                                     {1, 1, {51, 51, 70, 70}, 0.2}};
+  const DuplicateCount at03 = CountDuplicates(gt, dt, 0.3);
+  EXPECT_EQ(at03.detections, 4);
+  EXPECT_EQ(at03.duplicates, 1);
+  EXPECT_DOUBLE_EQ(at03.Rate(), 0.25);
+  EXPECT_EQ(CountDuplicates(gt, dt, 0.0).duplicates, 2);  // E counts once the threshold admits it
 }
 
 }  // namespace

@@ -114,6 +114,35 @@ TEST_F(RegressTest, NewAndMissingScenariosAreReportedNotFailed) {
   EXPECT_NE(table.find("in the baseline but not in the suite"), std::string::npos) << table;
 }
 
+TEST_F(RegressTest, DatasetApDropsBeyondTheMarginFailAndMissingDatasetsFail) {
+  WriteFileAtomic((dir_ / "suite_ds.yaml").string(),
+                  "version: 1\nname: unit\nscenarios: [scenarios/a.yaml]\ndatasets:\n"
+                  "  - {name: photos, folder: data/photos, detector: color}\n");
+  const Suite suite = LoadSuite((dir_ / "suite_ds.yaml").string());
+  ASSERT_EQ(suite.datasets.size(), 1u);
+  EXPECT_EQ(suite.datasets[0].folder, (dir_ / "data/photos").string());  // relative to the suite
+  DatasetScore base;
+  base.ap = 0.40, base.ap50 = 0.70, base.ap_s = 0.20;
+  nlohmann::json baseline = {{"datasets", DatasetScoresJson({{"photos", base}})}};
+  auto gate = [&](DatasetScore cand, const std::string& name = "photos") {
+    GateReport report;
+    CompareDatasets({{name, cand}}, baseline, 0.05, &report);
+    return report;
+  };
+  DatasetScore same = base;
+  same.ap = 0.36;  // within the 0.05 margin
+  EXPECT_FALSE(gate(same).failed) << FormatGateReport(gate(same));
+  DatasetScore worse = base;
+  worse.ap50 = 0.60;
+  const GateReport dropped = gate(worse);
+  EXPECT_TRUE(dropped.failed);
+  EXPECT_NE(FormatGateReport(dropped).find("AP50"), std::string::npos);
+  const GateReport renamed = gate(base, "other");  // new in the suite and gone from the baseline
+  EXPECT_TRUE(renamed.failed);
+  EXPECT_NE(FormatGateReport(renamed).find("not in the baseline"), std::string::npos);
+  EXPECT_NE(FormatGateReport(renamed).find("not in the suite"), std::string::npos);
+}
+
 TEST(ShippedSuiteTest, CiSuiteLoads) {
   const Suite suite = LoadSuite(FFDTB_SOURCE_DIR "/assets/scenarios/suites/ci.yaml");
   EXPECT_EQ(suite.name, "ci");
