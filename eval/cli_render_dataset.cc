@@ -20,6 +20,7 @@
 #include "eval/cli.h"
 #ifdef FFDTB_HAVE_OPENCV
 #include "eval/image_io.h"
+#include "eval/sensor_effects.h"
 #endif
 #include "eval/machine_info.h"
 #include "eval/packed_dataset.h"
@@ -47,6 +48,8 @@ struct RenderDatasetArgs {
   std::string format = "coco";
   bool overwrite = false;
   int previews = 0;
+  bool ideal = false;      // frames as rendered, without the camera look
+  bool randomize = false;  // domain randomisation: scene specs per scene, camera looks per image
 };
 
 // One line on stderr, redrawn: images done, rate, time left.
@@ -101,6 +104,14 @@ void AddPacked(const sim::Frame& frame, const sim::Frame& base, const scenes::Gr
 }
 
 #ifdef FFDTB_HAVE_OPENCV
+// The camera look on a frame's RGB, in place.
+void ApplyLook(const CameraLook& look, const CameraMotion& motion, std::uint64_t seed,
+               sim::Frame* frame) {
+  const cv::Mat rgb(frame->height(), frame->width(), CV_8UC3, frame->rgb.data());
+  ApplyCameraLook(rgb, look, motion, {frame->intrinsics.fx, frame->intrinsics.fy}, seed)
+      .copyTo(rgb);
+}
+
 cv::Mat InstanceMask(const scenes::GroundTruth& gt) {
   cv::Mat mask(gt.height, gt.width, CV_16UC1, cv::Scalar(0));
   int k = 0;
@@ -148,6 +159,11 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
 #endif
   if (packed && args.previews > 0)
     throw std::invalid_argument("render-dataset: --previews needs --format coco");
+#ifndef FFDTB_HAVE_OPENCV
+  if (!args.ideal)
+    throw std::invalid_argument(
+        "render-dataset: the camera look needs OpenCV, which this build lacks; pass --ideal");
+#endif
   fs::remove_all(partial);
   fs::create_directories(partial);
   if (!packed)
@@ -162,6 +178,10 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
                 {"split", args.split},
                 {"first_scene", args.first_scene},
                 {"views_per_scene", views},
+                {"camera_look", args.ideal       ? "ideal (as rendered)"
+                                : args.randomize ? "randomized per image"
+                                                 : "default (eval/sensor_effects.h)"},
+                {"domain_randomization", args.randomize},
                 {"spec", nlohmann::json::parse(scenes::SceneSpecToJson(spec))},
                 {"machine", Describe(CurrentMachine())},
                 {"segmentation", "uncompressed RLE, column-major (COCO)"},
@@ -178,7 +198,8 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
   Progress(0, args.images, 0);
   for (std::uint64_t scene = args.first_scene; done < args.images; ++scene) {
     const std::uint64_t seed = scenes::DatasetSceneSeed(args.split, scene);
-    const scenes::SceneBundle bundle = scenes::Generate(spec, seed);
+    const scenes::SceneBundle bundle =
+        scenes::Generate(args.randomize ? scenes::RandomizeSpec(spec, seed) : spec, seed);
     const sim::WorldModel model = scenes::Compile(bundle);
     sim::WorldState state(model);
     sim::Renderer renderer(model, options);
@@ -193,6 +214,18 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
       renderer.SetGeomGroupVisible(bundle.info.fruit_geom_group, false);
       renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb, &base);
       renderer.SetGeomGroupVisible(bundle.info.fruit_geom_group, true);
+#ifdef FFDTB_HAVE_OPENCV
+      if (!args.ideal) {
+        // The same look and noise on the image and its base, so synthesis pastes consistently.
+        const std::uint64_t look_seed =
+            scenes::DeriveSeed(seed, "camera_look", static_cast<std::uint64_t>(view));
+        CameraMotion motion;
+        const CameraLook look =
+            args.randomize ? RandomCameraLook(CameraLook{}, look_seed, &motion) : CameraLook{};
+        ApplyLook(look, motion, look_seed, &frame);
+        ApplyLook(look, motion, look_seed, &base);
+      }
+#endif
 
       char name[32];
       std::snprintf(name, sizeof(name), "%06d.png", done + 1);
@@ -273,6 +306,11 @@ void AddRenderDatasetCommand(CLI::App& app) {
   cmd->add_option("--previews", args->previews,
                   "Also write this many previews with boxes drawn (2x size)")
       ->check(CLI::Range(0, 1000000));
+  cmd->add_flag("--ideal", args->ideal,
+                "Frames exactly as rendered, without the camera look (eval/sensor_effects.h)");
+  cmd->add_flag("--randomize", args->randomize,
+                "Domain randomisation: a random scene spec per scene (lighting, sky, fruit, "
+                "foliage, distractors) and a random camera look per image, seeded");
   cmd->callback([args] { RunRenderDataset(*args); });
 }
 

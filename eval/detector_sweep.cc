@@ -56,9 +56,9 @@ std::vector<View> RenderViews(const ResolvedScenario& scenario, uint64_t seed,
     const cv::Mat rgb(frame.height(), frame.width(), CV_8UC3, frame.rgb.data());
     // Static views: no motion, so no motion blur; the noise seed depends on scene and view only,
     // so every axis point perturbs the same images with the same noise draws.
-    view.rgb = ApplySensorEffects(
-        rgb, scenario.scenario.sensor, CameraMotion{}, {frame.intrinsics.fx, frame.intrinsics.fy},
-        scenes::DeriveSeed(scene_seed, "sensor", static_cast<uint64_t>(v)));
+    view.rgb = ApplyCamera(rgb, scenario.scenario.sensor, CameraMotion{},
+                           {frame.intrinsics.fx, frame.intrinsics.fy},
+                           scenes::DeriveSeed(scene_seed, "sensor", static_cast<uint64_t>(v)));
     views.push_back(std::move(view));
   }
   return views;

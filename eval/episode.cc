@@ -127,12 +127,12 @@ CameraMotion OnboardCameraMotion(const sim::Vehicle& vehicle, const sim::WorldSt
   return m;
 }
 
-// Applies the sensor effects to `frame->rgb` in place.
+// Applies the camera (its look unless ideal, then the perturbations) to `frame->rgb` in place.
 void PerturbFrame(const SensorEffectParams& params, const CameraMotion& motion, uint64_t seed,
                   sim::Frame* frame) {
   const cv::Mat rgb(frame->height(), frame->width(), CV_8UC3, frame->rgb.data());
   const cv::Mat out =
-      ApplySensorEffects(rgb, params, motion, {frame->intrinsics.fx, frame->intrinsics.fy}, seed);
+      ApplyCamera(rgb, params, motion, {frame->intrinsics.fx, frame->intrinsics.fy}, seed);
   out.copyTo(rgb);
 }
 

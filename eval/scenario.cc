@@ -61,6 +61,8 @@ void Visit(DetectorSection& s, FieldVisitor& v) {
 }
 
 void Visit(SensorEffectParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal,
+            "frames as rendered, without the camera look (eval/sensor_effects.h)");
   v.Number("exposure_ev", s.exposure_ev, -4, 4, "EV", "exposure change, x 2^ev linear");
   v.Number("gaussian_noise", s.gaussian_noise, 0, 50, "DN", "read noise standard deviation");
   v.Number("shot_noise_full_well", s.shot_noise_full_well, 0, 1e6, "e-",

@@ -176,6 +176,136 @@ cv::Mat LineKernel(const std::array<double, 2>& blur) {
   return kernel / cv::sum(kernel)[0];
 }
 
+namespace {
+
+// Light left at radius r (0 at the centre, 1 at the corner): cos^4 of the field angle, tan of
+// which grows with r, scaled so the corner keeps 1 - strength.
+cv::Mat VignetteMap(int rows, int cols, double strength) {
+  cv::Mat map(rows, cols, CV_32F);
+  const double a = 1 / std::sqrt(std::max(1e-6, 1 - strength)) - 1;
+  const double cx = 0.5 * cols, cy = 0.5 * rows, rc2 = cx * cx + cy * cy;
+  for (int y = 0; y < rows; ++y) {
+    float* row = map.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) {
+      const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
+      const double q = 1 + a * (dx * dx + dy * dy) / rc2;
+      row[x] = static_cast<float>(1 / (q * q));
+    }
+  }
+  return map;
+}
+
+// Tone curve from linear light in [0, 1] to display values in [0, 1]: gamma 2.2, then an S-curve
+// (smoothstep blend) of strength `contrast`; a table of kToneSize entries over [0, 1].
+constexpr int kToneSize = 16384;
+std::vector<float> ToneTable(double contrast) {
+  std::vector<float> t(kToneSize);
+  for (int i = 0; i < kToneSize; ++i) {
+    const double s = std::pow(static_cast<double>(i) / (kToneSize - 1), 1 / kGamma);
+    t[i] = static_cast<float>(s + contrast * (s * s * (3 - 2 * s) - s));
+  }
+  return t;
+}
+
+}  // namespace
+
+cv::Mat ApplyCameraLook(const cv::Mat& rgb, const CameraLook& look, const CameraMotion& motion,
+                        const Intrinsics& k, uint64_t seed) {
+  if (rgb.type() != CV_8UC3)
+    throw std::invalid_argument("camera look: expected an 8-bit RGB image (CV_8UC3), got type " +
+                                std::to_string(rgb.type()));
+  // To linear light, with exposure and white-balance gains (one table per channel), vignetted.
+  float to_linear[3][256];
+  const double gain = std::pow(2.0, look.exposure_ev);
+  for (int c = 0; c < 3; ++c) {
+    for (int v = 0; v < 256; ++v)
+      to_linear[c][v] =
+          static_cast<float>(std::pow(v / 255.0, kGamma) * gain * look.white_balance[c]);
+  }
+  const cv::Mat vignette = VignetteMap(rgb.rows, rgb.cols, look.vignetting);
+  cv::Mat lin(rgb.rows, rgb.cols, CV_32FC3);
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    const float* vig = vignette.ptr<float>(y);
+    float* out = lin.ptr<float>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      for (int c = 0; c < 3; ++c) out[3 * x + c] = to_linear[c][in[3 * x + c]] * vig[x];
+    }
+  }
+  if (look.blur_sigma > 0)
+    cv::GaussianBlur(lin, lin, {0, 0}, look.blur_sigma, look.blur_sigma, cv::BORDER_REPLICATE);
+  if (look.exposure_time > 0) {
+    const cv::Mat kernel = LineKernel(BlurVector(motion, k, look.exposure_time, look.blur_depth));
+    if (kernel.rows > 1) cv::filter2D(lin, lin, -1, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
+  }
+  // Shot noise (variance = signal / full well, in full-scale units) and read noise, one normal
+  // draw per value.
+  if (look.full_well > 0 || look.read_noise > 0) {
+    TableNormal normal(seed);
+    const double read = look.read_noise / 255.0,
+                 inv_well = look.full_well > 0 ? 1 / look.full_well : 0;
+    for (int y = 0; y < lin.rows; ++y) {
+      float* row = lin.ptr<float>(y);
+      for (int i = 0; i < 3 * lin.cols; ++i) {
+        const double v = std::max(0.0f, row[i]);
+        row[i] = static_cast<float>(v + std::sqrt(v * inv_well + read * read) * normal.Next());
+      }
+    }
+  }
+  // Tone curve and saturation back to 8 bits.
+  const std::vector<float> tone = ToneTable(look.contrast);
+  cv::Mat img(rgb.rows, rgb.cols, CV_8UC3);
+  for (int y = 0; y < lin.rows; ++y) {
+    const float* in = lin.ptr<float>(y);
+    uint8_t* out = img.ptr<uint8_t>(y);
+    for (int x = 0; x < lin.cols; ++x) {
+      float d[3];
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::clamp(in[3 * x + c], 0.0f, 1.0f);
+        d[c] = tone[static_cast<int>(v * (kToneSize - 1) + 0.5f)];
+      }
+      const float luma = 0.299f * d[0] + 0.587f * d[1] + 0.114f * d[2];
+      for (int c = 0; c < 3; ++c) {
+        const float v = luma + static_cast<float>(look.saturation) * (d[c] - luma);
+        out[3 * x + c] = cv::saturate_cast<uint8_t>(std::lround(255.0f * v));
+      }
+    }
+  }
+  if (look.jpeg_quality > 0) img = JpegRoundTrip(img, look.jpeg_quality);
+  return img;
+}
+
+CameraLook RandomCameraLook(const CameraLook& base, uint64_t seed, CameraMotion* motion) {
+  scenes::Rng rng(seed);
+  CameraLook l = base;
+  l.exposure_ev = base.exposure_ev + rng.Uniform(-0.8, 0.8);
+  l.white_balance[0] = base.white_balance[0] * std::exp(rng.Uniform(-0.12, 0.12));
+  l.white_balance[2] = base.white_balance[2] * std::exp(rng.Uniform(-0.15, 0.15));
+  l.contrast = rng.Uniform(0, 0.6);
+  l.saturation = rng.Uniform(0.9, 1.5);
+  l.vignetting = rng.Uniform(0, 0.5);
+  l.blur_sigma = rng.Uniform(0.3, 1.3);
+  l.exposure_time = rng.Uniform(0.001, 0.01);
+  l.full_well = std::exp(rng.Uniform(std::log(1000.0), std::log(10000.0)));
+  l.read_noise = rng.Uniform(0.5, 3);
+  l.jpeg_quality = static_cast<int>(rng.UniformInt(55, 97));
+  if (motion) {
+    // A hovering-to-cruising vehicle: body rates up to 1 rad/s, speeds up to 0.6 m/s.
+    *motion = CameraMotion{};
+    for (double& w : motion->angular_velocity) w = rng.Uniform(-0.6, 0.6);
+    for (double& v : motion->linear_velocity) v = rng.Uniform(-0.35, 0.35);
+  }
+  return l;
+}
+
+cv::Mat ApplyCamera(const cv::Mat& rgb, const SensorEffectParams& params,
+                    const CameraMotion& motion, const Intrinsics& k, uint64_t seed) {
+  if (params.ideal) return ApplySensorEffects(rgb, params, motion, k, seed);
+  return ApplySensorEffects(
+      ApplyCameraLook(rgb, CameraLook{}, motion, k, seed ^ 0x5851F42D4C957F2DULL), params, motion,
+      k, seed);
+}
+
 cv::Mat ApplySensorEffects(const cv::Mat& rgb, const SensorEffectParams& p,
                            const CameraMotion& motion, const Intrinsics& k, uint64_t seed) {
   if (rgb.type() != CV_8UC3)

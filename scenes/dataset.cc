@@ -1,7 +1,10 @@
 #include "scenes/dataset.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+
+#include "scenes/rng.h"
 
 #include "scenes/registry.h"
 
@@ -52,6 +55,46 @@ SceneSpec PresetSpec(const DatasetPreset& preset, const std::vector<std::string>
   for (const auto& o : extra) ApplyOverride(&spec, o);
   spec.fruit.max_pickable = 0;
   return spec;
+}
+
+SceneSpec RandomizeSpec(const SceneSpec& spec, std::uint64_t seed) {
+  Rng rng(DeriveSeed(seed, "domain_randomization"));
+  SceneSpec s = spec;
+  LightingSpec& l = s.lighting;
+  const bool overcast = rng.Bernoulli(0.25);
+  l.sun_elevation_deg = rng.Uniform(15, 85);
+  l.sun_azimuth_deg = rng.Uniform(-180, 180);  // front-lit to backlit
+  const double warm = rng.Uniform(0, 1);
+  l.sun_color = {1.0, 1.0 - 0.1 * warm, 1.0 - 0.25 * warm};
+  l.sun_intensity = overcast ? rng.Uniform(0.15, 0.4) : rng.Uniform(0.5, 1.1);
+  l.ambient = overcast ? rng.Uniform(0.4, 0.6) : rng.Uniform(0.15, 0.45);
+  l.sky_light = rng.Uniform(0.05, 0.5);
+  l.cloud_cover = overcast ? rng.Uniform(0.85, 1.0) : rng.Uniform(0.0, 0.6);
+  l.sky_color = {rng.Uniform(0.25, 0.5), rng.Uniform(0.5, 0.7), rng.Uniform(0.82, 0.98)};
+
+  FruitSpec& f = s.fruit;
+  f.red_weight = rng.Uniform(0.3, 1.0);
+  f.yellow_weight = rng.Uniform(0.0, 0.4);
+  f.green_weight = rng.Uniform(0.0, 0.4);
+  const double scale = rng.Uniform(0.85, 1.18);
+  f.radius_mean = std::clamp(f.radius_mean * scale, 0.005, 0.1);
+  f.radius_min = std::clamp(f.radius_min * scale, 0.005, f.radius_mean);
+  f.radius_max = std::clamp(f.radius_max * scale, f.radius_mean, 0.1);
+
+  DistractorSpec& d = s.distractors;
+  d.flowers_per_plant = static_cast<int>(std::lround(d.flowers_per_plant * rng.Uniform(0, 2)));
+  d.spots_per_plant = static_cast<int>(std::lround(d.spots_per_plant * rng.Uniform(0, 2)));
+  if (s.type == "orchard") {
+    d.fallen_fruit_per_plant = static_cast<int>(rng.UniformInt(0, 3));
+    s.orchard.leaf_density = std::clamp(s.orchard.leaf_density * rng.Uniform(0.7, 1.35), 0.0, 4.0);
+    s.orchard.background_trees = static_cast<int>(rng.UniformInt(4, 30));
+  } else if (s.type == "farm") {
+    s.farm.leaf_density = std::clamp(s.farm.leaf_density * rng.Uniform(0.7, 1.35), 0.0, 4.0);
+    s.farm.white_light = rng.Uniform(0.2, 0.9);
+    s.farm.pink_light = rng.Uniform(0.0, 0.7);
+  }
+  ValidateSceneSpec(s, "randomized spec");
+  return s;
 }
 
 std::uint64_t DatasetSceneSeed(const std::string& split, std::uint64_t scene_index) {

@@ -32,6 +32,12 @@ const DatasetPreset& FindDatasetPreset(const std::string& name);
 // every hanging fruit static (datasets need no physics, and compile faster).
 SceneSpec PresetSpec(const DatasetPreset& preset, const std::vector<std::string>& extra = {});
 
+// Domain randomisation of one scene: `spec` with its lighting (sun height, direction, colour and
+// strength, ambient, skylight; one scene in four overcast), sky (colour, clouds), fruit (colour
+// mix, size), foliage density, distractors, background trees and the farm's LED mix drawn from
+// wide ranges, from `seed` alone (deterministic). Textures vary with the scene seed already.
+SceneSpec RandomizeSpec(const SceneSpec& spec, std::uint64_t seed);
+
 // Scene seed of the k-th scene of a split: DatasetSeeds(split).begin + k (throws past its end).
 std::uint64_t DatasetSceneSeed(const std::string& split, std::uint64_t scene_index);
 // Viewpoint `view` of the scene with `scene_seed`: SampleViewpoint with

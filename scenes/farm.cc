@@ -15,6 +15,9 @@ namespace ffd::scenes {
 namespace {
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
+
+constexpr int kLeafCells = 8;            // leaf atlas: 8 x 8 leaf colours
+constexpr double kLeavesPerMetre = 330;  // of trellis section, at farm.leaf_density 1
 }  // namespace
 
 SceneSpec FarmDefaultSpec() {
@@ -34,6 +37,7 @@ SceneSpec FarmDefaultSpec() {
   spec.lighting.sun_color = {1.0, 1.0, 1.0};
   spec.lighting.sun_intensity = 0.35;
   spec.lighting.ambient = 0.32;
+  spec.lighting.sky_light = 0.1;
   spec.distractors.fallen_fruit_per_plant = 0;
   spec.distractors.flowers_per_plant = 3;
   spec.distractors.spots_per_plant = 2;
@@ -52,6 +56,8 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
                    EncodeCustomTexture(ConcreteTexture(256, DeriveSeed(seed, "concrete"))));
   w.AddTextureFile("panel.tex", EncodeCustomTexture(PanelTexture(128, DeriveSeed(seed, "panel"))));
   w.AddTextureFile("soil.tex", EncodeCustomTexture(SoilTexture(64, DeriveSeed(seed, "soil"))));
+  w.AddTextureFile("leaves.tex", EncodeCustomTexture(LeafAtlasTexture(
+                                     128, kLeafCells, 1.05, DeriveSeed(seed, "leaf_atlas"))));
   w.assets()
       << "    <texture name=\"concrete\" type=\"2d\" file=\"concrete.tex\"/>\n"
       << "    <texture name=\"panel\" type=\"2d\" file=\"panel.tex\"/>\n"
@@ -70,8 +76,8 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
       << "    <material name=\"pipe\" rgba=\"0.25 0.45 0.7 1\" specular=\"0.3\"/>\n"
       << "    <material name=\"duct\" rgba=\"0.7 0.7 0.72 1\" specular=\"0.3\"/>\n"
       << "    <material name=\"trellis\" rgba=\"0.85 0.85 0.8 1\"/>\n"
-      << "    <material name=\"leaf_dark\" rgba=\"0.14 0.38 0.1 1\" specular=\"0.05\"/>\n"
-      << "    <material name=\"leaf_light\" rgba=\"0.27 0.55 0.16 1\" specular=\"0.05\"/>\n"
+      << "    <texture name=\"leaves\" type=\"2d\" file=\"leaves.tex\"/>\n"
+      << "    <material name=\"leaves\" texture=\"leaves\" specular=\"0.15\" shininess=\"0.2\"/>\n"
       << "    <material name=\"stemwood\" rgba=\"0.3 0.45 0.15 1\"/>\n"
       << "    <material name=\"flower\" rgba=\"0.95 0.3 0.5 1\"/>\n"
       << "    <material name=\"spot\" rgba=\"0.78 0.1 0.08 1\"/>\n"
@@ -88,7 +94,7 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
   const char* shadows = l.shadows ? "true" : "false";
   w.world() << "    <light name=\"main\" directional=\"true\" pos=\"" << Vec(5 * to_main)
             << "\" dir=\"" << Vec(-to_main) << "\" diffuse=\"" << Rgb(main)
-            << "\" specular=\"0.1 0.1 0.1\" castshadow=\"" << shadows << "\"/>\n"
+            << "\" specular=\"0.4 0.4 0.4\" castshadow=\"" << shadows << "\"/>\n"
             << "    <light name=\"led_white\" directional=\"true\" pos=\"0 0 3\" dir=\"0.3 0.5 "
                "-0.8\" diffuse=\""
             << Rgb({0.95 * f.white_light, 0.95 * f.white_light, 0.9 * f.white_light})
@@ -97,6 +103,13 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
                "-0.8\" diffuse=\""
             << Rgb({0.9 * f.pink_light, 0.3 * f.pink_light, 0.75 * f.pink_light})
             << "\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
+
+  if (l.sky_light > 0) {  // the ceiling's light from straight above
+    w.world()
+        << "    <light name=\"sky\" directional=\"true\" pos=\"0 0 3\" dir=\"0 0 -1\" diffuse=\""
+        << Rgb({l.sky_light, l.sky_light, l.sky_light})
+        << "\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
+  }
 
   // Room: floor, four walls, ceiling.
   const double hl = 0.5 * f.room_length, hw = 0.5 * f.room_width, h = f.room_height, t = 0.05;
@@ -172,7 +185,7 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
       }
     }
     box_run("rack", Vector3d(0, yc, 0.5 * top), Vector3d(rl, 0.01, 0.5 * top), "back_panel");
-    MeshBuilder trellis, stems, leaves[2], flowers, spots;
+    MeshBuilder trellis, stems, leaves, flowers, spots;
     for (int tier = 0; tier < f.tiers; ++tier) {
       const double z = f.first_tier_height + tier * f.tier_height;
       box_run("shelf", Vector3d(0, yc, z - 0.02), Vector3d(rl, hd, 0.02), "rack");
@@ -239,19 +252,24 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
             }
             return true;
           };
-          const int n_leaves = static_cast<int>(std::lround(150 * f.leaf_density * section));
+          // Leaves at real size from their own stream (the fruit stay put when foliage changes).
+          Rng lrng(DeriveSeed(seed, "leaves", static_cast<std::uint64_t>(plant)));
+          const int n_leaves =
+              static_cast<int>(std::lround(kLeavesPerMetre * f.leaf_density * section));
           for (int k2 = 0; k2 < n_leaves; ++k2) {
-            const Vector3d p(prng.Uniform(x0, x0 + section),
-                             yc + s * (hd + prng.Uniform(-0.3, 0.06)),
-                             prng.Uniform(z_bottom, z_top + 0.05));
-            if (!clear_of_fruit(p, 0.03)) continue;
+            const Vector3d p(lrng.Uniform(x0, x0 + section),
+                             yc + s * (hd + lrng.Uniform(-0.3, 0.06)),
+                             lrng.Uniform(z_bottom, z_top + 0.05));
+            if (!clear_of_fruit(p, 0.025)) continue;
             const Vector3d normal =
-                Vector3d(prng.Uniform(-0.5, 0.5), s * prng.Uniform(0.3, 1.0), prng.Uniform(0.2, 1))
+                Vector3d(lrng.Uniform(-0.5, 0.5), s * lrng.Uniform(0.3, 1.0), lrng.Uniform(0.2, 1))
                     .normalized();
             const Vector3d axis =
-                Vector3d(prng.Uniform(-1, 1), 0, prng.Uniform(-1, 0.2)).normalized();
-            leaves[k2 % 2].AddLeaf(p, axis, normal, prng.Uniform(0.09, 0.13),
-                                   prng.Uniform(0.05, 0.075), 0.003);
+                Vector3d(lrng.Uniform(-1, 1), 0, lrng.Uniform(-1, 0.2)).normalized();
+            const double length = lrng.Uniform(0.055, 0.085);
+            leaves.AddLeafBlade(p, axis, normal, length, length * lrng.Uniform(0.45, 0.58), 0.003,
+                                static_cast<int>(lrng.UniformInt(0, kLeafCells - 1)),
+                                static_cast<int>(lrng.UniformInt(0, kLeafCells - 1)), kLeafCells);
           }
           for (int k2 = 0; k2 < spec.distractors.flowers_per_plant; ++k2) {
             const Vector3d p(prng.Uniform(x0, x0 + section), y_front - s * prng.Uniform(0, 0.1),
@@ -285,8 +303,7 @@ SceneBundle GenerateFarm(const SceneSpec& spec, std::uint64_t seed) {
     const std::string rid = std::to_string(r);
     w.AddDecorMesh("trellis_" + rid, trellis, "trellis");
     w.AddDecorMesh("stems_" + rid, stems, "stemwood");
-    w.AddDecorMesh("leaves_dark_" + rid, leaves[0], "leaf_dark");
-    w.AddDecorMesh("leaves_light_" + rid, leaves[1], "leaf_light");
+    w.AddDecorMesh("leaves_" + rid, leaves, "leaves");
     w.AddDecorMesh("flowers_" + rid, flowers, "flower");
     w.AddDecorMesh("spots_" + rid, spots, "spot");
     (void)rng;

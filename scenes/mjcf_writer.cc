@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "scenes/seeds.h"
+
 namespace ffd::scenes {
 
 std::string Num(double x) {
@@ -34,20 +36,44 @@ SceneWriter::SceneWriter(const SceneSpec& spec, std::uint64_t seed, SceneInfo* i
     : spec_(spec), info_(info) {
   info_->type = spec.type;
   info_->seed = seed;
-  // Apples: two shades per variant, slightly glossy.
-  assets_ << "    <material name=\"apple_red0\" rgba=\"0.72 0.06 0.05 1\" specular=\"0.35\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"apple_red1\" rgba=\"0.58 0.04 0.07 1\" specular=\"0.35\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"apple_yellow0\" rgba=\"0.88 0.72 0.16 1\" specular=\"0.3\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"apple_yellow1\" rgba=\"0.8 0.6 0.1 1\" specular=\"0.3\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"apple_green0\" rgba=\"0.52 0.74 0.18 1\" specular=\"0.3\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"apple_green1\" rgba=\"0.4 0.62 0.12 1\" specular=\"0.3\" "
-             "shininess=\"0.5\"/>\n"
-          << "    <material name=\"stem\" rgba=\"0.3 0.22 0.1 1\"/>\n";
+  // Apples: two procedural skins per variant (scenes/textures.h), waxy. Each fruit geom tints
+  // its skin and turns it (EmitFruit), so no two fruit look alike.
+  struct Variant {
+    const char* name;
+    AppleSkin skin;
+  };
+  const Variant variants[] = {
+      {"red", {{0.86, 0.78, 0.36}, {0.74, 0.1, 0.14}, 0.8, 0.55}},
+      {"yellow", {{0.93, 0.82, 0.34}, {0.86, 0.36, 0.2}, 0.22, 0.4}},
+      {"green", {{0.62, 0.78, 0.3}, {0.74, 0.42, 0.2}, 0.1, 0.3}},
+  };
+  for (const Variant& v : variants) {
+    for (int k = 0; k < 2; ++k) {
+      Rng rng(DeriveSeed(seed, std::string("apple_") + v.name, k));
+      AppleSkin skin = v.skin;
+      skin.blush_cover = std::clamp(skin.blush_cover + rng.Uniform(-0.15, 0.15), 0.0, 1.0);
+      skin.streaks = rng.Uniform(0.2, 1.0) * skin.streaks * 1.5;
+      for (double& c : skin.blush) c *= rng.Uniform(0.85, 1.1);
+      const std::string name = std::string("apple_") + v.name + std::to_string(k);
+      AddCubeTexture(name, "cube", AppleSkinTexture(32, skin, rng.Bits()));
+      assets_ << "    <material name=\"" << name << "\" texture=\"" << name
+              << "\" rgba=\"1 1 1 1\" specular=\"0.5\" shininess=\"0.3\"/>\n";
+    }
+  }
+  assets_ << "    <material name=\"stem\" rgba=\"0.3 0.22 0.1 1\"/>\n";
+}
+
+void SceneWriter::AddCubeTexture(const std::string& name, const std::string& type,
+                                 const CubeFaces& faces) {
+  static const char* const kAttr[6] = {"fileright", "fileleft",  "fileup",
+                                       "filedown",  "filefront", "fileback"};
+  assets_ << "    <texture name=\"" << name << "\" type=\"" << type << "\"";
+  for (int f = 0; f < 6; ++f) {
+    const std::string file = name + "_" + std::to_string(f) + ".tex";
+    AddTextureFile(file, EncodeCustomTexture(faces[f]));
+    assets_ << " " << kAttr[f] << "=\"" << file << "\"";
+  }
+  assets_ << "/>\n";
 }
 
 void SceneWriter::AddTextureFile(const std::string& file_name, std::string bytes) {
@@ -141,8 +167,11 @@ void SceneWriter::AddStaticSegment(const std::string& role, StaticShape::Kind ki
 void SceneWriter::AddDecorMesh(const std::string& name, const MeshBuilder& mesh,
                                const std::string& material) {
   if (mesh.empty()) return;
-  assets_ << "    <mesh name=\"" << name << "\" vertex=\"" << mesh.VertexText() << "\" face=\""
-          << mesh.FaceText() << "\"/>\n";
+  assets_ << "    <mesh name=\"" << name << "\" vertex=\"" << mesh.VertexText() << "\"";
+  const std::string normals = mesh.NormalText(), uv = mesh.TexcoordText();
+  if (!normals.empty()) assets_ << " normal=\"" << normals << "\"";
+  if (!uv.empty()) assets_ << " texcoord=\"" << uv << "\"";
+  assets_ << " face=\"" << mesh.FaceText() << "\"/>\n";
   world_ << "    <geom name=\"" << name << "\" class=\"decor\" type=\"mesh\" mesh=\"" << name
          << "\" material=\"" << material << "\"/>\n";
 }
@@ -205,9 +234,20 @@ void SceneWriter::EmitFruit(const Eigen::Vector3d& reference) {
   for (size_t i = 0; i < info_->fruit.size(); ++i) {
     FruitInfo& fruit = info_->fruit[i];
     const std::string material = "apple_" + fruit.variant + std::to_string(i % 2);
+    // Its own look: the skin turned (stem up within 25 degrees, any yaw) and tinted.
+    Rng look(DeriveSeed(info_->seed, "fruit_look", i));
+    const double axis_angle = look.Uniform(0, 2 * M_PI);
+    const Eigen::Vector3d tilt_axis(std::cos(axis_angle), std::sin(axis_angle), 0);
+    const Eigen::Quaterniond turn =
+        Eigen::Quaterniond(Eigen::AngleAxisd(look.Uniform(0, 0.44), tilt_axis.normalized())) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(look.Uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ()));
+    const double bright = look.Uniform(0.82, 1.0);
+    const std::array<double, 3> tint = {bright, bright * look.Uniform(0.9, 1.0),
+                                        bright * look.Uniform(0.88, 1.0)};
     const std::string geom = "<geom name=\"" + fruit.geom + "\" class=\"fruit\" size=\"" +
                              Num(fruit.radius) + "\" mass=\"" + Num(fruit.mass) + "\" material=\"" +
-                             material + "\"";
+                             material + "\" quat=\"" + Quat(turn) + "\" rgba=\"" + Rgb(tint) +
+                             " 1\"";
     fruit.pickable = fruit.on_ground || pickable[i];
     if (!fruit.pickable) {
       fruit.body.clear();

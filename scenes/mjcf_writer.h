@@ -14,6 +14,7 @@
 #include "scenes/rng.h"
 #include "scenes/scene_info.h"
 #include "scenes/scene_spec.h"
+#include "scenes/textures.h"
 
 namespace ffd::scenes {
 
@@ -34,6 +35,8 @@ class SceneWriter {
   std::ostringstream& world() { return world_; }
   // Adds a texture file (custom format) to the bundle's assets.
   void AddTextureFile(const std::string& file_name, std::string bytes);
+  // Adds a cube texture `name` of `type` ("cube" or "skybox") from six faces (one file each).
+  void AddCubeTexture(const std::string& name, const std::string& type, const CubeFaces& faces);
 
   // A static primitive that collides with the vehicle, recorded in SceneInfo::structure.
   void AddStatic(const std::string& role, StaticShape::Kind kind, const Eigen::Vector3d& pos,
@@ -46,7 +49,8 @@ class SceneWriter {
   // (static, recorded), and its opening in SceneInfo::bins.
   void AddCollectionBin(double x, double y, double half_width, double height,
                         const std::string& material);
-  // A merged decor mesh (no contacts) in world coordinates; empty builders are skipped.
+  // A merged decor mesh (no contacts) in world coordinates, with its normals and texture
+  // coordinates if the pieces have them; empty builders are skipped.
   void AddDecorMesh(const std::string& name, const MeshBuilder& mesh, const std::string& material);
   // A fruit: hanging or lying on the ground. Returns its index in SceneInfo::fruit. Its MJCF is
   // written by Finish, which decides which hanging fruit are pickable.

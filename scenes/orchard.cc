@@ -1,8 +1,8 @@
 // The orchard: rows of apple trees on grass under a sky, the vehicle starting in an aisle.
 // Per tree: a trunk and main branches (capsules, static structure), a dark inner canopy volume
-// (one ellipsoid, so the crown is opaque without thousands of leaves), the leaves in two merged
-// meshes (two shades), flowers and fruit-coloured spots in two more, stems and twigs in one, and
-// one sphere geom per fruit.
+// (one ellipsoid per lobe, so the crown is opaque without tens of thousands of leaves), the
+// leaves at real size in one merged mesh (colours from a leaf atlas texture), flowers and
+// fruit-coloured spots in two more, stems and twigs in one, and one textured sphere geom per fruit.
 #include <algorithm>
 #include <cmath>
 
@@ -16,6 +16,9 @@ namespace ffd::scenes {
 namespace {
 
 using Eigen::Vector3d;
+
+constexpr int kLeafCells = 8;            // leaf atlas: 8 x 8 leaf colours
+constexpr double kLeavesPerTree = 2400;  // at orchard.leaf_density 1
 
 // Uniform direction on the unit sphere.
 Vector3d RandomDirection(Rng& rng) {
@@ -81,36 +84,46 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
   // Materials and textures.
   w.AddTextureFile("grass.tex", EncodeCustomTexture(GrassTexture(256, DeriveSeed(seed, "grass"))));
   w.AddTextureFile("bark.tex", EncodeCustomTexture(BarkTexture(128, DeriveSeed(seed, "bark"))));
+  w.AddTextureFile("leaves.tex", EncodeCustomTexture(LeafAtlasTexture(
+                                     128, kLeafCells, 1.0, DeriveSeed(seed, "leaf_atlas"))));
+  w.AddCubeTexture(
+      "sky", "skybox",
+      SkyTexture(128, l.sky_color, {0.86, 0.9, 0.95}, l.cloud_cover, DeriveSeed(seed, "sky")));
+  w.AddCubeTexture("foliage", "cube", CanopyTexture(64, DeriveSeed(seed, "canopy")));
   w.assets()
-      << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.42 0.6 0.86\" "
-         "rgb2=\"0.86 0.9 "
-         "0.96\" width=\"128\" height=\"128\"/>\n"
       << "    <texture name=\"grass\" type=\"2d\" file=\"grass.tex\"/>\n"
       << "    <texture name=\"bark\" type=\"2d\" file=\"bark.tex\"/>\n"
+      << "    <texture name=\"leaves\" type=\"2d\" file=\"leaves.tex\"/>\n"
       << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" << Num(o.ground_size / 2)
       << " " << Num(o.ground_size / 2) << "\"/>\n"
       << "    <material name=\"bark\" texture=\"bark\" texrepeat=\"2 2\" rgba=\"1 1 1 1\"/>\n"
-      << "    <texture name=\"foliage\" type=\"cube\" builtin=\"flat\" rgb1=\"0.1 0.24 0.06\" "
-         "rgb2=\"0.1 0.24 "
-         "0.06\" mark=\"random\" random=\"0.3\" markrgb=\"0.24 0.44 0.12\" width=\"64\" "
-         "height=\"64\"/>\n"
       << "    <material name=\"canopy_core\" texture=\"foliage\" specular=\"0\"/>\n"
-      << "    <material name=\"leaf_dark\" rgba=\"0.16 0.36 0.09 1\" specular=\"0.05\"/>\n"
-      << "    <material name=\"leaf_light\" rgba=\"0.3 0.52 0.14 1\" specular=\"0.05\"/>\n"
+      << "    <material name=\"leaves\" texture=\"leaves\" specular=\"0.15\" "
+         "shininess=\"0.2\"/>\n"
+      << "    <material name=\"far_leaves\" texture=\"leaves\" rgba=\"0.85 0.9 0.9 1\" "
+         "specular=\"0.05\"/>\n"
+      << "    <material name=\"twig\" rgba=\"0.42 0.3 0.22 1\" specular=\"0.05\"/>\n"
       << "    <material name=\"flower\" rgba=\"0.92 0.32 0.45 1\"/>\n"
       << "    <material name=\"spot\" rgba=\"0.66 0.1 0.06 1\"/>\n"
       << "    <material name=\"far_tree\" texture=\"foliage\" rgba=\"0.75 0.85 0.8 1\" "
          "specular=\"0\"/>\n";
 
-  // Sun: direction from the sun towards the scene.
+  // Sun: direction from the sun towards the scene; skylight from the zenith.
   const double el = l.sun_elevation_deg * M_PI / 180, az = l.sun_azimuth_deg * M_PI / 180;
   const Vector3d to_sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-  std::array<double, 3> diffuse{};
-  for (int i = 0; i < 3; ++i) diffuse[i] = l.sun_color[i] * l.sun_intensity;
+  std::array<double, 3> diffuse{}, sky{};
+  for (int i = 0; i < 3; ++i) {
+    diffuse[i] = l.sun_color[i] * l.sun_intensity;
+    sky[i] = l.sky_light * (0.55 + 0.45 * l.sky_color[i] / std::max(0.05, l.sky_color[2]));
+  }
   w.world() << "    <light name=\"sun\" directional=\"true\" pos=\"" << Vec(20 * to_sun)
             << "\" dir=\"" << Vec(-to_sun) << "\" diffuse=\"" << Rgb(diffuse)
-            << "\" specular=\"0.15 0.15 0.15\" castshadow=\"" << (l.shadows ? "true" : "false")
+            << "\" specular=\"0.5 0.5 0.5\" castshadow=\"" << (l.shadows ? "true" : "false")
             << "\"/>\n";
+  if (l.sky_light > 0) {
+    w.world() << "    <light name=\"sky\" directional=\"true\" pos=\"0 0 20\" dir=\"0 0 -1\" "
+              << "diffuse=\"" << Rgb(sky) << "\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
+  }
   w.AddStatic("ground", StaticShape::Kind::kPlane, Vector3d::Zero(), Eigen::Quaterniond::Identity(),
               Vector3d(o.ground_size, o.ground_size, 0), "grass", "catcher");
 
@@ -151,7 +164,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
     const Vector3d trunk_top = tree.center + Vector3d(0, 0, -0.2 * tree.radii.z());
     w.AddStaticSegment("trunk", StaticShape::Kind::kCapsule, tree.base, trunk_top, o.trunk_radius,
                        "bark");
-    MeshBuilder twigs, leaves[2], flowers, spots;
+    MeshBuilder twigs, flowers, spots;
     for (int b = 0; b < o.branches; ++b) {
       const double phi = 2 * M_PI * (b + rng.Uniform(-0.3, 0.3)) / std::max(1, o.branches);
       const double rise = rng.Uniform(-0.15, 0.55);
@@ -203,18 +216,28 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       }
       return true;
     };
-    // Leaves in the outer shell, denser outside; oriented roughly outwards and up.
-    const int n_leaves = static_cast<int>(std::lround(1100 * o.leaf_density));
+    // Leaves at real size (apple: blade 5-10 cm x 3-5 cm) in the outer shell, denser outside;
+    // oriented roughly outwards and up; colours from the leaf atlas. Their own stream, so the
+    // fruit and distractors do not move when the foliage changes.
+    Rng leaf_rng(DeriveSeed(seed, "leaves", ti));
+    MeshBuilder blades;
+    const int n_leaves = static_cast<int>(std::lround(kLeavesPerTree * o.leaf_density));
     for (int k = 0; k < n_leaves; ++k) {
       Vector3d p, d;
-      if (!OnCrown(tree, rng, 1.1 - 0.24 * std::pow(rng.Uniform01(), 2), &p, &d)) continue;
-      if (!clear_of_fruit(p, 0.035)) continue;
+      if (!OnCrown(tree, leaf_rng, 1.1 - 0.24 * std::pow(leaf_rng.Uniform01(), 2), &p, &d))
+        continue;
+      if (!clear_of_fruit(p, 0.03)) continue;
       const Vector3d normal =
-          (d + 0.6 * Vector3d::UnitZ() + 0.7 * RandomDirection(rng)).normalized();
-      const Vector3d axis = Perpendicular(normal) * std::cos(rng.Uniform(0, M_PI)) +
-                            normal.cross(Perpendicular(normal)) * std::sin(rng.Uniform(0, M_PI));
-      leaves[k % 2].AddLeaf(p, axis, normal, rng.Uniform(0.11, 0.16), rng.Uniform(0.06, 0.085),
-                            0.004);
+          (d + 0.6 * Vector3d::UnitZ() + 0.7 * RandomDirection(leaf_rng)).normalized();
+      const Vector3d axis =
+          Perpendicular(normal) * std::cos(leaf_rng.Uniform(0, M_PI)) +
+          normal.cross(Perpendicular(normal)) * std::sin(leaf_rng.Uniform(0, M_PI));
+      const double length = leaf_rng.Uniform(0.06, 0.095);
+      blades.AddLeafBlade(p, axis, normal, length, length * leaf_rng.Uniform(0.45, 0.58), 0.003,
+                          static_cast<int>(leaf_rng.UniformInt(0, kLeafCells - 1)),
+                          static_cast<int>(leaf_rng.UniformInt(0, kLeafCells - 1)), kLeafCells);
+      // Now and then a twig carrying leaves, from inside the crown out to the leaf.
+      if (k % 40 == 0) twigs.AddRod(tree.center + 0.75 * (p - tree.center), p, 0.006);
     }
     for (int k = 0; k < spec.distractors.flowers_per_plant; ++k) {
       Vector3d p, d;
@@ -230,9 +253,8 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
                     0.004);
     }
     const std::string id = std::to_string(ti);
-    w.AddDecorMesh("leaves_dark_" + id, leaves[0], "leaf_dark");
-    w.AddDecorMesh("leaves_light_" + id, leaves[1], "leaf_light");
-    w.AddDecorMesh("twigs_" + id, twigs, "bark");
+    w.AddDecorMesh("leaves_" + id, blades, "leaves");
+    w.AddDecorMesh("twigs_" + id, twigs, "twig");
     w.AddDecorMesh("flowers_" + id, flowers, "flower");
     w.AddDecorMesh("spots_" + id, spots, "spot");
 
@@ -260,6 +282,33 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       info.faces.push_back(face);
     }
   }
+
+  // Distant rows: fruitless crowns on trunks continuing the scene's rows past their ends and in
+  // `background_rows` more rows on each side (decor, two merged meshes, about 110 triangles a
+  // tree).
+  Rng bg(DeriveSeed(seed, "background_rows"));
+  MeshBuilder far_crowns, far_trunks;
+  const double reach = std::min(0.8 * o.ground_size, 18.0);  // m along the rows
+  const int half_count = static_cast<int>(reach / o.tree_spacing);
+  for (int r = -o.background_rows; r < o.rows + o.background_rows; ++r) {
+    const double y = (r - o.rows / 2 + 0.5) * o.row_spacing;
+    const bool scene_row = r >= 0 && r < o.rows;
+    for (int t = -half_count; t <= half_count + o.trees_per_row; ++t) {
+      if (scene_row && t >= 0 && t < o.trees_per_row) continue;
+      const double x = (t - 0.5 * (o.trees_per_row - 1)) * o.tree_spacing;
+      if (std::abs(x) > reach) continue;
+      const Vector3d base(x + bg.Uniform(-1, 1) * o.position_jitter,
+                          y + bg.Uniform(-1, 1) * o.position_jitter, 0);
+      const Vector3d radii(o.canopy_radius * bg.Uniform(0.8, 1.1),
+                           o.canopy_radius * bg.Uniform(0.8, 1.1),
+                           0.5 * o.canopy_height * bg.Uniform(0.85, 1.1));
+      const Vector3d crown = base + Vector3d(0, 0, o.trunk_height + radii.z());
+      far_crowns.AddEllipsoid(crown, radii, 10, 6, 1.5);
+      far_trunks.AddRod(base, crown, 1.6 * o.trunk_radius);
+    }
+  }
+  w.AddDecorMesh("far_rows_crowns", far_crowns, "far_leaves");
+  w.AddDecorMesh("far_rows_trunks", far_trunks, "twig");
 
   // Far trees on the horizon (decor, cheap primitives).
   Rng far(DeriveSeed(seed, "far_trees"));

@@ -53,6 +53,9 @@ void Visit(LightingSpec& s, FieldVisitor& v) {
            "diffuse intensity of the sun / main lights");
   v.Number("ambient", s.ambient, 0, 1, "", "ambient light");
   v.Boolean("shadows", s.shadows, "lights cast shadows (about 2-3x render cost)");
+  v.Number("sky_light", s.sky_light, 0, 2, "", "intensity of the skylight from the zenith");
+  v.Color("sky_color", s.sky_color, "zenith colour of the orchard's sky, RGB in [0, 1]");
+  v.Number("cloud_cover", s.cloud_cover, 0, 1, "", "fraction of the orchard's sky under clouds");
 }
 
 void Visit(DistractorSpec& s, FieldVisitor& v) {
@@ -76,9 +79,11 @@ void Visit(OrchardSpec& s, FieldVisitor& v) {
   v.Number("canopy_height", s.canopy_height, 0.3, 4, "m", "height of the canopy");
   v.Integer("branches", s.branches, 0, 16, "main branches per tree");
   v.Integer("fruit_per_tree", s.fruit_per_tree, 0, 200, "hanging fruit per tree (mean)");
-  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per tree = 1100 x this");
+  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per tree = 2400 x this");
   v.Number("ground_size", s.ground_size, 5, 200, "m", "half extent of the grass plane");
   v.Integer("background_trees", s.background_trees, 0, 100, "far trees on the horizon");
+  v.Integer("background_rows", s.background_rows, 0, 6,
+            "fruitless tree rows beyond the scene's rows on each side (its rows also go on)");
 }
 
 void Visit(FarmSpec& s, FieldVisitor& v) {
@@ -94,7 +99,7 @@ void Visit(FarmSpec& s, FieldVisitor& v) {
   v.Number("first_tier_height", s.first_tier_height, 0.1, 2, "m", "lowest shelf height");
   v.Number("section_length", s.section_length, 0.3, 4, "m", "length of one trellis section");
   v.Integer("fruit_per_section", s.fruit_per_section, 0, 100, "fruit per section and tier (mean)");
-  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per metre of canopy = 150 x this");
+  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per metre of canopy = 330 x this");
   v.Number("white_light", s.white_light, 0, 2, "", "intensity of the white LED bars");
   v.Number("pink_light", s.pink_light, 0, 2, "", "intensity of the pink/purple LED bars");
   v.Integer("clutter", s.clutter, 0, 50, "trays and boxes on the floor");

@@ -43,6 +43,10 @@ struct LightingSpec {
   double sun_intensity = 0.75;  // diffuse scale of the sun (or the farm's main lights)
   double ambient = 0.3;         // headlight ambient, 0..1
   bool shadows = false;         // lights cast shadows (priced: about 2-3x render time on llvmpipe)
+  // Skylight: a second, shadowless light from the zenith, bluish (the sky dome's light on tops).
+  double sky_light = 0.25;
+  std::array<double, 3> sky_color = {0.36, 0.58, 0.9};  // zenith colour of the sky (orchard)
+  double cloud_cover = 0.3;  // 0..1, fraction of the orchard's sky under clouds; 1 = overcast
 };
 
 struct DistractorSpec {
@@ -63,9 +67,10 @@ struct OrchardSpec {
   double canopy_height = 1.4;     // m, full height of the canopy ellipsoid
   int branches = 6;               // main branches per tree (capsules)
   int fruit_per_tree = 14;        // hanging fruit per tree (mean; +-25 % per tree)
-  double leaf_density = 1.0;      // leaves per tree = 1100 * leaf_density (occlusion)
+  double leaf_density = 1.0;      // leaves per tree = 2400 * leaf_density (occlusion)
   double ground_size = 30;        // m, half extent of the grass plane
   int background_trees = 12;      // cheap far trees (ellipsoids) on the horizon
+  int background_rows = 2;        // fruitless rows of trees beyond the scene's rows, each side
 };
 
 struct FarmSpec {
@@ -81,7 +86,7 @@ struct FarmSpec {
   double first_tier_height = 0.35;  // m, lowest shelf above the floor
   double section_length = 1.0;      // m, one trellis section ("plant") along the rack
   int fruit_per_section = 7;        // hanging fruit per section and tier (mean; +-30 %)
-  double leaf_density = 1.0;        // leaves per metre of canopy = 150 * leaf_density
+  double leaf_density = 1.0;        // leaves per metre of canopy = 330 * leaf_density
   double white_light = 0.55;        // diffuse intensity of the white LED bars
   double pink_light = 0.45;         // diffuse intensity of the pink/purple (red + blue) LED bars
   int clutter = 6;                  // trays and boxes on the floor

@@ -141,4 +141,171 @@ TextureImage SoilTexture(int size, std::uint64_t seed) {
   return img;
 }
 
+double SpaceNoise(double x, double y, double z, std::uint64_t seed, int octaves) {
+  double sum = 0, amplitude = 1, norm = 0;
+  for (int o = 0; o < octaves; ++o) {
+    const double s = static_cast<double>(1 << o);
+    const double fx = x * s, fy = y * s, fz = z * s;
+    const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy)),
+              z0 = static_cast<int>(std::floor(fz));
+    const double tx = Smooth(fx - x0), ty = Smooth(fy - y0), tz = Smooth(fz - z0);
+    const std::uint64_t so = seed + 0x9E3779B9ULL * static_cast<std::uint64_t>(o + 1);
+    auto at = [&](int i, int j, int k) {
+      return LatticeValue(
+          i, j, so ^ SplitMix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(k))));
+    };
+    double v[2];
+    for (int k = 0; k < 2; ++k) {
+      const double a = at(x0, y0, z0 + k) * (1 - tx) + at(x0 + 1, y0, z0 + k) * tx;
+      const double b = at(x0, y0 + 1, z0 + k) * (1 - tx) + at(x0 + 1, y0 + 1, z0 + k) * tx;
+      v[k] = a * (1 - ty) + b * ty;
+    }
+    sum += amplitude * (v[0] * (1 - tz) + v[1] * tz);
+    norm += amplitude;
+    amplitude *= 0.5;
+  }
+  return sum / norm;
+}
+
+std::array<double, 3> CubeDirection(int face, int col, int row, int size) {
+  const double sc = 2.0 * (col + 0.5) / size - 1, tc = 2.0 * (row + 0.5) / size - 1;
+  std::array<double, 3> d{};
+  switch (face) {
+    case 0:
+      d = {1, -tc, -sc};
+      break;
+    case 1:
+      d = {-1, -tc, sc};
+      break;
+    case 2:
+      d = {sc, 1, tc};
+      break;
+    case 3:
+      d = {sc, -1, -tc};
+      break;
+    case 4:
+      d = {sc, -tc, 1};
+      break;
+    default:
+      d = {-sc, -tc, -1};
+      break;
+  }
+  const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  return {d[0] / n, d[1] / n, d[2] / n};
+}
+
+namespace {
+
+double SmoothStep(double a, double b, double x) {
+  return Smooth(std::clamp((x - a) / (b - a), 0.0, 1.0));
+}
+
+std::array<double, 3> Mix(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                          double t) {
+  return {a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
+}
+
+template <typename F>
+CubeFaces MakeCube(int size, F colour) {
+  CubeFaces faces;
+  for (int f = 0; f < 6; ++f) {
+    faces[f] = Blank(size);
+    for (int row = 0; row < size; ++row) {
+      for (int col = 0; col < size; ++col) {
+        const std::array<double, 3> c = colour(CubeDirection(f, col, row, size));
+        Put(&faces[f], col, row, c[0], c[1], c[2]);
+      }
+    }
+  }
+  return faces;
+}
+
+}  // namespace
+
+CubeFaces AppleSkinTexture(int size, const AppleSkin& skin, std::uint64_t seed) {
+  return MakeCube(size, [&](const std::array<double, 3>& d) {
+    const double x = d[0], y = d[1], z = d[2];
+    const double phi = std::atan2(y, x);  // around the stem axis
+    // Blush: strongest around +x, ragged edge from low-frequency noise.
+    const double facing =
+        0.5 + 0.5 * x / std::max(1e-6, std::sqrt(x * x + y * y) + 0.3 * std::abs(z));
+    const double ragged = SpaceNoise(2.2 * x + 5, 2.2 * y + 5, 2.2 * z + 5, seed, 3);
+    const double field = 0.6 * facing + 0.4 * ragged;
+    const double t = 1 - skin.blush_cover;
+    double blush = SmoothStep(t - 0.12, t + 0.12, field);
+    // Streaks: stripes along the meridians (fast in phi, slow in z), inside the blush.
+    const double u = (phi / (2 * M_PI) + 0.5) * 24;
+    const double stripe = TileableNoise(u, 1.5 * z + 2, 24, seed + 11, 2);
+    blush *= 1 - skin.streaks * SmoothStep(0.45, 0.75, stripe) * 0.7 * (1 - blush * 0.3);
+    std::array<double, 3> c = Mix(skin.ground, skin.blush, std::clamp(blush, 0.0, 1.0));
+    // Darker, deeper red where the blush is strongest (cheek), lighter ground near the shoulder.
+    const double tone = 0.9 + 0.2 * SpaceNoise(6 * x, 6 * y, 6 * z, seed + 3, 2);
+    for (double& v : c) v *= tone;
+    // Lenticels: small light dots.
+    const double dots = SpaceNoise(40 * x, 40 * y, 40 * z, seed + 7, 1);
+    if (dots > 0.86) c = Mix(c, {0.92, 0.85, 0.55}, 0.5);
+    // Stem cavity (+z) russet-green, calyx (-z) darker.
+    c = Mix(c, {0.32, 0.3, 0.12}, 0.8 * SmoothStep(0.84, 0.97, z));
+    c = Mix(c, {0.25, 0.22, 0.1}, 0.7 * SmoothStep(0.88, 0.98, -z));
+    return c;
+  });
+}
+
+CubeFaces SkyTexture(int size, const std::array<double, 3>& zenith,
+                     const std::array<double, 3>& horizon, double cloud_cover, std::uint64_t seed) {
+  return MakeCube(size, [&](const std::array<double, 3>& g) {
+    // Skybox lookup (s, t, r) = (x, z, -y) of the world direction.
+    const double wx = g[0], wy = -g[2], wz = g[1];
+    const double up = std::max(0.0, wz);
+    std::array<double, 3> c = Mix(horizon, zenith, std::pow(up, 0.6));
+    if (wz < 0) c = Mix(horizon, {0.45, 0.5, 0.4}, std::min(1.0, -4 * wz));  // below the horizon
+    // Clouds: noise on the sky dome, flattened towards the horizon.
+    const double k = 1.0 / (0.25 + up);
+    const double n = SpaceNoise(2.5 * wx * k + 10, 2.5 * wy * k + 10, 0.5, seed, 5);
+    const double cover = SmoothStep(1 - cloud_cover - 0.1, 1 - cloud_cover + 0.15, n);
+    const double shade = 0.82 + 0.18 * SpaceNoise(7 * wx * k, 7 * wy * k, 3.3, seed + 5, 3);
+    if (wz > -0.02) c = Mix(c, {0.96 * shade, 0.96 * shade, 0.97 * shade}, cover);
+    return c;
+  });
+}
+
+CubeFaces CanopyTexture(int size, std::uint64_t seed) {
+  return MakeCube(size, [&](const std::array<double, 3>& d) {
+    const double leaf = SpaceNoise(14 * d[0], 14 * d[1], 14 * d[2], seed, 2);
+    const double tone = SpaceNoise(3 * d[0], 3 * d[1], 3 * d[2], seed + 1, 2);
+    std::array<double, 3> c =
+        Mix({0.07, 0.16, 0.04}, {0.22, 0.38, 0.1}, SmoothStep(0.4, 0.7, leaf));
+    c = Mix(c, {0.03, 0.06, 0.02}, 0.7 * SmoothStep(0.62, 0.8, 1 - leaf));  // gaps, deep shade
+    for (double& v : c) v *= 0.8 + 0.4 * tone;
+    return c;
+  });
+}
+
+TextureImage LeafAtlasTexture(int size, int cells, double lightness, std::uint64_t seed) {
+  TextureImage img = Blank(size);
+  const int cell = size / cells;
+  for (int cy = 0; cy < cells; ++cy) {
+    for (int cx = 0; cx < cells; ++cx) {
+      const double r1 = LatticeValue(cx, cy, seed), r2 = LatticeValue(cx, cy, seed + 1);
+      const double r3 = LatticeValue(cx, cy, seed + 2);
+      // From dark shaded green to sunlit yellow-green; a few yellowed leaves.
+      std::array<double, 3> c = Mix({0.1, 0.24, 0.06}, {0.4, 0.58, 0.16}, r1);
+      c = Mix(c, {0.16, 0.3, 0.16}, 0.4 * r2);  // bluish-dark underside tone
+      if (r3 > 0.95) c = Mix(c, {0.62, 0.6, 0.18}, 0.7);
+      for (int y = 0; y < cell; ++y) {
+        for (int x = 0; x < cell; ++x) {
+          const double v = (y + 0.5) / cell - 0.5, u = (x + 0.5) / cell;
+          const double rib = std::exp(-std::pow(v / 0.06, 2)) * (u < 0.95 ? 1 : 0);
+          const double edge = 1 - 0.25 * SmoothStep(0.3, 0.5, std::abs(v));
+          const double n = 0.9 + 0.2 * LatticeValue(cx * cell + x, cy * cell + y, seed + 3);
+          const double l = lightness * edge * n;
+          Put(&img, cx * cell + x, cy * cell + y, l * (c[0] + 0.25 * rib), l * (c[1] + 0.22 * rib),
+              l * (c[2] + 0.1 * rib));
+        }
+      }
+    }
+  }
+  return img;
+}
+
 }  // namespace ffd::scenes

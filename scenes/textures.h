@@ -34,4 +34,41 @@ TextureImage PanelTexture(int size, std::uint64_t seed);
 // Growing substrate / soil: dark brown crumbs.
 TextureImage SoilTexture(int size, std::uint64_t seed);
 
+// Value noise in [0, 1] at a point in space, `octaves` octaves (seamless on a cube map, where a
+// texel is addressed by its direction).
+double SpaceNoise(double x, double y, double z, std::uint64_t seed, int octaves = 3);
+
+// The six faces of a cube map in MuJoCo's file order (right +x, left -x, up +y, down -y, front +z,
+// back -z), each `size` x `size`, texel (col, row) of face f looking along CubeDirection(f, ...).
+using CubeFaces = std::array<TextureImage, 6>;
+// Unit direction of texel centre (col, row) of face `face` of a `size` cube map, in the frame the
+// texture is looked up in (OpenGL's cube-map convention; for a geom, the geom frame).
+std::array<double, 3> CubeDirection(int face, int col, int row, int size);
+
+// An apple skin (colours as rendered, 0..1): a ground colour, an over colour ("blush") covering
+// `blush_cover` of the surface around +x with ragged edges and meridional streaks, light
+// lenticel dots, and a darker stem cavity at +z and calyx at -z.
+struct AppleSkin {
+  std::array<double, 3> ground = {0.8, 0.75, 0.32};
+  std::array<double, 3> blush = {0.7, 0.08, 0.12};
+  double blush_cover = 0.75;  // 0..1
+  double streaks = 0.5;       // 0..1, contrast of the streaks in the blush
+};
+CubeFaces AppleSkinTexture(int size, const AppleSkin& skin, std::uint64_t seed);
+
+// A sky cube map for a skybox (MuJoCo maps world direction (x, y, z) to cube direction
+// (x, z, -y)): `zenith` overhead fading to `horizon`, with clouds covering about `cloud_cover`
+// (0..1) of the sky.
+CubeFaces SkyTexture(int size, const std::array<double, 3>& zenith,
+                     const std::array<double, 3>& horizon, double cloud_cover, std::uint64_t seed);
+
+// The inner crown seen between the leaves, as a cube map by direction: dark greens in leaf-sized
+// patches with darker gaps.
+CubeFaces CanopyTexture(int size, std::uint64_t seed);
+
+// A leaf atlas: `cells` x `cells` leaves of varied greens (sunlit yellow-green to dark, a few
+// yellowed), each with a light midrib along its cell's u axis; meshes address a cell by
+// texture coordinates (LeafCellUv).
+TextureImage LeafAtlasTexture(int size, int cells, double lightness, std::uint64_t seed);
+
 }  // namespace ffd::scenes

@@ -132,5 +132,60 @@ TEST(SensorEffectsTest, RejectsOtherImageTypes) {
   EXPECT_THROW(ApplySensorEffects(cv::Mat(4, 4, CV_8UC1), p, kStill, kK, 0), std::invalid_argument);
 }
 
+TEST(CameraLookTest, IdealCameraIsThePerturbationsAlone) {
+  cv::Mat img(40, 50, CV_8UC3);
+  cv::randu(img, 0, 255);
+  SensorEffectParams p;
+  p.ideal = true;
+  p.gaussian_noise = 2;
+  EXPECT_EQ(cv::norm(ApplyCamera(img, p, kStill, kK, 3), ApplySensorEffects(img, p, kStill, kK, 3),
+                     cv::NORM_INF),
+            0);
+  p.ideal = false;
+  EXPECT_GT(cv::norm(ApplyCamera(img, p, kStill, kK, 3), ApplySensorEffects(img, p, kStill, kK, 3),
+                     cv::NORM_L1),
+            0);
+}
+
+TEST(CameraLookTest, VignettingDarkensTheCornersAndExposureBrightens) {
+  CameraLook look;
+  look.full_well = 0;
+  look.read_noise = 0;
+  look.jpeg_quality = 0;
+  look.blur_sigma = 0;
+  look.saturation = 1;
+  look.vignetting = 0.5;
+  look.exposure_ev = 0;
+  const cv::Mat out = ApplyCameraLook(Flat(128, 65), look, kStill, kK, 0);
+  const int centre = out.at<cv::Vec3b>(32, 32)[1], corner = out.at<cv::Vec3b>(0, 0)[1];
+  EXPECT_NEAR(centre, 128, 3);  // contrast's S-curve keeps mid-grey
+  // Half the light at the corner: 255 * (0.5 (128/255)^2.2)^(1/2.2) = 93.5 before the S-curve.
+  EXPECT_LT(corner, 100);
+  EXPECT_GT(corner, 75);
+  look.vignetting = 0;
+  look.exposure_ev = 1;
+  EXPECT_GT(ApplyCameraLook(Flat(128, 65), look, kStill, kK, 0).at<cv::Vec3b>(0, 0)[1], 160);
+}
+
+TEST(CameraLookTest, SameSeedSameFrameAndRandomLooksAreSeeded) {
+  cv::Mat img(40, 50, CV_8UC3);
+  cv::randu(img, 0, 255);
+  const CameraLook look;
+  EXPECT_EQ(cv::norm(ApplyCameraLook(img, look, kStill, kK, 9),
+                     ApplyCameraLook(img, look, kStill, kK, 9), cv::NORM_INF),
+            0);
+  EXPECT_GT(cv::norm(ApplyCameraLook(img, look, kStill, kK, 9),
+                     ApplyCameraLook(img, look, kStill, kK, 10), cv::NORM_L1),
+            0);
+  CameraMotion m1, m2;
+  const CameraLook a = RandomCameraLook(look, 5, &m1), b = RandomCameraLook(look, 5, &m2);
+  EXPECT_EQ(a.exposure_ev, b.exposure_ev);
+  EXPECT_EQ(a.jpeg_quality, b.jpeg_quality);
+  EXPECT_EQ(m1.angular_velocity, m2.angular_velocity);
+  EXPECT_NE(a.exposure_ev, RandomCameraLook(look, 6, nullptr).exposure_ev);
+  EXPECT_GE(a.jpeg_quality, 55);
+  EXPECT_LE(a.jpeg_quality, 97);
+}
+
 }  // namespace
 }  // namespace ffd::eval

@@ -1,5 +1,5 @@
 ffdtb_add_gtest(scenes_unit_test
-  SOURCES coco_test.cc scene_spec_test.cc generate_test.cc stem_test.cc
+  SOURCES coco_test.cc scene_spec_test.cc generate_test.cc look_test.cc stem_test.cc
   LIBS ffd_scenes
   LABELS unit)
 ffdtb_add_gtest(scenes_render_test
