@@ -43,9 +43,9 @@ SceneWriter::SceneWriter(const SceneSpec& spec, std::uint64_t seed, SceneInfo* i
     AppleSkin skin;
   };
   const Variant variants[] = {
-      {"red", {{0.86, 0.78, 0.36}, {0.74, 0.1, 0.14}, 0.8, 0.55}},
-      {"yellow", {{0.93, 0.82, 0.34}, {0.86, 0.36, 0.2}, 0.22, 0.4}},
-      {"green", {{0.62, 0.78, 0.3}, {0.74, 0.42, 0.2}, 0.1, 0.3}},
+      {"red", {{0.95, 0.86, 0.45}, {0.86, 0.16, 0.22}, 0.8, 0.55}},
+      {"yellow", {{0.97, 0.88, 0.42}, {0.9, 0.4, 0.26}, 0.25, 0.4}},
+      {"green", {{0.7, 0.86, 0.36}, {0.82, 0.45, 0.26}, 0.12, 0.3}},
   };
   for (const Variant& v : variants) {
     for (int k = 0; k < 2; ++k) {

@@ -71,6 +71,15 @@ bool OnCrown(const Tree& t, Rng& rng, double scale, Vector3d* p, Vector3d* d) {
 SceneSpec OrchardDefaultSpec() {
   SceneSpec spec;
   spec.type = "orchard";
+  // Mostly red-blushed apples, as in the AppleBBCH81 orchard (BBCH 81-85: ripening red cultivars),
+  // sunlit as its photos are, and few flowers (there are none at harvest; they stay as
+  // distractors).
+  spec.fruit.red_weight = 0.8;
+  spec.fruit.yellow_weight = 0.12;
+  spec.fruit.green_weight = 0.08;
+  spec.lighting.sun_intensity = 0.9;
+  spec.lighting.ambient = 0.4;
+  spec.distractors.flowers_per_plant = 2;
   return spec;
 }
 
@@ -85,22 +94,25 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
   w.AddTextureFile("grass.tex", EncodeCustomTexture(GrassTexture(256, DeriveSeed(seed, "grass"))));
   w.AddTextureFile("bark.tex", EncodeCustomTexture(BarkTexture(128, DeriveSeed(seed, "bark"))));
   w.AddTextureFile("leaves.tex", EncodeCustomTexture(LeafAtlasTexture(
-                                     128, kLeafCells, 1.0, DeriveSeed(seed, "leaf_atlas"))));
+                                     128, kLeafCells, 1.45, DeriveSeed(seed, "leaf_atlas"))));
   w.AddCubeTexture(
       "sky", "skybox",
       SkyTexture(128, l.sky_color, {0.86, 0.9, 0.95}, l.cloud_cover, DeriveSeed(seed, "sky")));
-  w.AddCubeTexture("foliage", "cube", CanopyTexture(64, DeriveSeed(seed, "canopy")));
+  w.AddCubeTexture("foliage", "cube", CanopyTexture(128, DeriveSeed(seed, "canopy")));
+  w.AddTextureFile("far_foliage.tex",
+                   EncodeCustomTexture(FoliageTexture(128, DeriveSeed(seed, "far_foliage"))));
   w.assets()
       << "    <texture name=\"grass\" type=\"2d\" file=\"grass.tex\"/>\n"
       << "    <texture name=\"bark\" type=\"2d\" file=\"bark.tex\"/>\n"
       << "    <texture name=\"leaves\" type=\"2d\" file=\"leaves.tex\"/>\n"
+      << "    <texture name=\"far_foliage\" type=\"2d\" file=\"far_foliage.tex\"/>\n"
       << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"" << Num(o.ground_size / 2)
       << " " << Num(o.ground_size / 2) << "\"/>\n"
       << "    <material name=\"bark\" texture=\"bark\" texrepeat=\"2 2\" rgba=\"1 1 1 1\"/>\n"
       << "    <material name=\"canopy_core\" texture=\"foliage\" specular=\"0\"/>\n"
       << "    <material name=\"leaves\" texture=\"leaves\" specular=\"0.15\" "
          "shininess=\"0.2\"/>\n"
-      << "    <material name=\"far_leaves\" texture=\"leaves\" rgba=\"0.85 0.9 0.9 1\" "
+      << "    <material name=\"far_leaves\" texture=\"far_foliage\" rgba=\"0.9 0.95 0.95 1\" "
          "specular=\"0.05\"/>\n"
       << "    <material name=\"twig\" rgba=\"0.42 0.3 0.22 1\" specular=\"0.05\"/>\n"
       << "    <material name=\"flower\" rgba=\"0.92 0.32 0.45 1\"/>\n"
@@ -249,7 +261,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       Vector3d p, d;
       if (!OnCrown(tree, rng, rng.Uniform(1.02, 1.08), &p, &d) || !clear_of_fruit(p, 0.03))
         continue;
-      spots.AddLeaf(p, Perpendicular(d), d, rng.Uniform(0.08, 0.12), rng.Uniform(0.05, 0.07),
+      spots.AddLeaf(p, Perpendicular(d), d, rng.Uniform(0.05, 0.08), rng.Uniform(0.03, 0.045),
                     0.004);
     }
     const std::string id = std::to_string(ti);
@@ -303,7 +315,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
                            o.canopy_radius * bg.Uniform(0.8, 1.1),
                            0.5 * o.canopy_height * bg.Uniform(0.85, 1.1));
       const Vector3d crown = base + Vector3d(0, 0, o.trunk_height + radii.z());
-      far_crowns.AddEllipsoid(crown, radii, 10, 6, 1.5);
+      far_crowns.AddEllipsoid(crown, radii, 10, 6, 3);
       far_trunks.AddRod(base, crown, 1.6 * o.trunk_radius);
     }
   }

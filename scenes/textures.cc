@@ -78,8 +78,8 @@ TextureImage GrassTexture(int size, std::uint64_t seed) {
       const double dry = TileableNoise(u, v, 8, seed + 13, 3);             // yellowish dry spots
       const double light = 0.55 + 0.35 * patch + 0.35 * (blades - 0.5);
       const double d = std::clamp((dry - 0.62) * 4, 0.0, 1.0);
-      Put(&img, x, y, light * (0.26 + 0.22 * d), light * (0.46 + 0.05 * d),
-          light * (0.14 + 0.02 * d));
+      Put(&img, x, y, 1.3 * light * (0.26 + 0.22 * d), 1.3 * light * (0.46 + 0.05 * d),
+          1.3 * light * (0.14 + 0.02 * d));
     }
   }
   return img;
@@ -271,14 +271,29 @@ CubeFaces SkyTexture(int size, const std::array<double, 3>& zenith,
 
 CubeFaces CanopyTexture(int size, std::uint64_t seed) {
   return MakeCube(size, [&](const std::array<double, 3>& d) {
-    const double leaf = SpaceNoise(14 * d[0], 14 * d[1], 14 * d[2], seed, 2);
-    const double tone = SpaceNoise(3 * d[0], 3 * d[1], 3 * d[2], seed + 1, 2);
-    std::array<double, 3> c =
-        Mix({0.07, 0.16, 0.04}, {0.22, 0.38, 0.1}, SmoothStep(0.4, 0.7, leaf));
-    c = Mix(c, {0.03, 0.06, 0.02}, 0.7 * SmoothStep(0.62, 0.8, 1 - leaf));  // gaps, deep shade
-    for (double& v : c) v *= 0.8 + 0.4 * tone;
+    // Leaf-sized patches with hard edges: lit leaves, leaves in shade, dark gaps.
+    const double leaf = SpaceNoise(30 * d[0], 30 * d[1], 30 * d[2], seed, 2);
+    const double lit = SpaceNoise(5 * d[0] + 3, 5 * d[1] + 3, 5 * d[2] + 3, seed + 1, 2);
+    std::array<double, 3> c = {0.1, 0.18, 0.07};  // gaps
+    const double l = SmoothStep(0.3, 0.55, leaf);
+    c = Mix(c, Mix({0.17, 0.3, 0.1}, {0.36, 0.5, 0.18}, SmoothStep(0.35, 0.75, lit)), l);
     return c;
   });
+}
+
+TextureImage FoliageTexture(int size, std::uint64_t seed) {
+  TextureImage img = Blank(size);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const double u = 8.0 * x / size, v = 8.0 * y / size;
+      const double leaf = TileableNoise(2 * u, 2 * v, 16, seed, 2);
+      const double lit = TileableNoise(0.5 * u, 0.5 * v, 4, seed + 1, 2);
+      std::array<double, 3> c = {0.1, 0.2, 0.07};
+      if (leaf > 0.45) c = Mix({0.24, 0.42, 0.12}, {0.52, 0.7, 0.28}, SmoothStep(0.3, 0.75, lit));
+      Put(&img, x, y, c[0], c[1], c[2]);
+    }
+  }
+  return img;
 }
 
 TextureImage LeafAtlasTexture(int size, int cells, double lightness, std::uint64_t seed) {
@@ -289,7 +304,7 @@ TextureImage LeafAtlasTexture(int size, int cells, double lightness, std::uint64
       const double r1 = LatticeValue(cx, cy, seed), r2 = LatticeValue(cx, cy, seed + 1);
       const double r3 = LatticeValue(cx, cy, seed + 2);
       // From dark shaded green to sunlit yellow-green; a few yellowed leaves.
-      std::array<double, 3> c = Mix({0.1, 0.24, 0.06}, {0.4, 0.58, 0.16}, r1);
+      std::array<double, 3> c = Mix({0.12, 0.24, 0.08}, {0.38, 0.52, 0.2}, r1);
       c = Mix(c, {0.16, 0.3, 0.16}, 0.4 * r2);  // bluish-dark underside tone
       if (r3 > 0.95) c = Mix(c, {0.62, 0.6, 0.18}, 0.7);
       for (int y = 0; y < cell; ++y) {

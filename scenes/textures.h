@@ -66,6 +66,9 @@ CubeFaces SkyTexture(int size, const std::array<double, 3>& zenith,
 // patches with darker gaps.
 CubeFaces CanopyTexture(int size, std::uint64_t seed);
 
+// Foliage seen from afar, tileable: leaf-sized light and dark patches of green.
+TextureImage FoliageTexture(int size, std::uint64_t seed);
+
 // A leaf atlas: `cells` x `cells` leaves of varied greens (sunlit yellow-green to dark, a few
 // yellowed), each with a light midrib along its cell's u axis; meshes address a cell by
 // texture coordinates (LeafCellUv).
