@@ -41,6 +41,7 @@ include(FfdtbDependencies)
 # The repository root, so tools and tests find assets/ without an install step.
 set(FFDTB_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+add_subdirectory(common)
 add_subdirectory(sim)
 foreach(module scenes detector controller eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -1,10 +1,10 @@
-#include "eval/config_fields.h"
+#include "common/config_fields.h"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-namespace ffd::eval {
+namespace ffd {
 namespace {
 
 std::string JoinChoices(const std::vector<std::string>& choices) {
@@ -374,4 +374,4 @@ void SetYamlPath(YAML::Node root, const std::string& key, const YAML::Node& valu
   cur[parts.back()] = YAML::Clone(value);
 }
 
-}  // namespace ffd::eval
+}  // namespace ffd

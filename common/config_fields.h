@@ -13,18 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace ffd::eval {
+#include "common/config_error.h"
 
-// Bad user input in a configuration file: the message names file, line, key, value and what was
-// expected.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace ffd {
 
 struct FieldVisitor {
   virtual ~FieldVisitor() = default;
@@ -77,4 +71,4 @@ std::string FieldsMarkdownRows(const VisitFn& visit);
 // a sweep axis and a command-line override go through here so the loader checks them like a file.
 void SetYamlPath(YAML::Node root, const std::string& key, const YAML::Node& value);
 
-}  // namespace ffd::eval
+}  // namespace ffd

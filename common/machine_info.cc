@@ -1,14 +1,15 @@
-#include "eval/machine_info.h"
+#include "common/machine_info.h"
 
-#include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
-namespace ffd::eval {
+namespace ffd {
 
-MachineInfo CurrentMachine() {
+MachineInfo CurrentMachine(std::vector<std::pair<std::string, std::string>> libraries) {
   MachineInfo info;
   std::ifstream cpuinfo("/proc/cpuinfo");
   for (std::string line; std::getline(cpuinfo, line);) {
@@ -20,18 +21,26 @@ MachineInfo CurrentMachine() {
   info.logical_cores = static_cast<int>(std::thread::hardware_concurrency());
   info.build_type = FFDTB_BUILD_TYPE;
   info.compiler = "gcc " __VERSION__;
-  const int v = mj_version();
-  info.mujoco_version =
-      std::to_string(v / 100) + "." + std::to_string(v / 10 % 10) + "." + std::to_string(v % 10);
   char host[256] = "";
   gethostname(host, sizeof(host) - 1);
   info.hostname = host;
+  info.libraries = std::move(libraries);
   return info;
 }
 
 std::string Describe(const MachineInfo& info) {
-  return info.cpu + " (" + std::to_string(info.logical_cores) + " logical cores), " +
-         info.build_type + " build, " + info.compiler + ", MuJoCo " + info.mujoco_version;
+  std::string line = info.cpu + " (" + std::to_string(info.logical_cores) + " logical cores), " +
+                     info.build_type + " build, " + info.compiler;
+  for (const auto& [name, version] : info.libraries) line += ", " + name + " " + version;
+  return line;
 }
 
-}  // namespace ffd::eval
+std::string LoadAverageText() {
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) != 3) return "unknown";
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.2f %.2f %.2f", load[0], load[1], load[2]);
+  return text;
+}
+
+}  // namespace ffd

@@ -30,6 +30,9 @@ if(NOT Torch_FOUND)
   message(STATUS "detector: LibTorch not found, skipping ffd_detector")
   return()
 endif()
+if(FFD_DETECTOR_STANDALONE)  # the base (atomic writes, ParallelFor): standard library only
+  add_subdirectory(${FFD_REPO_ROOT}/common ${CMAKE_BINARY_DIR}/common)
+endif()
 
 # Torch-free pieces (config, JSON, codec, assignment) and the LibTorch pieces in few, cohesive
 # translation units (each LibTorch TU costs ~20 s to compile here).
@@ -55,7 +58,7 @@ get_target_property(FFD_TORCH_INCLUDES torch INTERFACE_INCLUDE_DIRECTORIES)
 if(FFD_TORCH_INCLUDES)
   target_include_directories(ffd_detector_core SYSTEM PUBLIC ${FFD_TORCH_INCLUDES})
 endif()
-target_link_libraries(ffd_detector_core PUBLIC ${TORCH_LIBRARIES} PRIVATE ffdtb_warnings)
+target_link_libraries(ffd_detector_core PUBLIC ffd_common ${TORCH_LIBRARIES} PRIVATE ffdtb_warnings)
 
 # Command-line tool of the core: train, summary, bench (works on the bare GPU machine).
 add_executable(ffd_train tools/ffd_train.cc)

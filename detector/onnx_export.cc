@@ -1,9 +1,7 @@
 #include "detector/onnx_export.h"
 
 #include <torch/torch.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/file_io.h"
 #include "detector/model.h"
 #include "detector/onnx_proto.h"
 #include "detector/safetensors.h"
@@ -277,27 +276,8 @@ std::string ExportFfdOnnx(const std::string& weights_path) {
   return onnx::Serialize(FfdExporter(model).Build());
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      const std::string why = std::strerror(errno);
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + tmp + "': " + why);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + why);
-  }
-}
-
 void WriteFfdOnnx(const std::string& weights_path, const std::string& out_path) {
-  WriteFileAtomically(out_path, ExportFfdOnnx(weights_path));
+  WriteFileAtomic(out_path, ExportFfdOnnx(weights_path));
 }
 
 }  // namespace ffd::detector

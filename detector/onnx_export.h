@@ -21,12 +21,9 @@ namespace ffd::detector {
 // not valid FFD weights.
 std::string ExportFfdOnnx(const std::string& weights_path);
 
-// ExportFfdOnnx written to `out_path` atomically (a temporary file in the same folder, then
-// rename), so a reader never sees half a model. Throws std::runtime_error on I/O failure.
+// ExportFfdOnnx written to `out_path` atomically (common/file_io.h), so a reader never sees half a
+// model. Throws std::runtime_error on I/O failure.
 void WriteFfdOnnx(const std::string& weights_path, const std::string& out_path);
-
-// Writes `bytes` to `path` atomically (temporary file, then rename).
-void WriteFileAtomically(const std::string& path, const std::string& bytes);
 
 }  // namespace ffd::detector
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/file_io.h"
 #include "detector/json_lite.h"
 
 namespace ffd::detector {
@@ -111,10 +112,9 @@ void WriteSafetensors(const std::string& path, const TensorFile& file) {
   std::string text = header.Dump();
   while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
   const uint64_t n = text.size();
-  const std::string tmp = path + ".tmp";
+  AtomicFile file(path);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("safetensors: cannot write '" + tmp + "'");
+    std::ostream& out = file.stream();
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>((n >> (8 * i)) & 0xFF);
     out.write(reinterpret_cast<const char*>(len), 8);
@@ -123,12 +123,8 @@ void WriteSafetensors(const std::string& path, const TensorFile& file) {
       out.write(static_cast<const char*>(t.data_ptr()),
                 static_cast<std::streamsize>(t.numel() * t.element_size()));
     }
-    out.flush();
-    if (!out) throw std::runtime_error("safetensors: write failed for '" + tmp + "'");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("safetensors: cannot rename '" + tmp + "' to '" + path + "'");
-  }
+  file.Commit();
 }
 
 TensorFile ReadSafetensors(const std::string& path) {

@@ -7,11 +7,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "common/file_io.h"
+#include "common/parallel_for.h"
 #include "detector/config.h"
 #include "detector/dataset.h"
 #include "detector/model.h"
@@ -247,14 +248,7 @@ void RunPredictCommand(const std::string& weights, const std::string& data_path,
     }
   }
   json << "\n]\n";
-  const std::string tmp = out_json + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << json.str();
-    if (!f) throw std::runtime_error("predict: cannot write '" + tmp + "'");
-  }
-  if (std::rename(tmp.c_str(), out_json.c_str()) != 0)
-    throw std::runtime_error("predict: cannot rename '" + tmp + "' to '" + out_json + "'");
+  WriteFileAtomic(out_json, json.str());
   std::printf("wrote detections of %lld images to %s\n", static_cast<long long>(data.size()),
               out_json.c_str());
 }

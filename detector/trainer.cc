@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,10 +10,11 @@
 #include <fstream>
 #include <functional>
 #include <future>
-#include <mutex>
 #include <random>
 #include <thread>
 
+#include "common/file_io.h"
+#include "common/parallel_for.h"
 #include "detector/augment.h"
 #include "detector/safetensors.h"
 #include "detector/synthesis.h"
@@ -51,29 +51,6 @@ std::string Hms(double seconds) {
 }
 
 }  // namespace
-
-// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling one included); the first
-// exception is rethrown after all threads joined.
-void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn) {
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (size_t k = next++; k < n; k = next++) {
-      try {
-        fn(k);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 Trainer::Trainer(const ModelConfig& model, const TrainConfig& train)
     : model_config_(model), train_(train), device_(train.device) {
@@ -167,8 +144,9 @@ void Trainer::SaveCheckpoint() const {
   for (const auto& [k, v] : ToKeyValues(train_)) extra.emplace_back("train." + k, v);
   SaveModel(train_.out_dir + "/checkpoint.safetensors", model, extra);
   const std::string optim = train_.out_dir + "/checkpoint_optim.pt";
-  torch::save(*optimizer_, optim + ".tmp");
-  std::filesystem::rename(optim + ".tmp", optim);
+  AtomicFile file(optim);
+  torch::save(*optimizer_, file.stream());
+  file.Commit();
 }
 
 bool Trainer::TryResume() {

@@ -82,9 +82,6 @@ Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data
 // Threads preparing samples: train.data_threads, or when 0 the cores (at most 8).
 int DataThreads(const TrainConfig& train);
 
-// Runs fn(0) .. fn(n - 1) on up to `threads` threads (the calling thread included).
-void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& fn);
-
 // All-point interpolated average precision at IoU >= 0.5 (VOC style), one class; detections of
 // each image are greedily matched to its ground truth in descending score order.
 double AveragePrecision50(const std::vector<std::vector<Detection>>& detections,

@@ -9,6 +9,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "common/file_io.h"
+
 namespace ffd::scenes {
 
 std::vector<int> EncodeRle(const std::vector<int>& pixels, int width, int height) {
@@ -99,13 +101,7 @@ int CocoBuilder::AddImage(const CocoImageInfo& image, const GroundTruth& gt) {
 }
 
 void CocoBuilder::Write(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << json_.dump() << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomic(path, json_.dump() + "\n");
 }
 
 nlohmann::json LoadCocoJson(const std::string& path) {

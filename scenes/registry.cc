@@ -1,10 +1,10 @@
 #include "scenes/registry.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "common/assets.h"
 #include "scenes/generators.h"
 
 namespace ffd::scenes {
@@ -52,9 +52,7 @@ sim::WorldModel Compile(const SceneBundle& bundle, const sim::LoadOptions& optio
 
 const std::string& VehicleMjcf() {
   static const std::string text = [] {
-    const char* env = std::getenv("FFDTB_ASSETS");
-    const std::string path =
-        std::string(env ? env : FFDTB_SOURCE_DIR "/assets") + "/vehicle/aerial_manipulator.xml";
+    const std::string path = AssetsDir() + "/vehicle/aerial_manipulator.xml";
     std::ifstream in(path, std::ios::binary);
     if (!in)
       throw sim::ModelError("cannot read the vehicle MJCF " + path +

@@ -17,4 +17,9 @@ void InstallMujocoHandlers() {
   });
 }
 
+std::string MujocoVersion() {
+  const int v = mj_version();
+  return std::to_string(v / 100) + "." + std::to_string(v / 10 % 10) + "." + std::to_string(v % 10);
+}
+
 }  // namespace ffd::sim

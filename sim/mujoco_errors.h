@@ -3,6 +3,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 namespace ffd::sim {
 
@@ -14,5 +15,8 @@ class MujocoError : public std::runtime_error {
 // Installs (once per process) a handler that throws MujocoError and one that silences MuJoCo's
 // warning printout (warnings are counted in WorldState::health instead).
 void InstallMujocoHandlers();
+
+// The linked MuJoCo's version, "2.2.2" (benchmarks print it).
+std::string MujocoVersion();
 
 }  // namespace ffd::sim

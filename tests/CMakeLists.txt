@@ -15,8 +15,22 @@ function(ffdtb_add_gtest target)
   gtest_discover_tests(${target} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 120)
 endfunction()
 
-foreach(module sim scenes detector controller eval)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET ffd_${module})
+# ffdtb_add_include_boundary_test(NAME FOLDER REGEX): fails when any file under FOLDER (relative to
+# the repository root) has an #include line matching the extended regular expression REGEX, so a
+# row of ARCHITECTURE.md's dependency table ("must not depend on") is checked on every run.
+function(ffdtb_add_include_boundary_test name folder regex)
+  add_test(NAME ${name}
+           COMMAND sh -c "! grep -rnE '#include *[<\"](${regex})' '${PROJECT_SOURCE_DIR}/${folder}'")
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+
+# Each module's suites, when the module's library is built (its packages were found).
+foreach(pair common:ffd_common sim:ffd_sim scenes:ffd_scenes detector:ffd_detector
+             controller:ffd_controller eval:ffd_eval_metrics)
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 module)
+  list(GET pair 1 library)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND TARGET ${library})
     add_subdirectory(${module})
   endif()
 endforeach()

@@ -17,7 +17,6 @@
 //   ffd_train config                              print the default configuration
 #include <sys/resource.h>
 #include <torch/torch.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -27,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "common/machine_info.h"
+#include "common/quantile.h"
 #include "detector/config.h"
 #include "detector/dataset.h"
 #include "detector/matcher.h"
@@ -38,6 +39,11 @@
 namespace {
 
 using namespace ffd::detector;
+using ffd::CurrentMachine;
+using ffd::LoadAverageText;
+using ffd::MachineInfo;
+using ffd::Median;
+using ffd::Quantile;
 
 int Usage() {
   std::fprintf(
@@ -58,11 +64,6 @@ int Usage() {
   return 2;
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 double CpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -70,9 +71,10 @@ double CpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-double LoadAverage() {
-  double load[1] = {0.0};
-  return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+// The machine line (common/machine_info.h) with LibTorch's version, as every benchmark prints it.
+std::string MachineLine() {
+  const MachineInfo info = CurrentMachine({{"LibTorch", TORCH_VERSION}});
+  return "host " + info.hostname + ", " + Describe(info) + ", load " + LoadAverageText();
 }
 
 // Matching alone on random predictions, for growing numbers of ground truth per image.
@@ -124,15 +126,11 @@ int Bench(ModelConfig model, TrainConfig train) {
   const Batch batch = MakeBatch(data, idx);
   size_t gt = 0;
   for (const auto& b : batch.boxes) gt += b.size();
-  char host[256] = "?";
-  gethostname(host, sizeof(host) - 1);
   std::printf(
-      "bench: host %s, %ld online CPUs, load average %.2f, torch %s, device %s, "
-      "%d torch threads, input %dx%d, batch %d, %zu GT boxes, median of %d iterations "
-      "after 2 warm-up\n",
-      host, sysconf(_SC_NPROCESSORS_ONLN), LoadAverage(), TORCH_VERSION, train.device.c_str(),
-      torch::get_num_threads(), model.image_width, model.image_height, train.batch_size, gt,
-      repeats);
+      "bench: %s, device %s, %d torch threads, input %dx%d, batch %d, %zu GT boxes, median of %d "
+      "iterations after 2 warm-up\n",
+      MachineLine().c_str(), train.device.c_str(), torch::get_num_threads(), model.image_width,
+      model.image_height, train.batch_size, gt, repeats);
   for (const std::string matcher : {"tiled", "global"}) {
     train.matcher = matcher;
     Trainer trainer(model, train);
@@ -150,7 +148,7 @@ int Bench(ModelConfig model, TrainConfig train) {
                 matcher.c_str(), Median(step), Median(cpu), Median(match));
   }
   BenchMatching(model, train.batch_size);
-  std::printf("load average after: %.2f\n", LoadAverage());
+  std::printf("load average after: %s\n", LoadAverageText().c_str());
   return 0;
 }
 
@@ -205,13 +203,11 @@ int BenchInfer(std::vector<std::string> args) {
   m->to(device);
   m->eval();
   torch::NoGradGuard no_grad;
-  char host[256] = "?";
-  gethostname(host, sizeof(host) - 1);
   std::printf(
-      "bench-infer: host %s, %ld online CPUs, load average %.2f, torch %s, device %s, %d torch "
-      "threads, input %dx%d, weights %s, median of %d forwards after 5 warm-up\n",
-      host, sysconf(_SC_NPROCESSORS_ONLN), LoadAverage(), TORCH_VERSION, train.device.c_str(),
-      torch::get_num_threads(), c.image_width, c.image_height,
+      "bench-infer: %s, device %s, %d torch threads, input %dx%d, weights %s, median of %d "
+      "forwards after 5 warm-up\n",
+      MachineLine().c_str(), train.device.c_str(), torch::get_num_threads(), c.image_width,
+      c.image_height,
       weights.empty() ? ("untrained, seed " + std::to_string(train.seed)).c_str() : weights.c_str(),
       iterations);
   for (const int batch : batches) {
@@ -228,10 +224,8 @@ int BenchInfer(std::vector<std::string> args) {
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (k >= 5) ms.push_back(dt);
     }
-    std::vector<double> sorted = ms;
-    std::sort(sorted.begin(), sorted.end());
     std::printf("  batch %4d: median %9.3f ms, p90 %9.3f ms per forward, %10.1f frames/s\n", batch,
-                Median(ms), sorted[sorted.size() * 9 / 10], 1e3 * batch / Median(ms));
+                Median(ms), Quantile(ms, 0.9), 1e3 * batch / Median(ms));
   }
   return 0;
 }

@@ -1,9 +1,13 @@
-#include "eval/image_io.h"
+#include "eval/effects/image_io.h"
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "common/file_io.h"
 
 namespace ffd::eval {
 
@@ -48,20 +52,16 @@ void WriteImageAtomic(const std::string& path, const cv::Mat& image) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path temp = target.parent_path() /
-                        ("." + target.filename().string() + ".tmp" + target.extension().string());
+  std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(temp.string(), image);
+    ok = cv::imencode(target.extension().string(), image, bytes);
   } catch (const cv::Exception& e) {
     ok = false;
   }
-  if (!ok) {
-    fs::remove(temp);
-    throw std::runtime_error(path +
-                             ": cannot write image (unsupported extension or unwritable folder)");
-  }
-  fs::rename(temp, target);
+  if (!ok) throw std::runtime_error(path + ": cannot encode image (unsupported extension)");
+  WriteFileAtomic(path,
+                  std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace ffd::eval

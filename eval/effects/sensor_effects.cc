@@ -1,4 +1,4 @@
-#include "eval/sensor_effects.h"
+#include "eval/effects/sensor_effects.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

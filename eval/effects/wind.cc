@@ -1,4 +1,4 @@
-#include "eval/wind.h"
+#include "eval/effects/wind.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "eval/world_effects.h"
+#include "eval/effects/world_effects.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "eval/config_fields.h"
+#include "common/config_error.h"
 
 namespace ffd::eval {
 

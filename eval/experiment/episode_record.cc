@@ -1,11 +1,11 @@
-#include "eval/episode_record.h"
+#include "eval/experiment/episode_record.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "controller/outcome.h"
-#include "eval/scenario.h"
+#include "eval/experiment/scenario.h"
 
 namespace ffd::eval {
 namespace {

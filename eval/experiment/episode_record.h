@@ -1,7 +1,7 @@
 // What one episode gives the summaries, sweeps and the regression gate: a plain record, and the
 // seam through which they get it (EpisodeFn). The episode runner fills records (through
-// eval/episode_adapter.cc); tests fill them with a deterministic fake. One JSON form, used for the
-// JSON Lines results that a killed run resumes from.
+// eval/tool/episode_adapter.cc); tests fill them with a deterministic fake. One JSON form, used for
+// the JSON Lines results that a killed run resumes from.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/detection_types.h"
+#include "eval/metrics/detection_types.h"
 
 namespace ffd::eval {
 
@@ -30,15 +30,6 @@ struct AttemptSummary {
   bool picked = false;    // fruit detached from its stem (may have been dropped later)
   double start_time = 0;  // s, simulated
   double duration = 0;    // s, select to end
-};
-
-// One camera frame evaluated in the loop: the ground truth labelled from segmentation and what the
-// detector returned. image_id fields are ignored; records are pooled under ImageId().
-struct FrameRecord {
-  int64_t frame = 0;  // index within the episode
-  double time = 0;    // s, simulated
-  std::vector<GroundTruthBox> gt;
-  std::vector<Detection> detections;
 };
 
 struct EpisodeRecord {

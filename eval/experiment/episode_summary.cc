@@ -1,25 +1,18 @@
-#include "eval/episode_summary.h"
+#include "eval/experiment/episode_summary.h"
 
 #include <algorithm>
 #include <cstdio>
 
+#include "common/quantile.h"
 #include "controller/outcome.h"
-#include "eval/coco_evaluator.h"
-#include "eval/coco_summary.h"
-#include "eval/scenario.h"
+#include "eval/experiment/scenario.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_summary.h"
 
 namespace ffd::eval {
 namespace {
 
 using nlohmann::json;
-
-double Quantile(std::vector<double> v, double q) {  // linear interpolation, as numpy's default
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (pos - i) * (v[i + 1] - v[i]);
-}
 
 json ApJson(const ApValues& v) {
   return {{"AP", v.ap},     {"AP50", v.ap50}, {"AP75", v.ap75},

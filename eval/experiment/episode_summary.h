@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "eval/coco_params.h"
-#include "eval/episode_record.h"
-#include "eval/stats.h"
+#include "eval/experiment/episode_record.h"
+#include "eval/metrics/coco_params.h"
+#include "eval/metrics/stats.h"
 
 namespace ffd::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/output_paths.h"
+#include "eval/experiment/output_paths.h"
 
 #include <filesystem>
 #include <stdexcept>

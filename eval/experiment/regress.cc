@@ -1,13 +1,13 @@
-#include "eval/regress.h"
+#include "eval/experiment/regress.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <set>
 
-#include "eval/coco_io.h"
-#include "eval/episode_summary.h"
-#include "eval/parallel.h"
-#include "eval/stats.h"
+#include "common/file_io.h"
+#include "common/parallel_for.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/metrics/stats.h"
 
 namespace ffd::eval {
 namespace {

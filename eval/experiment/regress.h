@@ -2,7 +2,7 @@
 // baseline JSON. A check fails when
 //   - grasp success (successful attempts / attempts) or the picked rate (fruit picked / target
 //     fruit) is lower than the baseline's by more than chance explains: one-sided Fisher exact
-//     test on the counts (eval/stats.h), p < alpha (default 0.05);
+//     test on the counts (eval/metrics/stats.h), p < alpha (default 0.05);
 //     The same test runs on the counts pooled over the suite's scenarios (row "(all)").
 //   - in-loop AP or AP_S (paper sizes) is lower than the baseline's by more than ap_margin
 //     (default 0.05, absolute).
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_record.h"
-#include "eval/scenario.h"
+#include "eval/experiment/episode_record.h"
+#include "eval/experiment/scenario.h"
 
 namespace ffd::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/results_log.h"
+#include "eval/experiment/results_log.h"
 
 #include <filesystem>
 #include <fstream>

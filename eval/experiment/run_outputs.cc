@@ -1,13 +1,14 @@
-#include "eval/run_outputs.h"
+#include "eval/experiment/run_outputs.h"
 
 #include <algorithm>
 #include <mutex>
 
-#include "eval/coco_io.h"
-#include "eval/episode_summary.h"
-#include "eval/output_paths.h"
-#include "eval/parallel.h"
-#include "eval/results_log.h"
+#include "common/file_io.h"
+#include "common/parallel_for.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
+#include "eval/metrics/coco_io.h"
 
 namespace ffd::eval {
 namespace {

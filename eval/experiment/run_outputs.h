@@ -4,7 +4,8 @@
 //   ground_truth.json COCO ground truth of every in-loop frame (images, annotations, categories)
 //   detections.json   COCO results list [{image_id, category_id, bbox, score}]
 //   attempts.jsonl    one line per grasp attempt
-//   summary.json      EpisodeAggregate (eval/episode_summary.h) + scenario, seeds, versions
+//   summary.json      EpisodeAggregate (eval/experiment/episode_summary.h) + scenario, seeds,
+//   versions
 // Image ids are ImageId(episode index in seed order, frame), so external COCO tools re-score the
 // same pooled set summary.json reports.
 #pragma once
@@ -15,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_record.h"
-#include "eval/scenario.h"
+#include "eval/experiment/episode_record.h"
+#include "eval/experiment/scenario.h"
 
 namespace ffd::eval {
 

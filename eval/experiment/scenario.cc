@@ -1,4 +1,4 @@
-#include "eval/scenario.h"
+#include "eval/experiment/scenario.h"
 
 #include <filesystem>
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "eval/config_fields.h"
-#include "eval/sensor_effects.h"
-#include "eval/wind.h"
-#include "eval/world_effects.h"
+#include "common/config_fields.h"
+#include "eval/effects/sensor_effects.h"
+#include "eval/effects/wind.h"
+#include "eval/effects/world_effects.h"
 #include "scenes/scene_spec.h"
 
 namespace ffd::eval {

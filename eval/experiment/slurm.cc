@@ -1,10 +1,10 @@
-#include "eval/slurm.h"
+#include "eval/experiment/slurm.h"
 
 #include <filesystem>
 #include <stdexcept>
 
-#include "eval/coco_io.h"
-#include "eval/output_paths.h"
+#include "common/file_io.h"
+#include "eval/experiment/output_paths.h"
 
 namespace ffd::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/sweep.h"
+#include "eval/experiment/sweep.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,9 +6,9 @@
 #include <mutex>
 #include <set>
 
-#include "eval/output_paths.h"
-#include "eval/parallel.h"
-#include "eval/results_log.h"
+#include "common/parallel_for.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
 #include "scenes/dataset.h"
 #include "scenes/rng.h"
 #include "scenes/seeds.h"

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_record.h"
-#include "eval/scenario.h"
+#include "eval/experiment/episode_record.h"
+#include "eval/experiment/scenario.h"
 
 namespace ffd::eval {
 

@@ -1,16 +1,17 @@
-// MergeSweep: results files -> sweep.csv and the plots (eval/sweep.h).
+// MergeSweep: results files -> sweep.csv and the plots (eval/experiment/sweep.h).
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <stdexcept>
 
-#include "eval/coco_io.h"
-#include "eval/episode_summary.h"
-#include "eval/output_paths.h"
-#include "eval/results_log.h"
-#include "eval/sweep.h"
-#include "eval/sweep_metrics.h"
-#include "eval/sweep_plot.h"
+#include "common/file_io.h"
+#include "common/quantile.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
+#include "eval/experiment/sweep.h"
+#include "eval/experiment/sweep_metrics.h"
+#include "eval/experiment/sweep_plot.h"
 
 namespace ffd::eval {
 namespace {
@@ -84,11 +85,7 @@ void SortBySeed(std::vector<EpisodeRecord>* records) {
             [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.seed < b.seed; });
 }
 
-std::string Median(std::vector<double> v) {
-  if (v.empty()) return "-1";
-  std::sort(v.begin(), v.end());
-  return Num(v[v.size() / 2]);
-}
+std::string MedianText(const std::vector<double>& v) { return v.empty() ? "-1" : Num(Median(v)); }
 
 // Writes sweep.csv, then with `plots` plots/<metric>__<axis>.png of each metric: one line per
 // entry of `lines` (lines[l][point]: the records of that point; a single line has no legend),
@@ -185,7 +182,7 @@ SweepMergeResult MergeDetectorSweep(const SweepPlan& plan, const std::string& ou
         csv += "," + std::to_string(n);
       for (const MetricValue* m : {&g.ap, &g.ap_s, &g.ap50})
         csv += "," + Num(m->value) + "," + Num(m->lo) + "," + Num(m->hi);
-      csv += "," + Median(latency) + "\n";
+      csv += "," + MedianText(latency) + "\n";
     }
   WriteCsvAndPlots(
       plan, out_dir, csv, plots, records, labels, DetectorSweepMetricNames(),

@@ -1,23 +1,16 @@
-#include "eval/sweep_metrics.h"
+#include "eval/experiment/sweep_metrics.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "eval/episode_summary.h"
-#include "eval/stats.h"
+#include "common/quantile.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/metrics/stats.h"
 #include "scenes/rng.h"
 #include "scenes/seeds.h"
 
 namespace ffd::eval {
 namespace {
-
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (pos - i) * (v[i + 1] - v[i]);
-}
 
 // Percentile bootstrap over episodes of the AP values at once (one resample feeds all).
 void BootstrapAp(const std::vector<const EpisodeRecord*>& episodes,
@@ -36,8 +29,8 @@ void BootstrapAp(const std::vector<const EpisodeRecord*>& episodes,
   }
   for (size_t m = 0; m < metrics.size(); ++m) {
     if (metrics[m]->value < 0 || draws[m].empty()) continue;
-    metrics[m]->lo = Percentile(draws[m], 0.025);
-    metrics[m]->hi = Percentile(draws[m], 0.975);
+    metrics[m]->lo = Quantile(draws[m], 0.025);
+    metrics[m]->hi = Quantile(draws[m], 0.975);
   }
 }
 

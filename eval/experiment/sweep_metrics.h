@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_record.h"
+#include "eval/experiment/episode_record.h"
 
 namespace ffd::eval {
 

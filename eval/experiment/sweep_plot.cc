@@ -1,4 +1,4 @@
-#include "eval/sweep_plot.h"
+#include "eval/experiment/sweep_plot.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

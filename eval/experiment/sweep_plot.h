@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/sweep_metrics.h"
+#include "eval/experiment/sweep_metrics.h"
 
 namespace ffd::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/coco_evaluator.h"
+#include "eval/metrics/coco_evaluator.h"
 
 #include <algorithm>
 #include <cfloat>

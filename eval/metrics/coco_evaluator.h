@@ -31,8 +31,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "eval/coco_params.h"
-#include "eval/detection_types.h"
+#include "eval/metrics/coco_params.h"
+#include "eval/metrics/detection_types.h"
 
 namespace ffd::eval {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "eval/coco_evaluator.h"
-#include "eval/coco_summary.h"
-#include "eval/detection_types.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_summary.h"
+#include "eval/metrics/detection_types.h"
 
 namespace ffd::eval {
 
@@ -52,10 +52,5 @@ EvalResult EvaluateCoco(const CocoGroundTruth& gt, const std::vector<Detection>&
 // visible fraction and distance, ground-truth counts, and the parameters used.
 nlohmann::json ResultToJson(const EvalResult& result, const std::vector<SummaryLine>& summary,
                             const std::vector<CocoCategory>& categories = {});
-
-// Writes `bytes` to `path` through `path.tmp` + rename; throws std::runtime_error naming the path.
-void WriteFileAtomic(const std::string& path, const std::string& bytes);
-// Reads a whole file; throws std::runtime_error naming the path.
-std::string ReadFile(const std::string& path);
 
 }  // namespace ffd::eval

@@ -1,4 +1,4 @@
-#include "eval/coco_params.h"
+#include "eval/metrics/coco_params.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "eval/coco_summary.h"
+#include "eval/metrics/coco_summary.h"
 
 #include <cstdio>
 

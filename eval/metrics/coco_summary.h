@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/coco_evaluator.h"
+#include "eval/metrics/coco_evaluator.h"
 
 namespace ffd::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/detection_types.h"
+#include "eval/metrics/detection_types.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,10 +1,11 @@
 // Boxes, ground truth and detections as the detection metrics see them. Boxes are x0 y0 x1 y1 in
-// pixels (ARCHITECTURE.md); COCO's x y w h appears only in eval/coco_io.h.
+// pixels (ARCHITECTURE.md); COCO's x y w h appears only in eval/metrics/coco_io.h.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace ffd::eval {
 
@@ -39,6 +40,16 @@ struct Detection {
   int64_t category_id = 1;
   Box bbox;
   double score = 0;  // higher is more confident; >= 0
+};
+
+// One camera frame evaluated in the loop: the ground truth labelled from segmentation and what the
+// detector returned. image_id fields are ignored; experiments pool frames under ImageId()
+// (eval/experiment/episode_record.h).
+struct FrameRecord {
+  int64_t frame = 0;  // index within the episode
+  double time = 0;    // s, simulated
+  std::vector<GroundTruthBox> gt;
+  std::vector<Detection> detections;
 };
 
 // Throw std::invalid_argument naming `where` and the bad value when a box is not finite or has a

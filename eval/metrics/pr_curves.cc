@@ -1,4 +1,4 @@
-#include "eval/pr_curves.h"
+#include "eval/metrics/pr_curves.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +8,8 @@
 #ifdef FFDTB_HAVE_OPENCV
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "common/file_io.h"
 #endif
 
 namespace ffd::eval {

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "eval/coco_evaluator.h"
-#include "eval/coco_io.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_io.h"
 
 namespace ffd::eval {
 

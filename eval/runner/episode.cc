@@ -1,4 +1,4 @@
-#include "eval/episode.h"
+#include "eval/runner/episode.h"
 
 #include <opencv2/core.hpp>
 
@@ -16,12 +16,12 @@
 
 #include "controller/controller.h"
 #include "detector/oracle_detector.h"
-#include "eval/episode_judge.h"
-#include "eval/episode_log.h"
-#include "eval/episode_setup.h"
-#include "eval/episode_video.h"
-#include "eval/label_boxes.h"
-#include "eval/vehicle_io.h"
+#include "eval/runner/episode_judge.h"
+#include "eval/runner/episode_log.h"
+#include "eval/runner/episode_setup.h"
+#include "eval/runner/episode_video.h"
+#include "eval/runner/label_boxes.h"
+#include "eval/runner/vehicle_io.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"
 #include "scenes/seeds.h"

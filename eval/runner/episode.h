@@ -19,9 +19,9 @@
 #include "controller/odometry_error_model.h"
 #include "controller/outcome.h"
 #include "detector/registry.h"
-#include "eval/episode_record.h"
-#include "eval/sensor_effects.h"
-#include "eval/wind.h"
+#include "eval/effects/sensor_effects.h"
+#include "eval/effects/wind.h"
+#include "eval/metrics/detection_types.h"
 #include "scenes/scene_spec.h"
 #include "sim/frame.h"
 #include "sim/world_state.h"
@@ -90,7 +90,7 @@ struct EpisodeConfig {
   // snapshots/*.png of that picture at each grasp, pull and drop.
   bool video = false;
   // sample_<frame>.png: this many onboard frames with their boxes, evenly spaced over the
-  // episode (eval/episode_video.h, FrameSampler); 0: none.
+  // episode (eval/runner/episode_video.h, FrameSampler); 0: none.
   int sample_frames = 0;
 };
 

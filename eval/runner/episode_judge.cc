@@ -1,4 +1,4 @@
-#include "eval/episode_judge.h"
+#include "eval/runner/episode_judge.h"
 
 #include <mujoco/mujoco.h>
 

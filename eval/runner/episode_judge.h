@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "controller/mission.h"
-#include "eval/episode.h"
+#include "eval/runner/episode.h"
 #include "scenes/scene_info.h"
 #include "sim/world_model.h"
 #include "sim/world_state.h"

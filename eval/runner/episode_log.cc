@@ -1,9 +1,10 @@
-#include "eval/episode_log.h"
+#include "eval/runner/episode_log.h"
 
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/file_io.h"
 #include "controller/outcome.h"
 
 namespace ffd::eval {
@@ -131,14 +132,8 @@ void EpisodeLog::Attempt(const AttemptRecord& attempt) {
 
 void EpisodeLog::Summary(const EpisodeResult& result, const EpisodeConfig& config) {
   if (out_dir_.empty()) return;
-  const fs::path path = fs::path(out_dir_) / "episode.json";
-  const fs::path tmp = fs::path(out_dir_) / "episode.json.tmp";
-  {
-    std::ofstream out = OpenTruncated(tmp);
-    out << EpisodeResultToJson(result, config).dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  WriteFileAtomic((fs::path(out_dir_) / "episode.json").string(),
+                  EpisodeResultToJson(result, config).dump(2) + "\n");
 }
 
 }  // namespace ffd::eval

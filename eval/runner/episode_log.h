@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "detector/detection.h"
-#include "eval/episode.h"
+#include "eval/runner/episode.h"
 #include "scenes/label.h"
 
 namespace ffd::eval {

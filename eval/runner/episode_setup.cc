@@ -1,4 +1,4 @@
-#include "eval/episode_setup.h"
+#include "eval/runner/episode_setup.h"
 
 #include <mujoco/mujoco.h>
 

@@ -8,7 +8,7 @@
 
 #include "controller/controller.h"
 #include "controller/static_obstacle.h"
-#include "eval/episode.h"
+#include "eval/runner/episode.h"
 #include "scenes/scene_info.h"
 #include "scenes/scene_spec.h"
 #include "sim/world_model.h"

@@ -1,4 +1,4 @@
-#include "eval/episode_video.h"
+#include "eval/runner/episode_video.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "eval/image_io.h"
+#include "eval/effects/image_io.h"
 
 namespace ffd::eval {
 namespace {

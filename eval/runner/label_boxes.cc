@@ -1,4 +1,4 @@
-#include "eval/label_boxes.h"
+#include "eval/runner/label_boxes.h"
 
 namespace ffd::eval {
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "eval/detection_types.h"
+#include "eval/metrics/detection_types.h"
 #include "scenes/label.h"
 
 namespace ffd::eval {

@@ -1,4 +1,4 @@
-#include "eval/vehicle_io.h"
+#include "eval/runner/vehicle_io.h"
 
 #include <cmath>
 #include <string>

@@ -14,11 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "common/machine_info.h"
+#include "common/quantile.h"
 #include "detector/ffd_detector.h"
 #include "detector/onnx_export.h"
 #include "detector/registry.h"
-#include "eval/cli.h"
-#include "eval/machine_info.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {
@@ -70,20 +71,6 @@ double ProcessCpuMs() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())));
-  return v[i];
-}
-
-std::string LoadAverage() {
-  double load[3] = {0, 0, 0};
-  if (getloadavg(load, 3) != 3) return "unknown";
-  char s[64];
-  std::snprintf(s, sizeof(s), "%.2f %.2f %.2f", load[0], load[1], load[2]);
-  return s;
 }
 
 // The slowest layers of one dnn forward pass (cv::dnn::Net::getPerfProfile), to see where the
@@ -140,8 +127,8 @@ void RunDetectorBench(const DetectorBenchArgs& args) {
   const std::vector<uint8_t> frame = SyntheticFrame(args.width, args.height, args.seed);
   const detector::Image image{frame.data(), args.width, args.height};
 
-  std::printf("machine  %s\nload     %s (1, 5, 15 min)\n", Describe(CurrentMachine()).c_str(),
-              LoadAverage().c_str());
+  std::printf("machine  %s\nload     %s (1, 5, 15 min)\n", Describe(ToolMachine()).c_str(),
+              LoadAverageText().c_str());
   std::printf("frame    %dx%d seeded synthetic (seed %llu), %d timed frames after %d warm-up\n",
               args.width, args.height, static_cast<unsigned long long>(args.seed), args.frames,
               args.warmup);
@@ -173,10 +160,10 @@ void RunDetectorBench(const DetectorBenchArgs& args) {
     std::printf(
         "%-13s median %7.2f ms  p90 %7.2f ms  min %7.2f ms  (%5.1f frames/s), CPU %7.2f ms/frame "
         "(%zu boxes at score >= %.2f)\n",
-        which.c_str(), Percentile(ms, 0.5), Percentile(ms, 0.9), Percentile(ms, 0.0),
-        1e3 / Percentile(ms, 0.5), Percentile(cpu_ms, 0.5), boxes, spec.score_threshold);
+        which.c_str(), Quantile(ms, 0.5), Quantile(ms, 0.9), Quantile(ms, 0.0),
+        1e3 / Quantile(ms, 0.5), Quantile(cpu_ms, 0.5), boxes, spec.score_threshold);
   }
-  std::printf("load     %s after\n", LoadAverage().c_str());
+  std::printf("load     %s after\n", LoadAverageText().c_str());
   if (args.profile_layers > 0) {
     ProfileDnn(weights, frame, args.width, args.height, args.profile_layers,
                std::max(1, args.frames / 2));

@@ -10,11 +10,12 @@
 #include <random>
 #include <stdexcept>
 
-#include "eval/cli.h"
-#include "eval/coco_evaluator.h"
-#include "eval/coco_io.h"
-#include "eval/coco_summary.h"
-#include "eval/machine_info.h"
+#include "common/file_io.h"
+#include "common/machine_info.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/metrics/coco_summary.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {
@@ -46,17 +47,15 @@ Box GridBox(double x0, double y0, double x1, double y1) {
 }
 
 // Writes the synthetic frames as COCO ground truth (with the "area" COCOeval needs: the box area)
-// and a COCO results list, streaming (3M detections need no DOM), through temporaries renamed at
-// the end.
+// and a COCO results list, streaming (3M detections need no DOM), through atomic files committed
+// at the end.
 class CocoWriter {
  public:
   explicit CocoWriter(const std::string& dir)
-      : gt_path_((std::filesystem::path(dir) / "gt.json").string()),
-        dt_path_((std::filesystem::path(dir) / "detections.json").string()) {
-    std::filesystem::create_directories(dir);
-    gt_.open(gt_path_ + ".tmp");
-    dt_.open(dt_path_ + ".tmp");
-    if (!gt_ || !dt_) throw std::runtime_error(dir + ": cannot write gt.json / detections.json");
+      : gt_path_(InFolder(dir, "gt.json")),
+        dt_path_(InFolder(dir, "detections.json")),
+        gt_file_(gt_path_),
+        dt_file_(dt_path_) {
     gt_ << "{\"annotations\": [";
     dt_ << "[";
   }
@@ -93,18 +92,23 @@ class CocoWriter {
     }
     gt_ << "]}\n";
     dt_ << "]\n";
-    gt_.close();
-    dt_.close();
-    if (!gt_ || !dt_) throw std::runtime_error(gt_path_ + ": write failed");
-    std::filesystem::rename(gt_path_ + ".tmp", gt_path_);
-    std::filesystem::rename(dt_path_ + ".tmp", dt_path_);
+    gt_file_.Commit();
+    dt_file_.Commit();
   }
   const std::string& gt_path() const { return gt_path_; }
   const std::string& dt_path() const { return dt_path_; }
 
  private:
+  // dir/name, creating dir.
+  static std::string InFolder(const std::string& dir, const char* name) {
+    std::filesystem::create_directories(dir);
+    return (std::filesystem::path(dir) / name).string();
+  }
+
   std::string gt_path_, dt_path_;
-  std::ofstream gt_, dt_;
+  AtomicFile gt_file_, dt_file_;
+  std::ostream& gt_ = gt_file_.stream();
+  std::ostream& dt_ = dt_file_.stream();
   int64_t gt_count_ = 0, dt_count_ = 0;
 };
 
@@ -156,7 +160,7 @@ void RunMetricsBench(const MetricsBenchArgs& args) {
   params.area_buckets = AreaBuckets(ParseSizePreset(args.sizes));
   params.max_dets = {1, 10, args.max_dets};
   Evaluator evaluator(params);
-  std::printf("machine  %s\n", Describe(CurrentMachine()).c_str());
+  std::printf("machine  %s\n", Describe(ToolMachine()).c_str());
   std::printf(
       "data     %d images x %d ground truth x %d detections, %d categories, seed %u "
       "(std::mt19937)\n",

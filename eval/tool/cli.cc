@@ -1,9 +1,9 @@
-#include "eval/cli.h"
+#include "eval/tool/cli.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <filesystem>
 #include <iostream>
+
+#include "sim/mujoco_errors.h"
 
 namespace ffd::eval {
 
@@ -54,18 +54,7 @@ void AddImageSizeOptions(CLI::App* cmd, int* width, int* height) {
       ->check(CLI::Range(1, 8192));
 }
 
-std::string AssetsDir() {
-  if (const char* env = std::getenv("FFDTB_ASSETS")) return env;
-  return FFDTB_SOURCE_DIR "/assets";
-}
-
-std::string ResolveAssetPath(const std::string& path) {
-  namespace fs = std::filesystem;
-  if (fs::exists(path)) return path;
-  const fs::path from_root = fs::path(AssetsDir()).parent_path() / path;
-  if (fs::exists(from_root)) return from_root.string();
-  return path;  // let the loader report the path the user gave
-}
+MachineInfo ToolMachine() { return CurrentMachine({{"MuJoCo", sim::MujocoVersion()}}); }
 
 int RunCli(int argc, char** argv) {
   CLI::App app{

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "common/assets.h"
+#include "common/machine_info.h"
+
 namespace ffd::eval {
 
 struct CommandEntry {
@@ -49,10 +52,7 @@ void AddRegressCommand(CLI::App& app);
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
 
-// The repository's assets/ folder (compiled in, overridable with FFDTB_ASSETS), so the tool runs
-// from any directory without an install step.
-std::string AssetsDir();
-// `path` as given if it exists, else relative to AssetsDir()'s parent (the repository root).
-std::string ResolveAssetPath(const std::string& path);
+// The machine line every ffdtb benchmark prints: the base's CurrentMachine() with MuJoCo's version.
+MachineInfo ToolMachine();
 
 }  // namespace ffd::eval

@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "eval/cli.h"
-#include "eval/machine_info.h"
-#include "eval/scene_arg.h"
+#include "common/file_io.h"
+#include "common/machine_info.h"
+#include "common/quantile.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/scene_arg.h"
 #include "sim/renderer.h"
 #include "sim/vehicle.h"
 
@@ -17,12 +18,6 @@ namespace ffd::eval {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 struct RenderBenchArgs {
   std::string scene = "assets/scenes/demo.xml";
@@ -55,7 +50,7 @@ void RunRenderBench(const RenderBenchArgs& args) {
   const bool all = std::find(backends.begin(), backends.end(), "all") != backends.end();
   if (all) backends = sim::GlContext::CompiledBackends();
 
-  const MachineInfo machine = CurrentMachine();
+  const MachineInfo machine = ToolMachine();
   nlohmann::json report = {{"benchmark", "render"},   {"machine", Describe(machine)},
                            {"scene", model.source()}, {"ngeom", model.mj()->ngeom},
                            {"camera", args.camera},   {"width", args.width},
@@ -109,8 +104,7 @@ void RunRenderBench(const RenderBenchArgs& args) {
       }
       const double median = Median(seconds);
       // 10th percentile: on a shared machine, closer to the cost on idle cores than the median.
-      std::sort(seconds.begin(), seconds.end());
-      const double p10 = seconds[seconds.size() / 10];
+      const double p10 = Quantile(seconds, 0.1);
       std::printf("         %-14s %8.1f frames/s  (median %.3f ms; p10 %.3f ms = %.1f frames/s)\n",
                   mode.name, 1.0 / median, 1e3 * median, 1e3 * p10, 1.0 / p10);
       entry["fps"][mode.name] = 1.0 / median;
@@ -157,7 +151,7 @@ void RunRenderBench(const RenderBenchArgs& args) {
   report["physics_us_per_step_best_batch"] = best_us;
   report["physics_steps_per_second"] = steps_per_second;
   if (!args.json_out.empty()) {
-    std::ofstream(args.json_out) << report.dump(2) << "\n";
+    WriteFileAtomic(args.json_out, report.dump(2) + "\n");
     std::printf("wrote    %s\n", args.json_out.c_str());
   }
 }

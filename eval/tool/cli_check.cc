@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "eval/cli.h"
-#include "eval/regress.h"
-#include "eval/scenario.h"
-#include "eval/sweep.h"
+#include "eval/experiment/regress.h"
+#include "eval/experiment/scenario.h"
+#include "eval/experiment/sweep.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "eval/cli.h"
-#include "eval/image_io.h"
+#include "eval/effects/image_io.h"
+#include "eval/tool/cli.h"
 #include "scenes/coco.h"
 
 namespace ffd::eval {

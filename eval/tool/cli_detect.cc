@@ -12,11 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/file_io.h"
+#include "common/quantile.h"
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
-#include "eval/cli.h"
-#include "eval/coco_io.h"
-#include "eval/packed_dataset.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/packed_dataset.h"
 
 namespace ffd::eval {
 namespace {
@@ -28,12 +30,6 @@ struct DetectArgs {
   detector::DetectorSpec spec{"color", "", 0.05f, ""};
   int max_dets = 100;
 };
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
-}
 
 void RunDetect(const DetectArgs& args) {
   const fs::path dir(args.dataset);
@@ -100,7 +96,8 @@ void RunDetect(const DetectArgs& args) {
   WriteFileAtomic(args.out, json.str());
   std::printf("detector %s%s on %zu images of %s: latency median %.2f ms, p90 %.2f ms\n",
               det->name().c_str(), det->uses_ground_truth() ? " (ORACLE: reads ground truth)" : "",
-              n, args.dataset.c_str(), Percentile(latency, 0.5), Percentile(latency, 0.9));
+              n, args.dataset.c_str(), n ? Quantile(latency, 0.5) : 0.0,
+              n ? Quantile(latency, 0.9) : 0.0);
   std::printf("wrote    %s\n", args.out.c_str());
 }
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "common/machine_info.h"
 #include "controller/outcome.h"
-#include "eval/cli.h"
-#include "eval/episode.h"
-#include "eval/machine_info.h"
+#include "eval/runner/episode.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {
@@ -54,7 +54,7 @@ void PrintEpisode(const EpisodeResult& r) {
 
 void RunEpisodes(const EpisodeArgs& args) {
   const bool tty = isatty(STDERR_FILENO);
-  std::cout << "machine  " << Describe(CurrentMachine()) << "\n";
+  std::cout << "machine  " << Describe(ToolMachine()) << "\n";
   int attempts = 0, successes = 0, picked = 0;
   double sim = 0, wall = 0;
   std::map<std::string, int> outcomes;

@@ -5,10 +5,11 @@
 #include <iostream>
 #include <memory>
 
-#include "eval/cli.h"
-#include "eval/coco_io.h"
-#include "eval/coco_summary.h"
-#include "eval/pr_curves.h"
+#include "common/file_io.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/metrics/coco_summary.h"
+#include "eval/metrics/pr_curves.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {

@@ -4,9 +4,10 @@
 #include <memory>
 #include <string>
 
+#include "common/file_io.h"
 #include "detector/onnx_export.h"
 #include "detector/onnx_proto.h"
-#include "eval/cli.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {
@@ -24,7 +25,7 @@ struct ExportOnnxArgs {
 
 void RunExportOnnx(const ExportOnnxArgs& args) {
   const std::string bytes = detector::ExportFfdOnnx(args.weights);
-  detector::WriteFileAtomically(args.out, bytes);
+  WriteFileAtomic(args.out, bytes);
   const detector::onnx::GraphInterface io = detector::onnx::ReadGraphInterface(bytes, args.out);
   std::printf("wrote %s (%zu bytes, opset 11, batch norm folded)\n", args.out.c_str(),
               bytes.size());

@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "eval/cli.h"
-#include "eval/coco_io.h"
-#include "eval/episode_adapter.h"
-#include "eval/output_paths.h"
-#include "eval/regress.h"
+#include "common/file_io.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/regress.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/episode_adapter.h"
 
 namespace ffd::eval {
 namespace {

@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "eval/cli.h"
-#include "eval/image_io.h"
-#include "eval/scene_arg.h"
+#include "eval/effects/image_io.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/scene_arg.h"
 #include "sim/renderer.h"
 #include "sim/vehicle.h"
 

@@ -17,12 +17,12 @@
 #include <fstream>
 #include <iostream>
 
-#include "eval/cli.h"
+#include "eval/tool/cli.h"
 #ifdef FFDTB_HAVE_OPENCV
-#include "eval/image_io.h"
+#include "eval/effects/image_io.h"
 #endif
-#include "eval/machine_info.h"
-#include "eval/packed_dataset.h"
+#include "common/machine_info.h"
+#include "eval/tool/packed_dataset.h"
 #include "scenes/coco.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"
@@ -163,7 +163,7 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
                 {"first_scene", args.first_scene},
                 {"views_per_scene", views},
                 {"spec", nlohmann::json::parse(scenes::SceneSpecToJson(spec))},
-                {"machine", Describe(CurrentMachine())},
+                {"machine", Describe(ToolMachine())},
                 {"segmentation", "uncompressed RLE, column-major (COCO)"},
                 {"bbox", "x y w h in pixel edges: the extent of the visible pixels"}});
   sim::RendererOptions options;

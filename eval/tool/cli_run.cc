@@ -1,15 +1,15 @@
-// ffdtb run: one scenario headless; resumable; writes the run's files (eval/run_outputs.h) and
-// prints a short summary table.
+// ffdtb run: one scenario headless; resumable; writes the run's files
+// (eval/experiment/run_outputs.h) and prints a short summary table.
 #include <cstdio>
 #include <memory>
 
-#include "eval/cli.h"
-#include "eval/cli_progress.h"
-#include "eval/episode_adapter.h"
-#include "eval/episode_summary.h"
-#include "eval/output_paths.h"
-#include "eval/run_outputs.h"
-#include "eval/scenario.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/run_outputs.h"
+#include "eval/experiment/scenario.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/cli_progress.h"
+#include "eval/tool/episode_adapter.h"
 
 namespace ffd::eval {
 namespace {

@@ -3,10 +3,10 @@
 // `ffdtb scene types` lists the registered types; `ffdtb scene spec --type farm` prints the default
 // spec as YAML.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
-#include "eval/cli.h"
+#include "common/file_io.h"
+#include "eval/tool/cli.h"
 #include "scenes/registry.h"
 
 namespace ffd::eval {
@@ -32,9 +32,9 @@ void Export(const SceneArgs& args) {
   namespace fs = std::filesystem;
   const scenes::SceneBundle bundle = scenes::Generate(SpecFromArgs(args), args.seed);
   fs::create_directories(args.out);
-  std::ofstream(fs::path(args.out) / "scene.xml", std::ios::binary) << bundle.mjcf;
+  WriteFileAtomic((fs::path(args.out) / "scene.xml").string(), bundle.mjcf);
   for (const auto& [name, bytes] : bundle.assets)
-    std::ofstream(fs::path(args.out) / name, std::ios::binary) << bytes;
+    WriteFileAtomic((fs::path(args.out) / name).string(), bytes);
   std::cout << "wrote    " << (fs::path(args.out) / "scene.xml").string() << " ("
             << bundle.info.fruit.size() << " fruit, " << bundle.info.structure.size()
             << " static shapes, " << bundle.assets.size() << " asset files)\n";

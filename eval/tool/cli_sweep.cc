@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <memory>
 
-#include "eval/cli.h"
-#include "eval/cli_progress.h"
-#include "eval/detector_sweep.h"
-#include "eval/episode_adapter.h"
-#include "eval/output_paths.h"
-#include "eval/slurm.h"
-#include "eval/sweep.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/slurm.h"
+#include "eval/experiment/sweep.h"
+#include "eval/tool/cli.h"
+#include "eval/tool/cli_progress.h"
+#include "eval/tool/detector_sweep.h"
+#include "eval/tool/episode_adapter.h"
 
 namespace ffd::eval {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "detector/config.h"
 #include "detector/train_command.h"
-#include "eval/cli.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 

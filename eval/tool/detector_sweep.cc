@@ -1,7 +1,7 @@
-// The detector-only sweep's run (eval/detector_sweep.h): one seed's scene rendered from a
+// The detector-only sweep's run (eval/tool/detector_sweep.h): one seed's scene rendered from a
 // render-dataset preset's viewpoints, labelled, perturbed by the sensor effects and shown to every
 // listed detector.
-#include "eval/detector_sweep.h"
+#include "eval/tool/detector_sweep.h"
 
 #include <opencv2/core.hpp>
 
@@ -10,8 +10,8 @@
 
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
-#include "eval/cli.h"
-#include "eval/label_boxes.h"
+#include "eval/runner/label_boxes.h"
+#include "eval/tool/cli.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"

@@ -1,5 +1,5 @@
-// Detector-only sweeps (eval/sweep.h, `detectors:`): the DetectorSetFn that renders one run's
-// evaluation images and scores every listed detector on them, without controller or physics.
+// Detector-only sweeps (eval/experiment/sweep.h, `detectors:`): the DetectorSetFn that renders one
+// run's evaluation images and scores every listed detector on them, without controller or physics.
 //
 // A run (point, seed) renders eval_set.views_per_scene views of the scene of the seed
 // (ResolvedScenario::SceneSeed; the scene spec after its file, overrides and the point's world
@@ -13,7 +13,7 @@
 // and the others go on.
 #pragma once
 
-#include "eval/sweep.h"
+#include "eval/experiment/sweep.h"
 
 namespace ffd::eval {
 

@@ -1,13 +1,13 @@
-#include "eval/episode_adapter.h"
+#include "eval/tool/episode_adapter.h"
 
 #include <cmath>
 #include <string>
 
 #include "controller/outcome.h"
-#include "eval/cli.h"
-#include "eval/episode.h"
-#include "eval/output_paths.h"
-#include "eval/scenario.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/scenario.h"
+#include "eval/runner/episode.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {

@@ -1,13 +1,13 @@
 // The one place where scenarios, sweeps and the regression gate get their episodes from: the
-// episode runner (eval/episode.h) wrapped as an EpisodeFn.
+// episode runner (eval/runner/episode.h) wrapped as an EpisodeFn.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <string>
 
-#include "eval/episode_record.h"
-#include "eval/scenario.h"
+#include "eval/experiment/episode_record.h"
+#include "eval/experiment/scenario.h"
 
 namespace ffd::eval {
 

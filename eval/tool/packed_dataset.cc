@@ -1,10 +1,12 @@
-#include "eval/packed_dataset.h"
+#include "eval/tool/packed_dataset.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "common/file_io.h"
 
 namespace ffd::eval {
 namespace {
@@ -72,10 +74,9 @@ void PackedDatasetWriter::Write(const std::string& path) const {
   }
   std::string text = header.dump();
   while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
-  const std::string tmp = path + ".tmp";
+  AtomicFile file(path);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("packed dataset: cannot write '" + tmp + "'");
+    std::ostream& out = file.stream();
     const std::uint64_t length = text.size();
     unsigned char le[8];
     for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(length >> (8 * i));
@@ -83,14 +84,8 @@ void PackedDatasetWriter::Write(const std::string& path) const {
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     for (const TensorBytes& t : tensors)
       out.write(static_cast<const char*>(t.data), static_cast<std::streamsize>(t.bytes));
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error("packed dataset: write failed for '" + tmp + "'");
-    }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("packed dataset: cannot rename '" + tmp + "' to '" + path + "'");
+  file.Commit();
 }
 
 PackedImages ReadPackedImages(const std::string& path) {

@@ -1,4 +1,4 @@
-#include "eval/scene_arg.h"
+#include "eval/tool/scene_arg.h"
 
 #include <filesystem>
 

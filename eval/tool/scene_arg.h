@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "eval/cli.h"
+#include "eval/tool/cli.h"
 #include "sim/world_model.h"
 #include "sim/world_state.h"
 #ifdef FFDTB_HAVE_SCENES

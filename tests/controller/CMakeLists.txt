@@ -21,6 +21,5 @@ ffdtb_add_gtest(controller_pick_test
   LABELS slow)
 
 # controller/ sees only what a real vehicle sees: no MuJoCo, no sim/ (ARCHITECTURE.md).
-add_test(NAME controller_includes_neither_mujoco_nor_sim
-         COMMAND sh -c "! grep -rnE '#include *[<\"](mujoco|sim/|scenes/|eval/)' '${PROJECT_SOURCE_DIR}/controller'")
-set_tests_properties(controller_includes_neither_mujoco_nor_sim PROPERTIES LABELS unit)
+ffdtb_add_include_boundary_test(controller_includes_neither_mujoco_nor_sim controller
+  "mujoco|sim/|scenes/|eval/")

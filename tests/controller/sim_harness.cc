@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "eval/vehicle_io.h"
+#include "eval/runner/vehicle_io.h"
 
 namespace ffd::controller::testing {
 namespace {

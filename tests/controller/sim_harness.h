@@ -1,6 +1,6 @@
 // The vehicle in MuJoCo as the controller sees it, for the controller's closed-loop tests: a model,
-// its state and the vehicle binding, with truth, sensors and commands through eval/vehicle_io.h
-// (the same code the episode runner uses).
+// its state and the vehicle binding, with truth, sensors and commands through
+// eval/runner/vehicle_io.h (the same code the episode runner uses).
 #pragma once
 
 #include <string>

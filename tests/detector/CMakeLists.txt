@@ -22,3 +22,9 @@ if(TARGET ffd_detector AND OpenCV_FOUND)
     LABELS unit)
   target_include_directories(onnx_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+
+# detector/ runs unchanged on a real vehicle: no MuJoCo, sim/, scenes/, controller/ or eval/.
+if(COMMAND ffdtb_add_include_boundary_test)  # not in the standalone (GPU machine) build
+  ffdtb_add_include_boundary_test(detector_includes_no_simulation detector
+    "mujoco|sim/|scenes/|controller/|eval/")
+endif()

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/file_io.h"
 #include "detector/model.h"
 #include "detector/onnx_detector.h"
 #include "detector/onnx_export.h"
@@ -264,7 +265,7 @@ TEST(OnnxExportTest, WritesAtomically) {
   for (const auto& entry : std::filesystem::directory_iterator(TempPath(""))) {
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   }
-  EXPECT_THROW(WriteFileAtomically(TempPath("no_such_dir/x.onnx"), "x"), std::runtime_error);
+  EXPECT_THROW(WriteFileAtomic(TempPath("no_such_dir/x.onnx"), "x"), std::runtime_error);
 }
 
 TEST(OnnxDetectorTest, FfdExportGivesFfdBoxes) {
@@ -316,7 +317,7 @@ TEST(OnnxDetectorTest, MissingTruncatedAndMisSizedFilesGiveClearErrors) {
       << error;
 
   const std::string good = TempPath("good.onnx");
-  WriteFileAtomically(good, bytes);
+  WriteFileAtomic(good, bytes);
   EXPECT_EQ(ErrorOf({"onnx", good, 0.5f, "input_width=320;input_height=256"}),
             "detector 'onnx': '" + good +
                 "' expects input 192x128 (W x H), config says input_width = 320, input_height = "

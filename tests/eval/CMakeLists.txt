@@ -1,69 +1,15 @@
-ffdtb_add_gtest(eval_cli_test
-  SOURCES cli_test.cc
-  LIBS ffd_eval
-  LABELS unit)
-target_compile_definitions(eval_cli_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
-add_dependencies(eval_cli_test ffdtb)
+# eval/'s suites, one folder per library (mirroring eval/), and the include boundaries between them.
+foreach(part metrics effects runner experiment tool)
+  add_subdirectory(${part})
+endforeach()
 
-ffdtb_add_gtest(eval_metrics_test
-  SOURCES coco_evaluator_test.cc coco_io_test.cc
-  LIBS ffd_eval
-  LABELS unit)
-
-# COCOeval transliterated to plain Python (pycocotools is not installable here) against the tool.
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND AND TARGET ffdtb)
-  add_test(NAME eval_cocoeval_reference
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cocoeval_reference.py
-                   $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/cocoeval_reference)
-  set_tests_properties(eval_cocoeval_reference PROPERTIES LABELS unit TIMEOUT 300)
-endif()
-
-if(TARGET ffd_detector_core AND TARGET ffd_scenes)
-  ffdtb_add_gtest(eval_packed_dataset_test
-    SOURCES packed_dataset_test.cc
-    LIBS ffd_eval ffd_detector_core nlohmann_json::nlohmann_json
-    LABELS render)
-  target_compile_definitions(eval_packed_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
-  add_dependencies(eval_packed_dataset_test ffdtb)
-endif()
-
-# Episode runner (issue 7): setup pieces (fast), then whole episodes (rendering, a minute each).
-if(TARGET ffd_vehicle_io AND TARGET ffd_scenes AND TARGET ffd_detector)
-  ffdtb_add_gtest(eval_episode_setup_test
-    SOURCES episode_setup_test.cc episode_video_test.cc
-    LIBS ffd_eval
-    LABELS unit)
-  ffdtb_add_gtest(eval_episode_test
-    SOURCES episode_test.cc
-    LIBS ffd_eval
-    LABELS render slow)
-endif()
-
-# Scenarios, sweeps and the regression gate (issue 8); fake_episode.cc is a plumbing fixture only.
-if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
-  ffdtb_add_gtest(eval_scenario_test
-    SOURCES scenario_test.cc sensor_effects_test.cc wind_test.cc stats_test.cc sweep_test.cc
-            regress_test.cc run_outputs_test.cc fake_episode.cc
-    LIBS ffd_eval
-    LABELS unit)
-  ffdtb_add_gtest(eval_detector_sweep_test SOURCES detector_sweep_test.cc LIBS ffd_eval LABELS unit)
-  ffdtb_add_gtest(eval_cli_scenario_test SOURCES cli_scenario_test.cc LABELS unit)
-  target_compile_definitions(eval_cli_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
-  add_dependencies(eval_cli_scenario_test ffdtb)
-  if(TARGET ffd_vehicle_io AND TARGET ffd_detector)
-    ffdtb_add_gtest(eval_episode_scenario_test
-      SOURCES episode_scenario_test.cc
-      LIBS ffd_eval
-      LABELS render slow)
-    target_compile_definitions(eval_episode_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
-    add_dependencies(eval_episode_scenario_test ffdtb)
-  endif()
-endif()
-
-# Detector-only sweeps rendered for real through the tool (issue 8): a few seconds of OSMesa.
-if(TARGET ffd_eval AND TARGET ffd_detector AND TARGET ffd_controller AND OpenCV_FOUND)
-  ffdtb_add_gtest(eval_cli_detector_sweep_test SOURCES cli_detector_sweep_test.cc LABELS render)
-  target_compile_definitions(eval_cli_detector_sweep_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
-  add_dependencies(eval_cli_detector_sweep_test ffdtb)
-endif()
+# The rows of ARCHITECTURE.md's table for eval/'s libraries: each sees only those below it, and
+# experiments never see the runner (they drive episodes through EpisodeFn).
+ffdtb_add_include_boundary_test(eval_metrics_includes_only_the_base eval/metrics
+  "eval/(effects|runner|experiment|tool)/|sim/|scenes/|detector/|controller/|mujoco")
+ffdtb_add_include_boundary_test(eval_effects_includes_neither_runner_nor_experiment eval/effects
+  "eval/(runner|experiment|tool)/|detector/|controller/")
+ffdtb_add_include_boundary_test(eval_runner_includes_no_experiment eval/runner
+  "eval/(experiment|tool)/")
+ffdtb_add_include_boundary_test(eval_experiment_includes_no_runner eval/experiment
+  "eval/(runner|tool)/")

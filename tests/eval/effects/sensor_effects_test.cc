@@ -1,4 +1,4 @@
-#include "eval/sensor_effects.h"
+#include "eval/effects/sensor_effects.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -1,8 +1,8 @@
-#include "tests/eval/fake_episode.h"
+#include "tests/eval/experiment/fake_episode.h"
 
 #include <algorithm>
 
-#include "eval/scenario.h"
+#include "eval/experiment/scenario.h"
 #include "scenes/rng.h"
 #include "scenes/seeds.h"
 

@@ -2,7 +2,7 @@
 // only. Its numbers mean nothing about the testbed and are never shipped as results.
 #pragma once
 
-#include "eval/episode_record.h"
+#include "eval/experiment/episode_record.h"
 
 namespace ffd::eval::testing {
 

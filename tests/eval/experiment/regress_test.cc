@@ -1,11 +1,11 @@
-#include "eval/regress.h"
+#include "eval/experiment/regress.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "eval/coco_io.h"
-#include "tests/eval/fake_episode.h"
+#include "common/file_io.h"
+#include "tests/eval/experiment/fake_episode.h"
 
 namespace ffd::eval {
 namespace {

@@ -1,13 +1,14 @@
-#include "eval/run_outputs.h"
+#include "eval/experiment/run_outputs.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "eval/coco_io.h"
-#include "eval/coco_summary.h"
-#include "eval/episode_summary.h"
-#include "tests/eval/fake_episode.h"
+#include "common/file_io.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/metrics/coco_summary.h"
+#include "tests/eval/experiment/fake_episode.h"
 
 namespace ffd::eval {
 namespace {

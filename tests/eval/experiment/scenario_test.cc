@@ -1,4 +1,4 @@
-#include "eval/scenario.h"
+#include "eval/experiment/scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "eval/coco_io.h"
-#include "eval/world_effects.h"
+#include "common/file_io.h"
+#include "eval/effects/world_effects.h"
 
 #ifdef FFDTB_HAVE_DETECTORS
 #include "detector/registry.h"

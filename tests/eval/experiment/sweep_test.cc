@@ -1,4 +1,4 @@
-#include "eval/sweep.h"
+#include "eval/experiment/sweep.h"
 
 #include <gtest/gtest.h>
 
@@ -7,11 +7,11 @@
 #include <fstream>
 #include <set>
 
-#include "eval/coco_io.h"
-#include "eval/output_paths.h"
-#include "eval/results_log.h"
-#include "eval/slurm.h"
-#include "tests/eval/fake_episode.h"
+#include "common/file_io.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
+#include "eval/experiment/slurm.h"
+#include "tests/eval/experiment/fake_episode.h"
 
 namespace ffd::eval {
 namespace {

@@ -12,8 +12,8 @@
 #include <cmath>
 #include <random>
 
-#include "eval/coco_evaluator.h"
-#include "eval/coco_summary.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_summary.h"
 
 namespace ffd::eval {
 namespace {

@@ -8,9 +8,10 @@
 #include <fstream>
 #include <random>
 
-#include "eval/cli.h"
-#include "eval/coco_io.h"
-#include "eval/pr_curves.h"
+#include "common/file_io.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/metrics/pr_curves.h"
+#include "eval/tool/cli.h"
 
 namespace ffd::eval {
 namespace {

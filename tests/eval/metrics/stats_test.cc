@@ -1,4 +1,4 @@
-#include "eval/stats.h"
+#include "eval/metrics/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "eval/episode.h"
-#include "eval/episode_setup.h"
+#include "eval/runner/episode.h"
+#include "eval/runner/episode_setup.h"
 #include "scenes/registry.h"
 
 namespace ffd::eval {

@@ -11,7 +11,7 @@
 #include <iostream>
 #include <vector>
 
-#include "eval/episode.h"
+#include "eval/runner/episode.h"
 
 namespace ffd::eval {
 namespace {

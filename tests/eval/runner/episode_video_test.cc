@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/episode_video.h"
+#include "eval/runner/episode_video.h"
 
 namespace ffd::eval {
 namespace {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <map>
 
-#include "tests/eval/run_tool.h"
-#include "tests/eval/sweep_test_util.h"
+#include "tests/eval/tool/run_tool.h"
+#include "tests/eval/tool/sweep_test_util.h"
 
 namespace ffd::eval {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "tests/eval/run_tool.h"
+#include "tests/eval/tool/run_tool.h"
 
 namespace {
 

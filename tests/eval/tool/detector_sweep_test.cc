@@ -1,14 +1,14 @@
-// Detector-only sweeps (eval/sweep.h, `detectors:`): the format's checks, and the runner and merge
-// with a fake DetectorSetFn (no rendering): rows per (point, detector), curves, shards, -j, resume.
-// The rendered path runs in cli_detector_sweep_test.cc.
+// Detector-only sweeps (eval/experiment/sweep.h, `detectors:`): the format's checks, and the runner
+// and merge with a fake DetectorSetFn (no rendering): rows per (point, detector), curves, shards,
+// -j, resume. The rendered path runs in cli_detector_sweep_test.cc.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "eval/coco_io.h"
-#include "eval/output_paths.h"
-#include "eval/sweep.h"
-#include "tests/eval/sweep_test_util.h"
+#include "common/file_io.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/sweep.h"
+#include "tests/eval/tool/sweep_test_util.h"
 
 namespace ffd::eval {
 namespace {

@@ -9,12 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "eval/coco_io.h"
-#include "eval/coco_summary.h"
-#include "eval/episode_adapter.h"
-#include "eval/run_outputs.h"
-#include "eval/scenario.h"
-#include "tests/eval/run_tool.h"
+#include "common/file_io.h"
+#include "eval/experiment/run_outputs.h"
+#include "eval/experiment/scenario.h"
+#include "eval/metrics/coco_io.h"
+#include "eval/metrics/coco_summary.h"
+#include "eval/tool/episode_adapter.h"
+#include "tests/eval/tool/run_tool.h"
 
 namespace ffd::eval {
 namespace {

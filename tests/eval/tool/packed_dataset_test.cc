@@ -10,7 +10,7 @@
 #include <string>
 
 #include "detector/dataset.h"
-#include "eval/packed_dataset.h"
+#include "eval/tool/packed_dataset.h"
 
 namespace ffd::eval {
 namespace {

@@ -1,0 +1,26 @@
+# common/: the base every module may use (ARCHITECTURE.md): atomic file writes, ParallelFor,
+# quantiles, asset lookup, the machine line benchmarks print, invariant checks, ConfigError and,
+# with yaml-cpp, the one YAML field visitor. It depends on the standard library only (plus
+# yaml-cpp and nlohmann_json for the visitor), so detector/'s core still builds on a machine that
+# has only LibTorch and CMake.
+if(NOT FFD_REPO_ROOT)
+  set(FFD_REPO_ROOT ${PROJECT_SOURCE_DIR})
+endif()
+add_library(ffd_common STATIC
+  assets.cc
+  file_io.cc
+  check.cc
+  machine_info.cc
+  parallel_for.cc
+  quantile.cc
+)
+target_include_directories(ffd_common PUBLIC ${FFD_REPO_ROOT})
+target_compile_definitions(ffd_common PRIVATE FFDTB_SOURCE_DIR="${FFD_REPO_ROOT}"
+                                              FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+find_package(Threads REQUIRED)
+target_link_libraries(ffd_common PUBLIC Threads::Threads PRIVATE ffdtb_warnings)
+if(yaml-cpp_FOUND AND nlohmann_json_FOUND)
+  target_sources(ffd_common PRIVATE config_fields.cc)
+  target_compile_definitions(ffd_common PUBLIC FFDTB_HAVE_CONFIG_FIELDS)
+  target_link_libraries(ffd_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json)
+endif()
