@@ -1,6 +1,6 @@
 // The vehicle as the controller knows it: mass properties, rotors, arm and camera. Defaults are the
 // nominal values of assets/vehicle/aerial_manipulator.xml; eval/ (and the controller's sim tests,
-// through eval/vehicle_io.h) fill it from the MJCF, and a test checks the two agree.
+// through eval/runner/vehicle_io.h) fill it from the MJCF, and a test checks the two agree.
 #pragma once
 
 #include <Eigen/Geometry>

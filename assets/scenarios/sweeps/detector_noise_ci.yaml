@@ -1,4 +1,4 @@
-# CI-sized detector-only sweep (tests/eval/cli_detector_sweep_test.cc, scripts/slurm_localhost.sh):
+# CI-sized detector-only sweep (tests/eval/tool/cli_detector_sweep_test.cc, scripts/slurm_localhost.sh):
 # the oracle and the colour baseline at no noise and at the strongest read noise, 2 scenes x 2 views.
 version: 1
 name: detector_noise_ci
