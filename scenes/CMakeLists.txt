@@ -19,6 +19,5 @@ add_library(ffd_scenes
   viewpoints.cc
 )
 target_include_directories(ffd_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(ffd_scenes PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ffd_scenes PUBLIC ffd_common ffd_sim Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE yaml-cpp
                                         ffdtb_warnings)
