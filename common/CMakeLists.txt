@@ -17,8 +17,9 @@ add_library(ffd_common STATIC
 target_include_directories(ffd_common PUBLIC ${FFD_REPO_ROOT})
 target_compile_definitions(ffd_common PRIVATE FFDTB_SOURCE_DIR="${FFD_REPO_ROOT}"
                                               FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-find_package(Threads REQUIRED)
-target_link_libraries(ffd_common PUBLIC Threads::Threads PRIVATE ffdtb_warnings)
+# std::thread needs no -pthread with glibc >= 2.34 (Debian 12); leaving it out keeps every
+# dependent's compile line, and so its ccache entries, as they were.
+target_link_libraries(ffd_common PRIVATE ffdtb_warnings)
 if(yaml-cpp_FOUND AND nlohmann_json_FOUND)
   target_sources(ffd_common PRIVATE config_fields.cc)
   target_compile_definitions(ffd_common PUBLIC FFDTB_HAVE_CONFIG_FIELDS)
