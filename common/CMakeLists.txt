@@ -22,6 +22,5 @@ target_compile_definitions(ffd_common PRIVATE FFDTB_SOURCE_DIR="${FFD_REPO_ROOT}
 target_link_libraries(ffd_common PRIVATE ffdtb_warnings)
 if(yaml-cpp_FOUND AND nlohmann_json_FOUND)
   target_sources(ffd_common PRIVATE config_fields.cc)
-  target_compile_definitions(ffd_common PUBLIC FFDTB_HAVE_CONFIG_FIELDS)
   target_link_libraries(ffd_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json)
 endif()
