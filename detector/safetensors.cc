@@ -112,9 +112,9 @@ void WriteSafetensors(const std::string& path, const TensorFile& file) {
   std::string text = header.Dump();
   while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
   const uint64_t n = text.size();
-  AtomicFile file(path);
+  AtomicFile out_file(path);
   {
-    std::ostream& out = file.stream();
+    std::ostream& out = out_file.stream();
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>((n >> (8 * i)) & 0xFF);
     out.write(reinterpret_cast<const char*>(len), 8);
@@ -124,7 +124,7 @@ void WriteSafetensors(const std::string& path, const TensorFile& file) {
                 static_cast<std::streamsize>(t.numel() * t.element_size()));
     }
   }
-  file.Commit();
+  out_file.Commit();
 }
 
 TensorFile ReadSafetensors(const std::string& path) {
