@@ -1,0 +1,59 @@
+// The ffdtb command-line tool: one list of subcommands (STYLE.md rule 4). Each subcommand adds
+// itself to the CLI11 app and runs from its callback; errors are exceptions that main() turns into
+// one line on stderr and a non-zero exit.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/assets.h"
+#include "common/machine_info.h"
+
+namespace ffd::eval {
+
+struct CommandEntry {
+  std::string name;
+  std::function<void(CLI::App& parent)> add;  // adds the subcommand (with its callback) to `parent`
+};
+
+// Every subcommand of this build, sorted by name.
+std::vector<CommandEntry> Commands();
+
+// Runs the tool; returns the process exit code.
+int RunCli(int argc, char** argv);
+
+// Subcommands, one per file (cli_<name>.cc).
+void AddRenderCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
+void AddEvalDetectionsCommand(CLI::App& app);
+// Benchmarks under `ffdtb bench`, one per file (bench_<name>.cc).
+void AddMetricsBench(CLI::App& bench);
+void AddSceneCommand(CLI::App& app);          // with scenes/
+void AddRenderDatasetCommand(CLI::App& app);  // with scenes/ (PNG output needs OpenCV)
+void AddDatasetStatsCommand(CLI::App& app);   // with scenes/ and OpenCV
+void AddTrainCommands(CLI::App& app);  // train, synthesize, predict: with detector/ (LibTorch)
+// With the Detector registry (ffd_detector: LibTorch and OpenCV dnn).
+void AddDetectCommand(CLI::App& app);
+void AddCocoFitCommand(CLI::App& app);  // any COCO folder to the detector's input size
+void AddExportOnnxCommand(CLI::App& app);
+void AddDetectorBench(CLI::App& bench);
+
+// Episode runner (issue 7): with scenes/, detector/, controller/ and OpenCV.
+void AddEpisodeCommand(CLI::App& app);
+
+// Scenarios, sweeps and the regression gate (issue 8), with scenes/, controller/ and OpenCV.
+void AddCheckCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
+void AddRegressCommand(CLI::App& app);
+
+// --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
+void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
+
+// The machine line every ffdtb benchmark prints: the base's CurrentMachine() with MuJoCo's version.
+MachineInfo ToolMachine();
+
+}  // namespace ffd::eval

@@ -1,0 +1,3 @@
+#include "eval/tool/cli.h"
+
+int main(int argc, char** argv) { return ffd::eval::RunCli(argc, argv); }
