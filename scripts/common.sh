@@ -1,5 +1,6 @@
 # Shared by run.sh and test.sh: configure and build one build folder with ccache.
 # Usage: source scripts/common.sh; ffdtb_build BUILD_DIR [extra cmake args...]
+# FFDTB_BUILD_TARGETS="a b" builds only those targets (and what they need); unset: everything.
 set -euo pipefail
 FFDTB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export CCACHE_BASEDIR="$FFDTB_ROOT"   # cache hits across clones in other folders (CI)
@@ -14,5 +15,7 @@ ffdtb_build() {
     echo "configure failed (log: $build_dir.configure.log)" >&2
     return 1
   }
-  cmake --build "$build_dir" -j "$(nproc)"
+  local targets=()
+  for t in ${FFDTB_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
+  cmake --build "$build_dir" -j "$(nproc)" "${targets[@]}"
 }

@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 source scripts/common.sh
-ffdtb_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# The main job runs only ffdtb: the test suites are left to test.sh.
+FFDTB_BUILD_TARGETS=ffdtb ffdtb_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 ./build/bin/ffdtb render --scene assets/scenes/demo.xml --out out/render
 if [ "$#" -eq 0 ]; then set -- -j 2; fi
 ./build/bin/ffdtb run "$@"
