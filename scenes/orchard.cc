@@ -18,7 +18,7 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr int kLeafCells = 8;            // leaf atlas: 8 x 8 leaf colours
-constexpr double kLeavesPerTree = 2400;  // at orchard.leaf_density 1
+constexpr double kLeavesPerTree = 1500;  // at orchard.leaf_density 1
 
 // Uniform direction on the unit sphere.
 Vector3d RandomDirection(Rng& rng) {
@@ -78,7 +78,11 @@ SceneSpec OrchardDefaultSpec() {
   spec.fruit.yellow_weight = 0.12;
   spec.fruit.green_weight = 0.08;
   spec.lighting.sun_intensity = 0.9;
-  spec.lighting.ambient = 0.4;
+  // Sky ambient through the headlight's ambient; the zenith skylight is a third light, priced
+  // against the render budget, so it is off here and drawn by domain randomisation.
+  spec.lighting.ambient = 0.45;
+  spec.lighting.sky_light = 0;
+  spec.orchard.background_rows = 1;
   spec.distractors.flowers_per_plant = 2;
   return spec;
 }
@@ -244,7 +248,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
       const Vector3d axis =
           Perpendicular(normal) * std::cos(leaf_rng.Uniform(0, M_PI)) +
           normal.cross(Perpendicular(normal)) * std::sin(leaf_rng.Uniform(0, M_PI));
-      const double length = leaf_rng.Uniform(0.06, 0.095);
+      const double length = leaf_rng.Uniform(0.065, 0.1);
       blades.AddLeafBlade(p, axis, normal, length, length * leaf_rng.Uniform(0.45, 0.58), 0.003,
                           static_cast<int>(leaf_rng.UniformInt(0, kLeafCells - 1)),
                           static_cast<int>(leaf_rng.UniformInt(0, kLeafCells - 1)), kLeafCells);
@@ -315,7 +319,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
                            o.canopy_radius * bg.Uniform(0.8, 1.1),
                            0.5 * o.canopy_height * bg.Uniform(0.85, 1.1));
       const Vector3d crown = base + Vector3d(0, 0, o.trunk_height + radii.z());
-      far_crowns.AddEllipsoid(crown, radii, 10, 6, 3);
+      far_crowns.AddEllipsoid(crown, radii, 8, 5, 3);
       far_trunks.AddRod(base, crown, 1.6 * o.trunk_radius);
     }
   }

@@ -79,7 +79,7 @@ void Visit(OrchardSpec& s, FieldVisitor& v) {
   v.Number("canopy_height", s.canopy_height, 0.3, 4, "m", "height of the canopy");
   v.Integer("branches", s.branches, 0, 16, "main branches per tree");
   v.Integer("fruit_per_tree", s.fruit_per_tree, 0, 200, "hanging fruit per tree (mean)");
-  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per tree = 2400 x this");
+  v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per tree = 1500 x this");
   v.Number("ground_size", s.ground_size, 5, 200, "m", "half extent of the grass plane");
   v.Integer("background_trees", s.background_trees, 0, 100, "far trees on the horizon");
   v.Integer("background_rows", s.background_rows, 0, 6,
