@@ -148,6 +148,9 @@ TEST(ShippedSuiteTest, CiSuiteLoads) {
   EXPECT_EQ(suite.name, "ci");
   EXPECT_GE(suite.scenarios.size(), 2u);
   for (const auto& s : suite.scenarios) EXPECT_LE(s.seeds.size(), 4u) << s.name << " is not short";
+  ASSERT_EQ(suite.datasets.size(), 1u);  // the shipped FFD on real photos
+  EXPECT_TRUE(fs::is_regular_file(suite.datasets[0].folder + "/annotations.json"));
+  EXPECT_TRUE(fs::is_regular_file(suite.datasets[0].weights));
 }
 
 }  // namespace
