@@ -25,8 +25,8 @@
 
 #include "common/file_io.h"
 #include "detector/detector.h"
-#include "eval/tool/cli.h"
 #include "eval/metrics/coco_io.h"
+#include "eval/tool/cli.h"
 #include "eval/tool/packed_dataset.h"
 
 namespace ffd::eval {
