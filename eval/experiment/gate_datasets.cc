@@ -18,6 +18,16 @@ std::string Value(double x) {
   return buf;
 }
 
+// A failing row for a dataset that only one side has.
+GateRow Missing(const std::string& name, const std::string& note) {
+  GateRow row;
+  row.scenario = name;
+  row.metric = "-";
+  row.failed = true;
+  row.note = note;
+  return row;
+}
+
 }  // namespace
 
 std::vector<GateDataset> LoadGateDatasets(const YAML::Node& suite_root, const std::string& path) {
@@ -69,12 +79,8 @@ void CompareDatasets(const DatasetScores& scores, const nlohmann::json& baseline
                                    : empty;
   for (const auto& [name, score] : scores) {
     if (!base.contains(name)) {
-      GateRow row;
-      row.scenario = name;
-      row.metric = "-";
-      row.failed = true;
-      row.note = "dataset not in the baseline (run with --update to add it)";
-      report->rows.push_back(row);
+      report->rows.push_back(
+          Missing(name, "dataset not in the baseline (run with --update to add it)"));
       continue;
     }
     for (const auto& [metric, cand] : {std::pair<const char*, double>{"AP", score.ap},
@@ -95,13 +101,8 @@ void CompareDatasets(const DatasetScores& scores, const nlohmann::json& baseline
   for (const auto& [name, entry] : base.items()) {
     bool present = false;
     for (const auto& s : scores) present = present || s.first == name;
-    if (present) continue;
-    GateRow row;
-    row.scenario = name;
-    row.metric = "-";
-    row.failed = true;
-    row.note = "dataset in the baseline but not in the suite";
-    report->rows.push_back(row);
+    if (!present)
+      report->rows.push_back(Missing(name, "dataset in the baseline but not in the suite"));
   }
   for (const GateRow& row : report->rows) report->failed = report->failed || row.failed;
 }
