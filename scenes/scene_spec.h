@@ -67,7 +67,7 @@ struct OrchardSpec {
   double canopy_height = 1.4;     // m, full height of the canopy ellipsoid
   int branches = 6;               // main branches per tree (capsules)
   int fruit_per_tree = 14;        // hanging fruit per tree (mean; +-25 % per tree)
-  double leaf_density = 1.0;      // leaves per tree = 2400 * leaf_density (occlusion)
+  double leaf_density = 1.0;      // leaves per tree = 1500 * leaf_density (occlusion)
   double ground_size = 30;        // m, half extent of the grass plane
   int background_trees = 12;      // cheap far trees (ellipsoids) on the horizon
   int background_rows = 2;        // fruitless rows of trees beyond the scene's rows, each side
