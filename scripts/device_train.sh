@@ -128,6 +128,15 @@ wait_all() {  # until every run wrote its weights, at most $1 seconds
   echo "wait_all: $left runs still training"
 }
 
+# COCO AP of run $1's weights on test set $2, files into folder $3, one summary line printed.
+score_run() {
+  local name=$1 t=$2 r=$3
+  ffd_train predict "$runs/$name/ffd.safetensors" "$data/$t/data.safetensors" "$r/${name}_$t.dt.json" device=cuda >/dev/null
+  ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$r/${name}_$t.dt.json" \
+    --out "$r/${name}_$t.eval.json" >"$r/${name}_$t.eval.txt"
+  printf '%-20s %-13s %s\n' "$name" "$t" "$(sed -n 4p "$r/${name}_$t.eval.txt")"
+}
+
 # Issue 14's crossings (docs/results.md, "Real photos"): on one GPU at once, for $BUDGET seconds each
 #   sim   renders only (both families, synthesis, sensor augmentation): the sim-to-real model
 #   real  real_apples/train only (no render, no synthesis): the real-to-sim model and the paper's
@@ -157,10 +166,7 @@ crossings() {
   wait $sim $real
   for name in sim real; do
     for t in tree_test harvest_test; do
-      ffd_train predict "$runs/$name/ffd.safetensors" "$data/$t/data.safetensors" "$r/${name}_$t.dt.json" device=cuda >/dev/null
-      ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$r/${name}_$t.dt.json" \
-        --out "$r/${name}_$t.eval.json" >"$r/${name}_$t.eval.txt"
-      printf '%-6s %-13s %s\n' "$name" "$t" "$(sed -n 4p "$r/${name}_$t.eval.txt")"
+      score_run "$name" "$t" "$r"
     done
     cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
     cp "$runs/$name.log" "$runs/$name/train_log.jsonl" "$r/" 2>/dev/null || true
@@ -191,10 +197,7 @@ finish() {
     local tests="tree_test harvest_test"
     [[ $name == abl_* || $name == tile* || $name == softmax ]] && tests="harvest_test"
     for t in $tests; do
-      ffd_train predict "$runs/$name/ffd.safetensors" "$data/$t/data.safetensors" "$r/${name}_$t.dt.json" device=cuda >/dev/null
-      ffdtb eval-detections --gt "$data/$t/annotations.json" --dt "$r/${name}_$t.dt.json" \
-        --out "$r/${name}_$t.eval.json" >"$r/${name}_$t.eval.txt"
-      printf '%-20s %-13s %s\n' "$name" "$t" "$(sed -n 4p "$r/${name}_$t.eval.txt")"
+      score_run "$name" "$t" "$r"
     done
     cp "$runs/$name/train_log.jsonl" "$r/${name}.train_log.jsonl"
     cp "$runs/$name.log" "$r/${name}.log"
