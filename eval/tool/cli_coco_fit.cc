@@ -101,9 +101,14 @@ void RunCocoFit(const CocoFitArgs& args) {
   if (!fs::is_regular_file(annotations))
     throw std::invalid_argument("coco-fit: " + annotations + " not found (expected a COCO folder)");
   const CocoGroundTruth gt = ReadCocoGroundTruth(annotations);
-  const fs::path out = fs::absolute(args.out).lexically_normal();
-  if (fs::equivalent(fs::absolute(in), fs::current_path()) || out == fs::absolute(in))
-    throw std::invalid_argument("coco-fit: --out must differ from the input folder");
+  const fs::path out = fs::weakly_canonical(fs::absolute(args.out));
+  // --overwrite deletes OUT: never the input, the working directory or a folder above it.
+  const fs::path cwd = fs::weakly_canonical(fs::current_path());
+  const auto [end, rest] = std::mismatch(out.begin(), out.end(), cwd.begin(), cwd.end());
+  if (out == fs::weakly_canonical(fs::absolute(in)) || end == out.end())
+    throw std::invalid_argument("coco-fit: --out '" + args.out +
+                                "' must differ from the input folder and must not be the working "
+                                "directory or one of its ancestors");
   if (fs::exists(out) && !args.overwrite)
     throw std::invalid_argument("coco-fit: " + out.string() +
                                 " exists (pass --overwrite to replace it)");

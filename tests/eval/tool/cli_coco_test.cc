@@ -81,6 +81,13 @@ TEST_F(CliCocoTest, TilesCoverThePhotoAtItsOwnScaleAndCropsMarkCutBoxesIgnore) {
   for (const GroundTruthBox& b : crop.annotations) ignored += b.ignore;
   // The centre window is y 32..288: the disc at y 20 (5..36) keeps 4 of 31 rows, below half.
   EXPECT_EQ(ignored, 1);
+  // Never writes over the input or the working directory, even with --overwrite.
+  r = RunTool("coco-fit " + P("photos") + " --out " + P("photos") + " --overwrite");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(fs::is_regular_file(P("photos/images/a.jpg")));
+  r = RunTool("coco-fit " + P("photos") + " --out . --overwrite");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("working directory"), std::string::npos) << r.output;
   // Refuses to overwrite without --overwrite, naming the folder.
   r = RunTool("coco-fit " + P("photos") + " --out " + P("crop") + " --fit crop");
   EXPECT_NE(r.exit_code, 0);
