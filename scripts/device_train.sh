@@ -25,13 +25,22 @@ mkdir -p "$data" "$runs"
 ffdtb() { LD_LIBRARY_PATH="$deps" __EGL_VENDOR_LIBRARY_FILENAMES="$egl" "$work/b/bin/ffdtb" "$@"; }
 ffd_train() { "$work/det/ffd_train" "$@"; }
 
-# name preset split images
+# name preset split images [first_scene]. The train sets render as four shards of 1000 images each
+# (scene ranges 250 apart, 8 or 10 views a scene: disjoint), one process each, so the 16 cores render
+# them at once; training reads the shards as one list.
 DATASETS=(
-  "tree_train tree train 4000" "harvest_train harvest train 4000"
   "tree_val tree val 100" "harvest_val harvest val 100"
   "tree_test tree test 300" "harvest_test harvest test 300"
   "harvest_small harvest train 150" "harvest_bases25 harvest train 25"
 )
+for k in 0 1 2 3; do
+  DATASETS+=("tree_train$k tree train 1000 $((k * 250))" "harvest_train$k harvest train 1000 $((k * 250))")
+done
+shards() {  # $1 family, $2 file (data or base): the four shards' files, comma separated
+  local k list=""
+  for k in 0 1 2 3; do list+="${list:+,}$data/${1}_train$k/$2.safetensors"; done
+  echo "$list"
+}
 
 # name key=value... (assets/models/ffd_train.cfg holds the recipe). Every run trains for the same
 # wall-clock budget; its iteration count is fixed after 30 iterations and logged (time_budget_s).
@@ -43,9 +52,9 @@ SMALL="train_data=$d/harvest_small/data.safetensors val_data=$d/harvest_val/data
 SS="synthesis_bases=$d/harvest_bases25/base.safetensors"
 NOAUG="augment_colour_p=0 mirror=false augment_rotate_deg=0 augment_translate_px=0 augment_scale=0"
 RUNS=(
-  "both $MAIN data_threads=5 train_data=$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors"
-  "tree $MAIN data_threads=3 train_data=$d/tree_train/data.safetensors val_data=$d/tree_val/data.safetensors synthesis_bases=$d/tree_train/base.safetensors"
-  "harvest $MAIN data_threads=3 train_data=$d/harvest_train/data.safetensors val_data=$d/harvest_val/data.safetensors synthesis_bases=$d/harvest_train/base.safetensors"
+  "both $MAIN data_threads=5 train_data=$(shards tree data),$(shards harvest data) val_data=$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors synthesis_bases=$(shards tree base),$(shards harvest base)"
+  "tree $MAIN data_threads=3 train_data=$(shards tree data) val_data=$d/tree_val/data.safetensors synthesis_bases=$(shards tree base)"
+  "harvest $MAIN data_threads=3 train_data=$(shards harvest data) val_data=$d/harvest_val/data.safetensors synthesis_bases=$(shards harvest base)"
   "abl_colour_scale $SMALL mirror=false augment_rotate_deg=0"
   "abl_mirror $SMALL augment_rotate_deg=0"
   "abl_rotate $SMALL"
@@ -70,12 +79,12 @@ build() {
 render() {
   local pids=()
   for spec in "${DATASETS[@]}"; do
-    read -r name preset split images <<<"$spec"
+    read -r name preset split images first <<<"$spec"
     [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $name "* ]] && continue
     [ -f "$data/$name/data.safetensors" ] && continue
     # shellcheck disable=SC2086
     ffdtb render-dataset --preset "$preset" --split "$split" --images "$images" --format packed \
-      --backend egl --out "$data/$name" --overwrite ${RENDER_ARGS:-} >"$data/$name.log" 2>&1 &
+      --first-scene "${first:-0}" --backend egl --out "$data/$name" --overwrite ${RENDER_ARGS:-} >"$data/$name.log" 2>&1 &
     pids+=($!)
   done
   for p in "${pids[@]}"; do wait "$p"; done
@@ -90,8 +99,8 @@ prepare() {
   build
   render
   ffd_train bench device=cuda | tee "$work/bench_train_step.txt"
-  ffd_train bench-data assets/models/ffd_train.cfg train_data="$data/harvest_train/data.safetensors" \
-    synthesis_bases="$data/harvest_train/base.safetensors" data_threads=5 threads=1 |
+  ffd_train bench-data assets/models/ffd_train.cfg train_data="$(shards harvest data)" \
+    synthesis_bases="$(shards harvest base)" data_threads=5 threads=1 |
     tee "$work/bench_data.txt"
 }
 
@@ -155,8 +164,8 @@ crossings() {
     python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors"
   # shellcheck disable=SC2086
   ffd_train train assets/models/ffd_train.cfg $CROSS_COMMON data_threads=7 out_dir="$runs/sim" \
-    train_data="$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors" \
-    synthesis_bases="$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors" \
+    train_data="$(shards tree data),$(shards harvest data)" \
+    synthesis_bases="$(shards tree base),$(shards harvest base)" \
     >"$runs/sim.log" 2>&1 &
   local sim=$!
   # shellcheck disable=SC2086
@@ -218,9 +227,9 @@ ship() {
   mkdir -p "$out"
   ffd_train train assets/models/ffd_train.cfg device=cuda threads=1 data_threads=15 batch_size=32 \
     val_every=100 checkpoint_every=100 max_iterations=7886 model.tile_size=16 out_dir="$r" \
-    train_data="$d/tree_train/data.safetensors,$d/harvest_train/data.safetensors" \
+    train_data="$(shards tree data),$(shards harvest data)" \
     val_data="$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors" \
-    synthesis_bases="$d/tree_train/base.safetensors,$d/harvest_train/base.safetensors" \
+    synthesis_bases="$(shards tree base),$(shards harvest base)" \
     >"$runs/both16.log" 2>&1
   for t in tree_test harvest_test; do
     ffd_train predict "$r/ffd.safetensors" "$data/$t/data.safetensors" "$out/both16_$t.dt.json" device=cuda >/dev/null
