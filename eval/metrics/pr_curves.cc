@@ -8,9 +8,9 @@
 #ifdef FFDTB_HAVE_OPENCV
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#endif
 
 #include "common/file_io.h"
-#endif
 
 namespace ffd::eval {
 
