@@ -11,6 +11,8 @@
 #   bash scripts/device_train.sh ship      the shipped model (assets/models/README.md), alone on the
 #                                          machine, with its test-set AP, into $OUT
 #   bash scripts/device_train.sh crossings the sim-only and real-only models of issue 14, into $OUT
+#                                          (crossings_start and crossings_finish split it over two
+#                                          device calls: the runs train in the background between)
 # The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
 # `ffdtb train` (device=cpu), only slower. Datasets, runs and logs live under $FFDTB_WORK.
 set -euo pipefail
@@ -157,32 +159,51 @@ score_run() {
 # assets/models/ffd_train.cfg; the real-photo AP is measured afterwards on the CPU with
 # `ffdtb detect` on assets/data/real_apples_val (JPEGs need OpenCV).
 CROSS_COMMON="device=cuda threads=1 batch_size=32 val_every=0 checkpoint_every=0 time_budget_s=$budget model.tile_size=16"
-crossings() {
-  local out="${OUT:-$work/out}" r="$work/results"
-  mkdir -p "$out" "$r"
+cross_launch() {  # name key=value...: one crossing run in the background, outliving the device call
+  local name=$1
+  shift
+  # shellcheck disable=SC2086
+  setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg $CROSS_COMMON \
+    out_dir="$runs/$name" "$@" >"$runs/$name.log" 2>&1 </dev/null &
+}
+# The real run starts at once (it needs no renders), the sim run once the renders are done.
+crossings_start() {
   [ -f "$data/real_train/data.safetensors" ] ||
     python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors"
-  # shellcheck disable=SC2086
-  ffd_train train assets/models/ffd_train.cfg $CROSS_COMMON data_threads=7 out_dir="$runs/sim" \
-    train_data="$(shards tree data),$(shards harvest data)" \
-    synthesis_bases="$(shards tree base),$(shards harvest base)" \
-    >"$runs/sim.log" 2>&1 &
-  local sim=$!
-  # shellcheck disable=SC2086
-  ffd_train train assets/models/ffd_train.cfg $CROSS_COMMON data_threads=7 synthesis_p=0 \
-    out_dir="$runs/real" train_data="$d/real_train/data.safetensors" >"$runs/real.log" 2>&1 &
-  local real=$!
-  wait $sim $real
+  cross_launch real data_threads=5 synthesis_p=0 train_data="$d/real_train/data.safetensors"
+  # Train shards domain-randomised, test sets as the scenes come (the shipped model's test sets);
+  # --ideal as this machine has no OpenCV for the camera look: the trainer's sensor augmentation
+  # stands in for it.
+  local k shards_list=""
+  for k in 0 1 2 3; do shards_list+=" tree_train$k harvest_train$k"; done
+  (ONLY="tree_test harvest_test" RENDER_ARGS="--ideal" render) &
+  local tests=$!
+  ONLY="$shards_list" RENDER_ARGS="--randomize --ideal" render
+  wait $tests
+  cross_launch sim data_threads=9 train_data="$(shards tree data),$(shards harvest data)" \
+    synthesis_bases="$(shards tree base),$(shards harvest base)"
+  echo "crossings: both runs training"
+}
+crossings_finish() {
+  local out="${OUT:-$work/out}" r="$work/results"
+  mkdir -p "$out" "$r"
+  while pgrep -f "device_train.sh crossings_start" >/dev/null ||
+    pgrep -f "out_dir=$runs/(sim|real)( |$)" >/dev/null; do sleep 5; done
   for name in sim real; do
+    [ -f "$runs/$name/ffd.safetensors" ] || { tail -5 "$runs/$name.log"; continue; }
     for t in tree_test harvest_test; do
       score_run "$name" "$t" "$r"
     done
     cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
-    cp "$runs/$name.log" "$runs/$name/train_log.jsonl" "$r/" 2>/dev/null || true
-    mv "$r/train_log.jsonl" "$r/${name}.train_log.jsonl" 2>/dev/null || true
+    tail -c 2000 "$runs/$name.log" >"$r/$name.log.tail"
+    cp "$runs/$name/train_log.jsonl" "$r/$name.train_log.jsonl" 2>/dev/null || true
   done
   tar -C "$work" -czf "$out/crossings.tgz" results
   ls -la "$out"
+}
+crossings() {
+  crossings_start
+  crossings_finish
 }
 
 # GPU inference speed of the shipped model (issue 6): LibTorch CUDA and PyTorch eager on the same
@@ -240,4 +261,4 @@ ship() {
   cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish}" "${@:2}"
