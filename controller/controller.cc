@@ -3,6 +3,9 @@
 #include "controller/centre_of_mass.h"
 
 namespace ffd::controller {
+namespace {
+constexpr double kHistory = 1.0;  // s of odometry kept: far more than any detector latency
+}  // namespace
 
 Controller::Controller(const VehicleParams& vehicle, const ControllerConfig& config,
                        const std::vector<StaticObstacle>& obstacles)
@@ -17,6 +20,9 @@ Controller::Controller(const VehicleParams& vehicle, const ControllerConfig& con
 Command Controller::Update(const Observation& obs) {
   // State: the odometry predicted over its latency with the IMU.
   state_ = flight_.Predict(obs.odometry, obs.imu);
+  odometry_history_.emplace_back(obs.time, obs.odometry);
+  while (odometry_history_.size() > 1 && odometry_history_.front().first < obs.time - kHistory)
+    odometry_history_.pop_front();
 
   // Perception: each new frame's detections to world points, then one tracker update per frame.
   if (obs.camera.valid() && obs.camera.time > last_frame_time_) {
@@ -25,7 +31,7 @@ Command Controller::Update(const Observation& obs) {
     for (const Detection& d : obs.detections) {
       if (d.score < config_.min_detection_score) continue;
       const LocalisedTarget t =
-          LocaliseDetection(d, obs.camera, obs.odometry, config_.localisation);
+          LocaliseDetection(d, obs.camera, OdometryAt(obs.camera.time), config_.localisation);
       if (t.ok()) measurements.push_back({t.p_world, t.depth, t.score});
     }
     tracker_.Update(obs.camera.time, measurements);
@@ -58,6 +64,14 @@ Command Controller::Update(const Observation& obs) {
   cmd.arm_targets = arm_.SagCompensated(m.arm_targets, m.payload_mass);
   cmd.gripper = m.gripper;
   return cmd;
+}
+
+const RigidState& Controller::OdometryAt(double time) const {
+  // The last estimate at or before `time` (frames are captured on a control tick); the oldest
+  // kept when `time` is older still.
+  for (auto it = odometry_history_.rbegin(); it != odometry_history_.rend(); ++it)
+    if (it->first <= time + 1e-9) return it->second;
+  return odometry_history_.front().second;
 }
 
 }  // namespace ffd::controller

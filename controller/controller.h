@@ -4,7 +4,9 @@
 // arm's centre of mass and the held fruit), and command the arm with servo sag compensated.
 #pragma once
 
+#include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "controller/arm_kinematics.h"
@@ -49,9 +51,15 @@ class Controller {
   ArmKinematics arm_;
   TargetTracker tracker_;
   Mission mission_;
+  // The odometry at `time` from the recent estimates: detections arrive after the detector's
+  // latency and are placed with the pose at their frame's capture, as a real vehicle buffers its
+  // own estimates for this.
+  const RigidState& OdometryAt(double time) const;
+
   RigidState state_;
   FlightOutput last_flight_;
   double last_frame_time_ = -1;
+  std::deque<std::pair<double, RigidState>> odometry_history_;  // (time, estimate), oldest first
 };
 
 }  // namespace ffd::controller

@@ -19,7 +19,8 @@ namespace ffd::controller {
   X(kStemNotBroken, "stem_not_broken") /* pull aborted above the force or time limit */    \
   X(kCollision, "collision")           /* an impact felt by the IMU */                     \
   X(kCrash, "crash")                   /* attitude or altitude out of the flyable range */ \
-  X(kTimeout, "timeout")               /* the attempt took longer than allowed */
+  X(kTimeout, "timeout")               /* the attempt took longer than allowed */          \
+  X(kKnockedOff, "knocked_off")        /* the stem broke before the fingers held the fruit */
 
 enum class Outcome {
 #define FFD_OUTCOME_ENUM(e, name) e,

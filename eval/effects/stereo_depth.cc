@@ -44,31 +44,76 @@ void CheckParams(const StereoDepthParams& p) {
 }
 
 // Unit-variance smooth noise: N(0, 1) on a grid of step `cell` px, bilinear in between, divided
-// by the interpolation's own standard deviation so that every pixel has variance 1.
+// by the interpolation's own standard deviation so that every pixel has variance 1. The weights
+// and their norm are separable, so they are computed once per column and per row.
 std::vector<float> SmoothField(int w, int h, double cell, scenes::Rng* rng) {
   const int gw = static_cast<int>(std::ceil(w / cell)) + 2;
   const int gh = static_cast<int>(std::ceil(h / cell)) + 2;
   std::vector<double> grid(static_cast<size_t>(gw) * gh);
   for (double& g : grid) g = rng->Normal();
+  struct Axis {
+    int i0;
+    double f, norm;
+  };
+  auto axis = [cell](int n) {
+    std::vector<Axis> a(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const double g = k / cell;
+      const int i0 = static_cast<int>(g);
+      const double f = g - i0;
+      a[static_cast<size_t>(k)] = {i0, f, 1.0 / std::sqrt((1 - f) * (1 - f) + f * f)};
+    }
+    return a;
+  };
+  const std::vector<Axis> ax = axis(w), ay = axis(h);
   std::vector<float> out(static_cast<size_t>(w) * h);
   for (int y = 0; y < h; ++y) {
-    const double gy = y / cell;
-    const int y0 = static_cast<int>(gy);
-    const double fy = gy - y0;
+    const Axis& v = ay[static_cast<size_t>(y)];
+    const double* r0 = grid.data() + static_cast<size_t>(v.i0) * gw;
+    const double* r1 = r0 + gw;
     for (int x = 0; x < w; ++x) {
-      const double gx = x / cell;
-      const int x0 = static_cast<int>(gx);
-      const double fx = gx - x0;
-      const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy,
-                   w11 = fx * fy;
-      const size_t i = static_cast<size_t>(y0) * gw + x0;
-      const double v =
-          w00 * grid[i] + w10 * grid[i + 1] + w01 * grid[i + gw] + w11 * grid[i + gw + 1];
+      const Axis& u = ax[static_cast<size_t>(x)];
+      const double top = (1 - u.f) * r0[u.i0] + u.f * r0[u.i0 + 1];
+      const double bottom = (1 - u.f) * r1[u.i0] + u.f * r1[u.i0 + 1];
       out[static_cast<size_t>(y) * w + x] =
-          static_cast<float>(v / std::sqrt(w00 * w00 + w10 * w10 + w01 * w01 + w11 * w11));
+          static_cast<float>(((1 - v.f) * top + v.f * bottom) * u.norm * v.norm);
     }
   }
   return out;
+}
+
+// Standard normal quantile, Acklam's rational approximation (relative error below 1.2e-9).
+double NormalQuantile(double p) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  const double lo = 0.02425;
+  if (p < lo || p > 1 - lo) {
+    const double q = std::sqrt(-2 * std::log(p < lo ? p : 1 - p));
+    const double x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+                     ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+    return p < lo ? x : -x;
+  }
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+}
+
+// 65536 standard-normal quantiles: one 16-bit draw picks a normal variate (tails cut at 4.3
+// sigma), so each pixel needs one generator call for its noise and both hole draws.
+const std::vector<float>& NormalTable() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(1 << 16);
+    for (size_t k = 0; k < t.size(); ++k)
+      t[k] = static_cast<float>(NormalQuantile((k + 0.5) / static_cast<double>(t.size())));
+    return t;
+  }();
+  return table;
 }
 
 // Pixels of row `row` that the right imager cannot see: x is hidden when a pixel right of it
@@ -127,16 +172,19 @@ std::vector<float> ApplyStereoDepth(const std::vector<float>& depth,
   const double fb_native = p.focal_px * p.baseline, fb_ours = fx_px * p.baseline;
 
   std::vector<float> out(n, 0.0f);
+  const std::vector<float>& normals = NormalTable();
   std::vector<char> hidden(static_cast<size_t>(width));
   for (int y = 0; y < height; ++y) {
     const float* row = depth.data() + static_cast<size_t>(y) * width;
     MarkShadow(row, width, fb_ours, &hidden);
     for (int x = 0; x < width; ++x) {
       const size_t i = static_cast<size_t>(y) * width + x;
-      // Draw every pixel's variates whether it is used or not, so that one pixel's fate never
-      // shifts another's noise.
-      const double white = rng.Normal();
-      const double u_edge = rng.Uniform01(), u_surface = rng.Uniform01();
+      // One draw per pixel, used or not, so that one pixel's fate never shifts another's noise:
+      // 16 bits pick the white noise, 24 bits each the edge and the surface chances.
+      const std::uint64_t bits = rng.Bits();
+      const double white = normals[bits >> 48];
+      const double u_edge = static_cast<double>((bits >> 24) & 0xFFFFFF) * 0x1.0p-24;
+      const double u_surface = static_cast<double>(bits & 0xFFFFFF) * 0x1.0p-24;
       const float z = row[x];
       if (!(z > 0) || z < p.min_range || z > p.max_range || hidden[x]) continue;
       if (u_edge < p.edge_hole_p && IsEdge(depth, width, height, x, y, p.edge_jump)) continue;

@@ -87,6 +87,52 @@ void Visit(OdometrySection& s, FieldVisitor& v) {
   v.Number("rate_noise", s.rate_noise, 0, 1, "rad/s", "gyro-rate white noise per axis");
 }
 
+void Visit(StereoDepthParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "the rendered depth as it is");
+  v.Number("baseline", s.baseline, 0.01, 0.5, "m", "stereo baseline");
+  v.Number("focal_px", s.focal_px, 50, 5000, "px", "native focal length of the imagers");
+  v.Number("subpixel_rms", s.subpixel_rms, 0, 2, "px", "disparity matching error");
+  v.Number("correlated_share", s.correlated_share, 0, 1, "", "share of it smooth in space");
+  v.Number("correlation_px", s.correlation_px, 1, 100, "px", "grid step of the smooth part");
+  v.Number("subpixel_step", s.subpixel_step, 0, 1, "px", "disparity quantisation; 0 = off");
+  v.Number("depth_unit", s.depth_unit, 0, 0.1, "m", "depth quantisation; 0 = off");
+  v.Number("min_range", s.min_range, 0, 2, "m", "nearer: no depth");
+  v.Number("max_range", s.max_range, 0.5, 100, "m", "farther: no depth");
+  v.Number("edge_jump", s.edge_jump, 0.001, 10, "", "relative depth jump that makes an edge");
+  v.Number("edge_hole_p", s.edge_hole_p, 0, 1, "", "chance an edge pixel has no depth");
+  v.Number("dark_luma", s.dark_luma, 0, 1, "", "luma below which a surface is dark");
+  v.Number("dark_hole_p", s.dark_hole_p, 0, 1, "", "chance a dark pixel has no depth");
+  v.Number("saturated_luma", s.saturated_luma, 0, 1, "", "luma above which a pixel is saturated");
+  v.Number("saturated_hole_p", s.saturated_hole_p, 0, 1, "", "chance a saturated pixel has none");
+}
+
+void Visit(DetectionLatencyParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "boxes reach the controller in their frame's own tick");
+  v.Number("inference", s.inference, 0, 1, "s", "detector time per frame on the vehicle");
+  v.Number("jitter", s.jitter, 0, 0.5, "s", "standard deviation of the inference time");
+  v.Number("transfer", s.transfer, 0, 0.5, "s", "frame to the detector and boxes back");
+}
+
+void Visit(ImuErrorParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "the simulator's exact IMU readings");
+  v.Number("gyro_noise_density", s.gyro_noise_density, 0, 0.1, "rad/s/sqrt(Hz)", "white noise");
+  v.Number("gyro_bias_sigma", s.gyro_bias_sigma, 0, 1, "rad/s", "initial bias per axis (std)");
+  v.Number("gyro_bias_walk", s.gyro_bias_walk, 0, 0.1, "rad/s^2/sqrt(Hz)", "bias random walk");
+  v.Number("accel_noise_density", s.accel_noise_density, 0, 1, "m/s^2/sqrt(Hz)", "white noise");
+  v.Number("accel_bias_sigma", s.accel_bias_sigma, 0, 5, "m/s^2", "initial bias per axis (std)");
+  v.Number("accel_bias_walk", s.accel_bias_walk, 0, 1, "m/s^3/sqrt(Hz)", "bias random walk");
+  v.Number("vibration_accel", s.vibration_accel, 0, 50, "m/s^2", "rotor vibration amplitude");
+  v.Number("vibration_gyro", s.vibration_gyro, 0, 5, "rad/s", "rotor vibration amplitude");
+  v.Number("vibration_hz", s.vibration_hz, 1, 1000, "Hz", "rotor vibration frequency");
+}
+
+void Visit(SensingSection& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "every part below ideal (perfect depth, no latency, exact IMU)");
+  v.Section("depth", "", [&](FieldVisitor& c) { Visit(s.depth, c); });
+  v.Section("latency", "", [&](FieldVisitor& c) { Visit(s.latency, c); });
+  v.Section("imu", "", [&](FieldVisitor& c) { Visit(s.imu, c); });
+}
+
 void Visit(WindParams& s, FieldVisitor& v) {
   v.Number("mean_speed", s.mean_speed, 0, 20, "m/s", "steady wind speed");
   v.Number("direction_deg", s.direction_deg, -360, 360, "deg",
@@ -198,6 +244,7 @@ void VisitScenario(Scenario& s, FieldVisitor& v) {
   v.Section("detector", "", [&](FieldVisitor& c) { Visit(s.detector, c); });
   v.Section("sensor", "", [&](FieldVisitor& c) { Visit(s.sensor, c); });
   v.Section("odometry", "", [&](FieldVisitor& c) { Visit(s.odometry, c); });
+  v.Section("sensing", "", [&](FieldVisitor& c) { Visit(s.sensing, c); });
   v.Section("wind", "", [&](FieldVisitor& c) { Visit(s.wind, c); });
   v.Section("controller", "", [&](FieldVisitor& c) { Visit(s.controller, c); });
   v.Section("task", "", [&](FieldVisitor& c) { Visit(s.task, c); });

@@ -12,7 +12,10 @@
 #include <vector>
 
 #include "common/config_fields.h"
+#include "eval/effects/detection_latency.h"
+#include "eval/effects/imu_model.h"
 #include "eval/effects/sensor_effects.h"
+#include "eval/effects/stereo_depth.h"
 #include "eval/effects/wind.h"
 #include "eval/effects/world_effects.h"
 #include "scenes/scene_spec.h"
@@ -53,6 +56,15 @@ struct OdometrySection {
   double rate_noise = 0.005;      // rad/s
 };
 
+// Realistic sensing (docs/sensing.md), on by default: `ideal: true` switches every part to ideal,
+// and each part has its own `ideal` too.
+struct SensingSection {
+  bool ideal = false;
+  StereoDepthParams depth;
+  DetectionLatencyParams latency;
+  ImuErrorParams imu;
+};
+
 // The few controller::MissionParams a scenario may change.
 struct ControllerSection {
   double approach_speed = 0.25;   // m/s, servo_speed
@@ -90,6 +102,7 @@ struct Scenario {
   DetectorSection detector;
   SensorEffectParams sensor;
   OdometrySection odometry;
+  SensingSection sensing;
   WindParams wind;
   ControllerSection controller;
   TaskSection task;

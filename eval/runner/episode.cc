@@ -136,6 +136,26 @@ void PerturbFrame(const SensorEffectParams& params, const CameraMotion& motion, 
   out.copyTo(rgb);
 }
 
+// The IMU's reading of the simulator's exact one through its error model.
+controller::ImuSample MeasureImu(ImuErrorModel* model, double t, const controller::ImuSample& exact,
+                                 double dt) {
+  ImuReading truth;
+  truth.gyro = exact.gyro;
+  truth.accel = exact.accel;
+  const ImuReading r = model->Apply(t, truth, dt);
+  controller::ImuSample out;
+  out.gyro = r.gyro;
+  out.accel = r.accel;
+  return out;
+}
+
+// A frame the detector took, on its way to the controller: the boxes and the depth they go with.
+struct DetectedFrame {
+  std::vector<float> depth;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::vector<controller::Detection> detections;
+};
+
 std::vector<controller::Detection> ToController(const std::vector<detector::Detection>& in) {
   std::vector<controller::Detection> out;
   out.reserve(in.size());
@@ -210,6 +230,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   result.detector = detector->name();
   result.detector_uses_ground_truth = detector->uses_ground_truth();
   WindProcess wind(config.wind, config.seed);
+  ImuErrorModel imu(config.imu, scenes::DeriveSeed(config.seed, "imu_errors"));
+  DetectionLatency<DetectedFrame> delivery(config.detection_latency,
+                                           scenes::DeriveSeed(config.seed, "detection_latency"));
+  DetectedFrame delivered;  // what the controller got last (obs.camera points into it)
 
   sim::RendererOptions render_options;
   render_options.backend = config.backend;
@@ -267,7 +291,7 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       StageTimer timer(&st.control);
       obs.time = t;
       obs.odometry = odometry.Apply(t, ReadTruth(vehicle, state));
-      obs.imu = ReadImu(vehicle, state);
+      obs.imu = MeasureImu(&imu, t, ReadImu(vehicle, state), dt);
       obs.arm_angles = ReadArm(vehicle, state);
       obs.gripper = ReadGripper(vehicle, state);
     }
@@ -286,24 +310,33 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       }
       {
         StageTimer timer(&st.effects);
+        frame.depth = ApplyStereoDepth(
+            frame.depth, frame.rgb, frame.width(), frame.height(), frame.intrinsics.fx,
+            config.depth,
+            scenes::DeriveSeed(config.seed, "stereo_depth", static_cast<uint64_t>(result.frames)));
         PerturbFrame(
             config.sensor, OnboardCameraMotion(vehicle, state, frame, 1.0 / config.camera_hz),
             scenes::DeriveSeed(config.seed, "sensor_noise", static_cast<uint64_t>(result.frames)),
             &frame);
       }
       if (callbacks && callbacks->frame) callbacks->frame(frame);
-      {
+      // A frame the detector is still too busy for is dropped: no boxes, no AP, no log line.
+      const bool detect = delivery.Accepts(t);
+      if (detect) {
         StageTimer timer(&st.detect);
         if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
         detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
         frame_detections = ToController(detections);
+        delivery.Push(t, {frame.depth, frame.intrinsics.K(), frame_detections});
       }
-      if (evaluate)
+      if (detect && evaluate)
         result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
-      latency_sum += detector->last_latency_ms();
-      result.detector_latency_max_ms =
-          std::max(result.detector_latency_max_ms, detector->last_latency_ms());
-      {
+      if (detect) {
+        latency_sum += detector->last_latency_ms();
+        result.detector_latency_max_ms =
+            std::max(result.detector_latency_max_ms, detector->last_latency_ms());
+      }
+      if (detect) {
         StageTimer timer(&st.log);
         log.Frame(result.frames, t, detections, label ? &truth : nullptr,
                   detector->last_latency_ms(),
@@ -327,15 +360,19 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
                 << controller.mission().attempts().size() << "  " << result.detector;
         video->Add(chase, frame, detections, label ? &truth : nullptr, caption.str());
       }
-      obs.camera.time = t;
+      ++result.frames;
+    }
+    // Detections that reached the controller by now, with the depth and capture time of their
+    // frame (the controller places them with its pose at capture).
+    double capture_time = 0;
+    if (delivery.Pop(t, &capture_time, &delivered)) {
+      obs.camera.time = capture_time;
       obs.camera.width = frame.width();
       obs.camera.height = frame.height();
-      obs.camera.depth = frame.depth.data();
-      obs.camera.rgb = frame.rgb.data();
-      obs.camera.K = frame.intrinsics.K();
+      obs.camera.depth = delivered.depth.data();
+      obs.camera.K = delivered.K;
       obs.camera.T_body_camera = params.T_body_camera;
-      obs.detections = frame_detections;
-      ++result.frames;
+      obs.detections = delivered.detections;
     }
     {
       StageTimer timer(&st.control);
@@ -428,7 +465,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   result.sim_time = state.time();
   result.physics_steps = step;
   result.wall_time = Since(loop_start);
-  result.detector_latency_ms = result.frames > 0 ? latency_sum / result.frames : 0;
+  result.frames_dropped = static_cast<int>(delivery.dropped());
+  const int detected = result.frames - result.frames_dropped;
+  result.detector_latency_ms = detected > 0 ? latency_sum / detected : 0;
+  result.detection_delay_ms = 1000 * delivery.mean_latency();
   for (const AttemptRecord& a : result.attempts) {
     result.successes += a.success;
     result.picked += a.picked;

@@ -19,7 +19,10 @@
 #include "controller/odometry_error_model.h"
 #include "controller/outcome.h"
 #include "detector/registry.h"
+#include "eval/effects/detection_latency.h"
+#include "eval/effects/imu_model.h"
 #include "eval/effects/sensor_effects.h"
+#include "eval/effects/stereo_depth.h"
 #include "eval/effects/wind.h"
 #include "eval/metrics/detection_types.h"
 #include "scenes/scene_spec.h"
@@ -64,6 +67,13 @@ struct EpisodeConfig {
   // video and the logs get the same perturbed frame; depth is not perturbed). Noise is seeded from
   // `seed` and the frame index; motion blur follows the onboard camera's velocity at the frame.
   SensorEffectParams sensor;
+  // Realistic sensing, each part with its own `ideal` switch (docs/sensing.md): the depth the
+  // controller gets is a D435-like stereo measurement of the rendered depth; the IMU reads
+  // through a MEMS noise, bias and vibration model; detections reach the controller after the
+  // detector's latency, and frames the busy detector cannot take are dropped. Seeded from `seed`.
+  StereoDepthParams depth;
+  ImuErrorParams imu;
+  DetectionLatencyParams detection_latency;
   // Wind: its drag force on the vehicle body (xfrc_applied at the body's centre of mass, world),
   // updated every physics step; the gust process is seeded from `seed`.
   WindParams wind;
@@ -97,7 +107,8 @@ struct EpisodeConfig {
 // One grasp attempt: the mission's own verdict and eval's judgement from sim truth.
 struct AttemptRecord {
   int index = 0;  // 0, 1, ... in the order attempts ended
-  controller::Outcome outcome = controller::Outcome::kTimeout;  // the mission's verdict
+  // The mission's verdict, or knocked_off where the judge saw the stem break before any hold.
+  controller::Outcome outcome = controller::Outcome::kTimeout;
   int track_id = -1;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, world, the tracked target when chosen
   double start_time = 0, end_time = 0;               // s, sim time
@@ -107,9 +118,14 @@ struct AttemptRecord {
   bool fruit_pickable = false;  // a free body on a stem (static fruit cannot be picked)
   bool stem_released = false;   // its stem weld broke during the episode
   bool picked = false;          // detached and held between both pads for >= 2 s
-  bool in_bin = false;          // at rest inside the bin's volume at the end of the episode
+  bool held = false;            // a hold between both pads began during this attempt
+  // Truth: its stem broke during the attempt before any hold began (brushed off the stem); the
+  // outcome is then knocked_off, whatever the mission made of it (often lost_track).
+  bool knocked_off = false;
+  bool in_bin = false;  // at rest inside the bin's volume at the end of the episode
   Eigen::Vector3d fruit_end = Eigen::Vector3d::Zero();  // m, world, that fruit at the end
-  bool success = false;  // truth: stem released and the fruit at rest in the bin
+  // Truth: held by both pads in this attempt, stem released, and the fruit at rest in the bin.
+  bool success = false;
 };
 
 // Wall-clock seconds per stage of the loop.
@@ -160,6 +176,8 @@ struct EpisodeResult {
   std::vector<FrameRecord> evaluated_frames;
   double detector_latency_ms = 0;  // mean of Detector::last_latency_ms over frames
   double detector_latency_max_ms = 0;
+  int frames_dropped = 0;         // camera frames the busy detector could not take
+  double detection_delay_ms = 0;  // mean capture-to-controller delay of the detections
   // Real-time factor of the stage: sim_time / stage wall time (> 1: faster than real time).
   double RealTimeFactor(double stage_seconds) const;
 };

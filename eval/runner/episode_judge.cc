@@ -133,14 +133,22 @@ std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state) con
     if (r.fruit < 0) continue;
     const FruitTruth& ft = fruit_[r.fruit];
     r.stem_released = ft.weld >= 0 && state.welds()[ft.weld].released;
-    for (const auto& [from, to] : ft.holds) {  // a hold that began during this attempt
-      if (from >= r.start_time && from <= r.end_time && to - from >= kPickedHold) r.picked = true;
+    double first_hold = -1;  // the first hold that began during this attempt
+    for (const auto& [from, to] : ft.holds) {
+      if (from < r.start_time || from > r.end_time) continue;
+      if (first_hold < 0) first_hold = from;
+      if (to - from >= kPickedHold) r.picked = true;
     }
+    r.held = first_hold >= 0;
+    const double released_at = ft.weld >= 0 ? state.welds()[ft.weld].release_time : -1;
+    r.knocked_off = r.stem_released && released_at >= r.start_time && released_at <= r.end_time &&
+                    (!r.held || released_at < first_hold);
+    if (r.knocked_off) r.outcome = controller::Outcome::kKnockedOff;
     const mjData* d = state.mj_data();
     r.fruit_end =
         ft.body >= 0 ? Eigen::Vector3d(d->xpos + 3 * ft.body) : info_.fruit[r.fruit].position;
     r.in_bin = last_on_fruit[r.fruit] == r.index && InBin(state, r.fruit);
-    r.success = r.stem_released && r.in_bin;
+    r.success = r.held && r.stem_released && r.in_bin;
   }
   return out;
 }

@@ -34,6 +34,8 @@ nlohmann::json AttemptToJson(const AttemptRecord& a) {
       {"target_error", Rounded(a.target_error, 1e4)},
       {"fruit_pickable", a.fruit_pickable},
       {"stem_released", a.stem_released},
+      {"held", a.held},
+      {"knocked_off", a.knocked_off},
       {"picked", a.picked},
       {"in_bin", a.in_bin},
       {"fruit_end", {Rounded(a.fruit_end.x()), Rounded(a.fruit_end.y()), Rounded(a.fruit_end.z())}},
@@ -81,6 +83,8 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
           {"frames", r.frames},
           {"detector_latency_ms",
            {{"mean", Rounded(r.detector_latency_ms)}, {"max", Rounded(r.detector_latency_max_ms)}}},
+          {"detection_delay_ms", Rounded(r.detection_delay_ms)},
+          {"frames_dropped", r.frames_dropped},
           {"stages", stages}};
 }
 

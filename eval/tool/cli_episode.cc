@@ -21,6 +21,7 @@ struct EpisodeArgs {
   EpisodeConfig config;
   std::vector<std::uint64_t> seeds = {0};
   bool quiet = false;
+  bool ideal_sensing = false;
 };
 
 void PrintEpisode(const EpisodeResult& r) {
@@ -49,6 +50,10 @@ void PrintEpisode(const EpisodeResult& r) {
       r.frames, r.sim_time > 0 ? r.frames / r.sim_time : 0.0, r.physics_steps, r.detector.c_str(),
       r.detector_latency_ms, r.detector_latency_max_ms, r.health.unstable_steps,
       r.health.bad_state_steps, r.health.contact_overflow);
+  std::printf(
+      "sensing: detections reach the controller %.1f ms after capture; %d frames dropped "
+      "(detector busy)\n",
+      r.detection_delay_ms, r.frames_dropped);
   for (const std::string& v : r.attachment_violations) std::printf("ATTACHMENT: %s\n", v.c_str());
 }
 
@@ -145,7 +150,15 @@ void AddEpisodeCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", args->quiet, "No progress line");
-  cmd->callback([args] { RunEpisodes(*args); });
+  cmd->add_flag("--ideal-sensing", args->ideal_sensing,
+                "Perfect depth, no detection latency, an exact IMU (realistic by default: "
+                "docs/sensing.md)");
+  cmd->callback([args] {
+    if (args->ideal_sensing)
+      args->config.depth.ideal = args->config.detection_latency.ideal = args->config.imu.ideal =
+          true;
+    RunEpisodes(*args);
+  });
 }
 
 }  // namespace ffd::eval

@@ -38,6 +38,10 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.controller.attempt_timeout = s.controller.attempt_timeout;
   c.controller.min_track_score = s.controller.min_track_score;
   c.sensor = s.sensor;
+  c.depth = s.sensing.depth;
+  c.detection_latency = s.sensing.latency;
+  c.imu = s.sensing.imu;
+  if (s.sensing.ideal) c.depth.ideal = c.detection_latency.ideal = c.imu.ideal = true;
   c.wind = s.wind;
   c.targets = static_cast<int>(s.task.target_fruit);
   c.time_limit = s.task.time_limit;

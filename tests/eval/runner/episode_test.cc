@@ -67,11 +67,13 @@ TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   // 17-18 mm from it in the median, up to 52 mm).
   EXPECT_LT(a.target_error, 0.05) << "the tracked fruit is the one judged";
   EXPECT_TRUE(a.stem_released);
+  EXPECT_TRUE(a.held) << "a hold by both pads began in this attempt";
+  EXPECT_FALSE(a.knocked_off);
   EXPECT_TRUE(a.picked) << "detached and held between both pads for 2 s";
   EXPECT_TRUE(a.success) << "at rest inside the bin";
   // 30 Hz exactly: one frame per 1/30 s of simulated time.
   EXPECT_NEAR(r.frames, r.sim_time * 30, 1.0);
-  EXPECT_EQ(CountLines(c.out_dir + "/frames.jsonl"), r.frames);
+  EXPECT_EQ(CountLines(c.out_dir + "/frames.jsonl"), r.frames - r.frames_dropped);
   EXPECT_EQ(CountLines(c.out_dir + "/attempts.jsonl"), 1);
   EXPECT_TRUE(std::filesystem::exists(c.out_dir + "/episode.json"));
   std::filesystem::remove_all(c.out_dir);
@@ -132,6 +134,49 @@ TEST(EpisodeTest, SensorEffectsChangeTheDetectorInputDeterministically) {
   for (size_t k = 0; k < clean.rgb[0].size(); ++k)
     sum += std::abs(int{noisy.rgb[0][k]} - int{clean.rgb[0][k]});
   EXPECT_GT(sum / clean.rgb[0].size(), 2.0);
+}
+
+TEST(EpisodeTest, RealisticSensingMeasuresDepthAndDelaysDetections) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 1.0;  // 30 frames
+  c.depth.ideal = c.detection_latency.ideal = c.imu.ideal = true;
+  const SeenFrames ideal = RunAndWatch(c);
+  const EpisodeResult ideal_result = RunEpisode(c);
+  EXPECT_EQ(ideal_result.detection_delay_ms, 0.0);
+  EXPECT_EQ(ideal_result.frames_dropped, 0);
+
+  c.depth = StereoDepthParams{};
+  c.detection_latency = DetectionLatencyParams{};
+  c.imu = ImuErrorParams{};
+  const SeenFrames real = RunAndWatch(c);
+  ASSERT_EQ(real.depth.size(), ideal.depth.size());
+  // The measured depth errs around the rendered one by about z^2 sigma_d / (f B), and has holes.
+  double sum2 = 0, sigma2 = 0;
+  int both = 0, holes = 0, hits = 0;
+  for (size_t k = 0; k < ideal.depth[0].size(); ++k) {
+    const float z = ideal.depth[0][k], m = real.depth[0][k];
+    if (z <= 0) continue;
+    ++hits;
+    if (m == 0) {
+      ++holes;
+      continue;
+    }
+    if (std::abs(m - z) > 0.2f) continue;  // an edge pixel: depth of the other side
+    sum2 += (m - z) * (m - z);
+    sigma2 += std::pow(StereoDepthSigma(c.depth, z), 2);
+    ++both;
+  }
+  ASSERT_GT(both, 1000);
+  EXPECT_NEAR(std::sqrt(sum2 / both), std::sqrt(sigma2 / both), 0.3 * std::sqrt(sigma2 / both));
+  EXPECT_GT(holes, 0);
+  EXPECT_LT(holes, hits / 2);
+
+  const EpisodeResult r = RunEpisode(c);
+  EXPECT_EQ(r.frames_dropped, 0) << "a 10 ms detector keeps up with 30 Hz";
+  EXPECT_NEAR(r.detection_delay_ms, 14.0, 1.5);
+  c.detection_latency.inference = 0.050;  // slower than the camera: every other frame dropped
+  const EpisodeResult slow = RunEpisode(c);
+  EXPECT_NEAR(slow.frames_dropped, slow.frames / 2.0, 2.0);
 }
 
 TEST(EpisodeTest, VehicleStartOffsetMovesTheFirstFrame) {
