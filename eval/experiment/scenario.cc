@@ -126,11 +126,37 @@ void Visit(ImuErrorParams& s, FieldVisitor& v) {
   v.Number("vibration_hz", s.vibration_hz, 1, 1000, "Hz", "rotor vibration frequency");
 }
 
+void Visit(CalibrationErrorParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "the controller knows the true camera");
+  v.Number("focal_rel_sigma", s.focal_rel_sigma, 0, 0.1, "", "focal length error (relative std)");
+  v.Number("principal_px_sigma", s.principal_px_sigma, 0, 20, "px", "principal point error (std)");
+  v.Number("mount_angle_sigma", s.mount_angle_sigma, 0, 0.2, "rad", "camera mount angle error");
+  v.Number("mount_offset_sigma", s.mount_offset_sigma, 0, 0.1, "m", "camera mount offset error");
+}
+
+void Visit(RotorModelParams& s, FieldVisitor& v) {
+  v.Boolean("ideal", s.ideal, "every rotor delivers its command exactly");
+  v.Number("thrust_spread", s.thrust_spread, 0, 0.29, "", "per-rotor efficiency (relative std)");
+  v.Number("cell_full", s.cell_full, 1, 10, "V", "cell voltage when full");
+  v.Number("cell_empty", s.cell_empty, 1, 10, "V", "cell voltage at the end of the usable range");
+  int64_t cells = s.cells;
+  v.Integer("cells", cells, 1, 24, "cells in series");
+  s.cells = static_cast<int>(cells);
+  v.Number("capacity_ah", s.capacity_ah, 0.1, 100, "A h", "battery capacity");
+  v.Number("internal_resistance", s.internal_resistance, 0, 1, "Ohm", "pack resistance (sag)");
+  v.Number("start_charge", s.start_charge, 0.05, 1, "", "state of charge at take-off");
+  v.Number("specific_thrust", s.specific_thrust, 0.01, 1, "N/W", "thrust per electric watt");
+}
+
 void Visit(SensingSection& s, FieldVisitor& v) {
-  v.Boolean("ideal", s.ideal, "every part below ideal (perfect depth, no latency, exact IMU)");
+  v.Boolean("ideal", s.ideal,
+            "every part below ideal (perfect depth, no latency, exact IMU, true calibration, "
+            "ideal rotors)");
   v.Section("depth", "", [&](FieldVisitor& c) { Visit(s.depth, c); });
   v.Section("latency", "", [&](FieldVisitor& c) { Visit(s.latency, c); });
   v.Section("imu", "", [&](FieldVisitor& c) { Visit(s.imu, c); });
+  v.Section("calibration", "", [&](FieldVisitor& c) { Visit(s.calibration, c); });
+  v.Section("rotors", "", [&](FieldVisitor& c) { Visit(s.rotors, c); });
 }
 
 void Visit(WindParams& s, FieldVisitor& v) {

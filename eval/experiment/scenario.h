@@ -12,8 +12,10 @@
 #include <vector>
 
 #include "common/config_fields.h"
+#include "eval/effects/calibration_error.h"
 #include "eval/effects/detection_latency.h"
 #include "eval/effects/imu_model.h"
+#include "eval/effects/rotor_model.h"
 #include "eval/effects/sensor_effects.h"
 #include "eval/effects/stereo_depth.h"
 #include "eval/effects/wind.h"
@@ -63,6 +65,8 @@ struct SensingSection {
   StereoDepthParams depth;
   DetectionLatencyParams latency;
   ImuErrorParams imu;
+  CalibrationErrorParams calibration;
+  RotorModelParams rotors;
 };
 
 // The few controller::MissionParams a scenario may change.

@@ -191,6 +191,11 @@ double EpisodeResult::RealTimeFactor(double stage_seconds) const {
   return stage_seconds > 0 ? sim_time / stage_seconds : 0.0;
 }
 
+void SetIdealSensing(EpisodeConfig* c) {
+  c->depth.ideal = c->detection_latency.ideal = c->imu.ideal = c->calibration.ideal =
+      c->rotors.ideal = true;
+}
+
 EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks) {
   Validate(config);
   const Clock::time_point setup_start = Clock::now();
@@ -221,7 +226,13 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   SetHoverStart(vehicle, params, &state);
   mj_forward(state.mj_model(), state.mj_data());  // sensors for the first observation
 
-  controller::Controller controller(params, controller_config, StaticObstaclesFromScene(info));
+  // The controller flies with the camera mount its calibration gave it, not the true one.
+  controller::VehicleParams believed = params;
+  believed.T_body_camera = DrawCameraBelief(config.calibration, Eigen::Matrix3d::Identity(),
+                                            params.T_body_camera, config.seed)
+                               .T_body_camera;
+  controller::Controller controller(believed, controller_config, StaticObstaclesFromScene(info));
+  RotorModel rotors(config.rotors, config.seed);
   controller::OdometryErrorModel odometry(
       config.odometry, static_cast<unsigned>(scenes::DeriveSeed(config.seed, "odometry")));
 
@@ -327,7 +338,11 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
         detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
         frame_detections = ToController(detections);
-        delivery.Push(t, {frame.depth, frame.intrinsics.K(), frame_detections});
+        // Same seed, same draws: the believed mount above and these believed intrinsics agree.
+        const Eigen::Matrix3d K = DrawCameraBelief(config.calibration, frame.intrinsics.K(),
+                                                   params.T_body_camera, config.seed)
+                                      .K;
+        delivery.Push(t, {frame.depth, K, frame_detections});
       }
       if (detect && evaluate)
         result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
@@ -371,12 +386,14 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       obs.camera.height = frame.height();
       obs.camera.depth = delivered.depth.data();
       obs.camera.K = delivered.K;
-      obs.camera.T_body_camera = params.T_body_camera;
+      obs.camera.T_body_camera = believed.T_body_camera;
       obs.detections = delivered.detections;
     }
     {
       StageTimer timer(&st.control);
-      ApplyCommand(vehicle, controller.Update(obs), &state);
+      controller::Command command = controller.Update(obs);
+      command.rotor_thrust = rotors.Deliver(command.rotor_thrust, dt);
+      ApplyCommand(vehicle, command, &state);
     }
     {
       StageTimer timer(&st.physics);

@@ -19,8 +19,10 @@
 #include "controller/odometry_error_model.h"
 #include "controller/outcome.h"
 #include "detector/registry.h"
+#include "eval/effects/calibration_error.h"
 #include "eval/effects/detection_latency.h"
 #include "eval/effects/imu_model.h"
+#include "eval/effects/rotor_model.h"
 #include "eval/effects/sensor_effects.h"
 #include "eval/effects/stereo_depth.h"
 #include "eval/effects/wind.h"
@@ -74,6 +76,10 @@ struct EpisodeConfig {
   StereoDepthParams depth;
   ImuErrorParams imu;
   DetectionLatencyParams detection_latency;
+  // What the vehicle believes of its camera (intrinsics, mount), and what its rotors and battery
+  // make of the thrust commands; seeded from `seed`.
+  CalibrationErrorParams calibration;
+  RotorModelParams rotors;
   // Wind: its drag force on the vehicle body (xfrc_applied at the body's centre of mass, world),
   // updated every physics step; the gust process is seeded from `seed`.
   WindParams wind;
@@ -194,6 +200,10 @@ struct EpisodeCallbacks {
   std::function<void(const AttemptRecord&)> attempt;     // as each attempt ends (not yet judged)
   std::function<void(const sim::Frame&)> frame;  // each onboard frame as the detector gets it
 };
+
+// Switches every realistic-sensing part of `config` to ideal: depth, detection latency, IMU,
+// calibration and rotors (the camera look and odometry have their own switches).
+void SetIdealSensing(EpisodeConfig* config);
 
 // Runs one episode. Throws std::invalid_argument / scenes::SpecError / sim::ModelError for bad
 // configuration (naming the field and value); simulator anomalies end the episode with

@@ -151,12 +151,10 @@ void AddEpisodeCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
-                "Perfect depth, no detection latency, an exact IMU (realistic by default: "
-                "docs/sensing.md)");
+                "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "
+                "rotors (realistic by default: docs/sensing.md)");
   cmd->callback([args] {
-    if (args->ideal_sensing)
-      args->config.depth.ideal = args->config.detection_latency.ideal = args->config.imu.ideal =
-          true;
+    if (args->ideal_sensing) SetIdealSensing(&args->config);
     RunEpisodes(*args);
   });
 }

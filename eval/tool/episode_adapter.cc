@@ -41,7 +41,9 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.depth = s.sensing.depth;
   c.detection_latency = s.sensing.latency;
   c.imu = s.sensing.imu;
-  if (s.sensing.ideal) c.depth.ideal = c.detection_latency.ideal = c.imu.ideal = true;
+  c.calibration = s.sensing.calibration;
+  c.rotors = s.sensing.rotors;
+  if (s.sensing.ideal) SetIdealSensing(&c);
   c.wind = s.wind;
   c.targets = static_cast<int>(s.task.target_fruit);
   c.time_limit = s.task.time_limit;

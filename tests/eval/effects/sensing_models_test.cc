@@ -6,8 +6,10 @@
 #include <cmath>
 #include <vector>
 
+#include "eval/effects/calibration_error.h"
 #include "eval/effects/detection_latency.h"
 #include "eval/effects/imu_model.h"
+#include "eval/effects/rotor_model.h"
 #include "eval/effects/stereo_depth.h"
 
 namespace ffd::eval {
@@ -215,6 +217,67 @@ TEST(DetectionLatencyTest, ASlowDetectorDropsFramesAndIdealHasNoDelay) {
   EXPECT_TRUE(now.Pop(0.5, &capture, &r));
   p.transfer = -1;
   EXPECT_THROW(DetectionLatency<int>(p, 1), std::invalid_argument);
+}
+
+TEST(CalibrationErrorTest, BeliefsSpreadByTheirSigmasAndIdealIsTheTruth) {
+  Eigen::Matrix3d K;
+  K << 200, 0, 160, 0, 200, 128, 0, 0, 1;
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() = Eigen::Vector3d(0.1, 0, -0.05);
+  const CalibrationErrorParams p;
+  double focal2 = 0, cx2 = 0, angle2 = 0, offset2 = 0;
+  const int n = 2000;
+  for (int s = 0; s < n; ++s) {
+    const CameraBelief b = DrawCameraBelief(p, K, mount, s);
+    focal2 += std::pow(b.K(0, 0) / 200 - 1, 2);
+    EXPECT_DOUBLE_EQ(b.K(0, 0) / K(0, 0), b.K(1, 1) / K(1, 1));
+    cx2 += std::pow(b.K(0, 2) - 160, 2);
+    angle2 += Eigen::AngleAxisd(mount.linear().transpose() * b.T_body_camera.linear()).angle() *
+              Eigen::AngleAxisd(mount.linear().transpose() * b.T_body_camera.linear()).angle();
+    offset2 += (b.T_body_camera.translation() - mount.translation()).squaredNorm();
+  }
+  EXPECT_NEAR(std::sqrt(focal2 / n), p.focal_rel_sigma, 0.05 * p.focal_rel_sigma);
+  EXPECT_NEAR(std::sqrt(cx2 / n), p.principal_px_sigma, 0.05 * p.principal_px_sigma);
+  // The rotation angle of three independent axis errors: its RMS is sqrt(3) sigma.
+  EXPECT_NEAR(std::sqrt(angle2 / n), std::sqrt(3.0) * p.mount_angle_sigma,
+              0.05 * p.mount_angle_sigma * 1.73);
+  EXPECT_NEAR(std::sqrt(offset2 / n), std::sqrt(3.0) * p.mount_offset_sigma,
+              0.05 * p.mount_offset_sigma * 1.73);
+  CalibrationErrorParams ideal;
+  ideal.ideal = true;
+  const CameraBelief exact = DrawCameraBelief(ideal, K, mount, 3);
+  EXPECT_EQ(exact.K, K);
+  EXPECT_TRUE(exact.T_body_camera.isApprox(mount, 0));
+}
+
+TEST(RotorModelTest, RotorsDifferAndTheBatterySagsUnderLoad) {
+  RotorModelParams p;
+  double spread2 = 0;
+  const int n = 500;
+  for (int s = 0; s < n; ++s) {
+    const RotorModel model(p, s);
+    for (double v : model.spread()) spread2 += (v - 1) * (v - 1);
+  }
+  EXPECT_NEAR(std::sqrt(spread2 / (4 * n)), p.thrust_spread, 0.1 * p.thrust_spread);
+
+  p.thrust_spread = 0;
+  RotorModel rotors(p, 1);
+  const std::array<double, 4> hover = {6.0, 6.0, 6.0, 6.0};  // 24 N: 240 W at 0.1 N/W
+  const std::array<double, 4> first = rotors.Deliver(hover, 0.002);
+  EXPECT_NEAR(first[0], 6.0, 1e-9) << "the ESCs are calibrated at the first load";
+  const double v0 = rotors.voltage();
+  EXPECT_LT(v0, 4 * (3.5 + 0.7 * 0.9)) << "under load the pack sits below its open circuit";
+  std::array<double, 4> out{};
+  for (int k = 0; k < 60000; ++k) out = rotors.Deliver(hover, 0.002);  // two minutes
+  // About 240 W / 16 V = 15 A for 120 s: 0.5 A h of 5, 10 % of the charge.
+  EXPECT_NEAR(0.9 - rotors.charge(), 240.0 / 16.0 * 120 / 3600 / 5, 0.01);
+  EXPECT_LT(out[0], 6.0);
+  EXPECT_NEAR(out[0] / 6.0, std::pow(rotors.voltage() / v0, 2), 1e-9);
+  RotorModelParams ideal;
+  ideal.ideal = true;
+  EXPECT_EQ(RotorModel(ideal, 1).Deliver(hover, 0.002), hover);
+  p.cells = 0;
+  EXPECT_THROW(RotorModel(p, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ TEST(EpisodeTest, SensorEffectsChangeTheDetectorInputDeterministically) {
 TEST(EpisodeTest, RealisticSensingMeasuresDepthAndDelaysDetections) {
   EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
   c.time_limit = 1.0;  // 30 frames
-  c.depth.ideal = c.detection_latency.ideal = c.imu.ideal = true;
+  SetIdealSensing(&c);
   const SeenFrames ideal = RunAndWatch(c);
   const EpisodeResult ideal_result = RunEpisode(c);
   EXPECT_EQ(ideal_result.detection_delay_ms, 0.0);
@@ -148,6 +148,8 @@ TEST(EpisodeTest, RealisticSensingMeasuresDepthAndDelaysDetections) {
   c.depth = StereoDepthParams{};
   c.detection_latency = DetectionLatencyParams{};
   c.imu = ImuErrorParams{};
+  c.calibration = CalibrationErrorParams{};
+  c.rotors = RotorModelParams{};
   const SeenFrames real = RunAndWatch(c);
   ASSERT_EQ(real.depth.size(), ideal.depth.size());
   // The measured depth errs around the rendered one by about z^2 sigma_d / (f B), and has holes.
