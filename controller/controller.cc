@@ -28,13 +28,23 @@ Command Controller::Update(const Observation& obs) {
   if (obs.camera.valid() && obs.camera.time > last_frame_time_) {
     last_frame_time_ = obs.camera.time;
     std::vector<TargetMeasurement> measurements;
-    for (const Detection& d : obs.detections) {
-      if (d.score < config_.min_detection_score) continue;
+    std::vector<int> box_of_measurement;
+    last_boxes_.assign(obs.detections.size(), {});
+    for (size_t k = 0; k < obs.detections.size(); ++k) {
+      const Detection& d = obs.detections[k];
+      if (d.score < config_.min_detection_score) {
+        last_boxes_[k].status = "below_score";
+        continue;
+      }
       const LocalisedTarget t =
           LocaliseDetection(d, obs.camera, OdometryAt(obs.camera.time), config_.localisation);
-      if (t.ok()) measurements.push_back({t.p_world, t.depth, t.score});
+      last_boxes_[k].status = t.ok() ? "accepted" : LocalisationStatusName(t.status);
+      if (!t.ok()) continue;
+      measurements.push_back({t.p_world, t.depth, t.score});
+      box_of_measurement.push_back(static_cast<int>(k));
     }
-    tracker_.Update(obs.camera.time, measurements);
+    const std::vector<int> fed = tracker_.Update(obs.camera.time, measurements);
+    for (size_t m = 0; m < fed.size(); ++m) last_boxes_[box_of_measurement[m]].track_id = fed[m];
   }
 
   // Mission: set points for flight, arm and gripper.

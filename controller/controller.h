@@ -42,6 +42,10 @@ class Controller {
   const TargetTracker& tracker() const { return tracker_; }
   const FlightOutput& last_flight() const { return last_flight_; }
   const RigidState& state_estimate() const { return state_; }
+  // The boxes of the last frame processed, in the order of Observation::detections, and that
+  // frame's capture time (-1 before the first).
+  const std::vector<BoxDiagnostic>& last_boxes() const { return last_boxes_; }
+  double last_frame_time() const { return last_frame_time_; }
 
  private:
   VehicleParams vehicle_;
@@ -59,6 +63,7 @@ class Controller {
   RigidState state_;
   FlightOutput last_flight_;
   double last_frame_time_ = -1;
+  std::vector<BoxDiagnostic> last_boxes_;
   std::deque<std::pair<double, RigidState>> odometry_history_;  // (time, estimate), oldest first
 };
 

@@ -8,4 +8,10 @@ struct Detection {
   double score = 0;                       // confidence in [0, 1]
 };
 
+// What the controller made of one detection, for the frame logs.
+struct BoxDiagnostic {
+  const char* status = "";  // "accepted", "below_score", or the LocalisationStatus that refused it
+  int track_id = -1;        // the track it fed; -1 when refused
+};
+
 }  // namespace ffd::controller

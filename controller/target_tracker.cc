@@ -8,7 +8,9 @@
 
 namespace ffd::controller {
 
-void TargetTracker::Update(double t, const std::vector<TargetMeasurement>& measurements) {
+std::vector<int> TargetTracker::Update(double t,
+                                       const std::vector<TargetMeasurement>& measurements) {
+  std::vector<int> fed(measurements.size(), -1);
   const double dt = last_t_ < 0 ? 0.0 : std::max(0.0, t - last_t_);
   last_t_ = t;
   const double q = params_.process_noise * params_.process_noise * dt;
@@ -37,6 +39,7 @@ void TargetTracker::Update(double t, const std::vector<TargetMeasurement>& measu
     if (track_used[i] || meas_used[j]) continue;
     track_used[i] = meas_used[j] = true;
     Track& track = tracks_[i];
+    fed[j] = track.id;
     const TargetMeasurement& m = measurements[j];
     // Kalman update, identity measurement model.
     const Eigen::Matrix3d S = track.covariance + measurement_cov(m);
@@ -69,8 +72,10 @@ void TargetTracker::Update(double t, const std::vector<TargetMeasurement>& measu
     track.score = measurements[j].score;
     track.last_seen = t;
     track.confirmed = params_.confirm_hits <= 1;
+    fed[j] = track.id;
     tracks_.push_back(track);
   }
+  return fed;
 }
 
 const Track* TargetTracker::Find(int id) const {

@@ -43,8 +43,9 @@ class TargetTracker {
   explicit TargetTracker(const TrackerParams& params = {}) : params_(params) {}
 
   // One camera frame's measurements at time t (s). Call it for every frame the detector ran on,
-  // with an empty list when it found nothing: that is what counts a miss.
-  void Update(double t, const std::vector<TargetMeasurement>& measurements);
+  // with an empty list when it found nothing: that is what counts a miss. Returns, for each
+  // measurement, the id of the track it fed (an existing one or the one it started).
+  std::vector<int> Update(double t, const std::vector<TargetMeasurement>& measurements);
 
   const std::vector<Track>& tracks() const { return tracks_; }
   const Track* Find(int id) const;  // nullptr once deleted

@@ -149,11 +149,17 @@ controller::ImuSample MeasureImu(ImuErrorModel* model, double t, const controlle
   return out;
 }
 
-// A frame the detector took, on its way to the controller: the boxes and the depth they go with.
+// A frame the detector took, on its way to the controller: the boxes and the depth they go with,
+// and what its frames.jsonl line needs, written once the controller has used the boxes.
 struct DetectedFrame {
   std::vector<float> depth;
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
   std::vector<controller::Detection> detections;
+  int index = 0;
+  std::vector<detector::Detection> boxes;
+  std::optional<scenes::GroundTruth> truth;
+  double latency_ms = 0;
+  std::string phase;
 };
 
 std::vector<controller::Detection> ToController(const std::vector<detector::Detection>& in) {
@@ -342,7 +348,16 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         const Eigen::Matrix3d K = DrawCameraBelief(config.calibration, frame.intrinsics.K(),
                                                    params.T_body_camera, config.seed)
                                       .K;
-        delivery.Push(t, {frame.depth, K, frame_detections});
+        DetectedFrame taken;
+        taken.depth = frame.depth;
+        taken.K = K;
+        taken.detections = frame_detections;
+        taken.index = result.frames;
+        taken.boxes = detections;
+        if (label) taken.truth = truth;
+        taken.latency_ms = detector->last_latency_ms();
+        taken.phase = controller::MissionPhaseName(controller.mission().phase());
+        delivery.Push(t, std::move(taken));
       }
       if (detect && evaluate)
         result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
@@ -350,12 +365,6 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         latency_sum += detector->last_latency_ms();
         result.detector_latency_max_ms =
             std::max(result.detector_latency_max_ms, detector->last_latency_ms());
-      }
-      if (detect) {
-        StageTimer timer(&st.log);
-        log.Frame(result.frames, t, detections, label ? &truth : nullptr,
-                  detector->last_latency_ms(),
-                  controller::MissionPhaseName(controller.mission().phase()));
       }
       if (sampler) {
         StageTimer timer(&st.video);
@@ -380,7 +389,8 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     // Detections that reached the controller by now, with the depth and capture time of their
     // frame (the controller places them with its pose at capture).
     double capture_time = 0;
-    if (delivery.Pop(t, &capture_time, &delivered)) {
+    const bool arrived = delivery.Pop(t, &capture_time, &delivered);
+    if (arrived) {
       obs.camera.time = capture_time;
       obs.camera.width = frame.width();
       obs.camera.height = frame.height();
@@ -394,6 +404,12 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       controller::Command command = controller.Update(obs);
       command.rotor_thrust = rotors.Deliver(command.rotor_thrust, dt);
       ApplyCommand(vehicle, command, &state);
+    }
+    if (arrived) {
+      StageTimer timer(&st.log);
+      log.Frame(delivered.index, capture_time, t, delivered.boxes,
+                delivered.truth ? &*delivered.truth : nullptr, delivered.latency_ms,
+                delivered.phase, &controller.last_boxes());
     }
     {
       StageTimer timer(&st.physics);

@@ -95,20 +95,26 @@ EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_frames) : out_dir_(o
   attempts_ = OpenTruncated(fs::path(out_dir_) / "attempts.jsonl");
 }
 
-void EpisodeLog::Frame(int index, double time, const std::vector<detector::Detection>& detections,
+void EpisodeLog::Frame(int index, double time, double delivered,
+                       const std::vector<detector::Detection>& detections,
                        const scenes::GroundTruth* truth, double latency_ms,
-                       const std::string& phase) {
+                       const std::string& phase,
+                       const std::vector<controller::BoxDiagnostic>* boxes) {
   if (!frames_.is_open()) return;
   nlohmann::json dets = nlohmann::json::array();
   for (const detector::Detection& d : detections) {
     dets.push_back({Rounded(d.box.x0, 100), Rounded(d.box.y0, 100), Rounded(d.box.x1, 100),
                     Rounded(d.box.y1, 100), Rounded(d.score, 1e4)});
   }
-  nlohmann::json line = {{"frame", index},
-                         {"time", Rounded(time, 1e4)},
-                         {"phase", phase},
-                         {"latency_ms", Rounded(latency_ms)},
-                         {"detections", dets}};
+  nlohmann::json line = {
+      {"frame", index}, {"time", Rounded(time, 1e4)},        {"delivered", Rounded(delivered, 1e4)},
+      {"phase", phase}, {"latency_ms", Rounded(latency_ms)}, {"detections", dets}};
+  if (boxes) {
+    nlohmann::json b = nlohmann::json::array();
+    for (const controller::BoxDiagnostic& d : *boxes)
+      b.push_back({{"status", d.status}, {"track", d.track_id}});
+    line["boxes"] = b;
+  }
   if (truth) {
     nlohmann::json gt = nlohmann::json::array();
     for (const scenes::FruitLabel& l : truth->fruit) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/detection.h"
 #include "detector/detection.h"
 #include "eval/runner/episode.h"
 #include "scenes/label.h"
@@ -26,9 +27,14 @@ class EpisodeLog {
   EpisodeLog(const std::string& out_dir, bool log_frames);
 
   bool enabled() const { return !out_dir_.empty(); }
-  // `truth` may be null (not labelled); boxes x0 y0 x1 y1 in px; `phase`: the mission's.
-  void Frame(int index, double time, const std::vector<detector::Detection>& detections,
-             const scenes::GroundTruth* truth, double latency_ms, const std::string& phase);
+  // One line per frame the detector took, written when its boxes reached the controller:
+  // `time` the capture, `delivered` the arrival; `truth` may be null (not labelled); boxes
+  // x0 y0 x1 y1 in px; `phase`: the mission's at capture; `boxes`: what the controller made of
+  // each detection (null: not recorded).
+  void Frame(int index, double time, double delivered,
+             const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth,
+             double latency_ms, const std::string& phase,
+             const std::vector<controller::BoxDiagnostic>* boxes);
   void Attempt(const AttemptRecord& attempt);
   void Summary(const EpisodeResult& result, const EpisodeConfig& config);
 

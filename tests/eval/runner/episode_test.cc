@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "eval/runner/episode.h"
@@ -73,7 +75,18 @@ TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   EXPECT_TRUE(a.success) << "at rest inside the bin";
   // 30 Hz exactly: one frame per 1/30 s of simulated time.
   EXPECT_NEAR(r.frames, r.sim_time * 30, 1.0);
-  EXPECT_EQ(CountLines(c.out_dir + "/frames.jsonl"), r.frames - r.frames_dropped);
+  // A line per frame whose boxes reached the controller: all but those dropped and the last one
+  // when it was still in flight at the end.
+  const int lines = CountLines(c.out_dir + "/frames.jsonl");
+  EXPECT_LE(lines, r.frames - r.frames_dropped);
+  EXPECT_GE(lines, r.frames - r.frames_dropped - 1);
+  {
+    std::ifstream in(c.out_dir + "/frames.jsonl");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"status\":\"accepted\""), std::string::npos)
+        << "boxes record what the controller made of them";
+    EXPECT_NE(text.find("\"delivered\""), std::string::npos);
+  }
   EXPECT_EQ(CountLines(c.out_dir + "/attempts.jsonl"), 1);
   EXPECT_TRUE(std::filesystem::exists(c.out_dir + "/episode.json"));
   std::filesystem::remove_all(c.out_dir);
