@@ -38,9 +38,11 @@ DATASETS=(
 for k in 0 1 2 3; do
   DATASETS+=("tree_train$k tree train 1000 $((k * 250))" "harvest_train$k harvest train 1000 $((k * 250))")
 done
-shards() {  # $1 family, $2 file (data or base): the four shards' files, comma separated
+# $SHARDS narrows them (e.g. SHARDS="0 1": 2000 images a family) where device time is short.
+SHARDS="${SHARDS:-0 1 2 3}"
+shards() {  # $1 family, $2 file (data or base): the shards' files, comma separated
   local k list=""
-  for k in 0 1 2 3; do list+="${list:+,}$data/${1}_train$k/$2.safetensors"; done
+  for k in $SHARDS; do list+="${list:+,}$data/${1}_train$k/$2.safetensors"; done
   echo "$list"
 }
 
@@ -175,7 +177,7 @@ crossings_start() {
   # --ideal as this machine has no OpenCV for the camera look: the trainer's sensor augmentation
   # stands in for it.
   local k shards_list=""
-  for k in 0 1 2 3; do shards_list+=" tree_train$k harvest_train$k"; done
+  for k in $SHARDS; do shards_list+=" tree_train$k harvest_train$k"; done
   (ONLY="tree_test harvest_test" RENDER_ARGS="--ideal" render) &
   local tests=$!
   ONLY="$shards_list" RENDER_ARGS="--randomize --ideal" render
