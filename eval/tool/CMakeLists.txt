@@ -42,7 +42,7 @@ if(TARGET ffd_detector AND OpenCV_FOUND)
 endif()
 
 if(TARGET ffd_eval_runner)
-  target_sources(ffd_eval_tool PRIVATE cli_episode.cc)
+  target_sources(ffd_eval_tool PRIVATE bench_episode.cc cli_episode.cc)
   target_link_libraries(ffd_eval_tool PUBLIC ffd_eval_runner)
 endif()
 

@@ -43,6 +43,7 @@ void AddDetectorBench(CLI::App& bench);
 
 // Episode runner (issue 7): with scenes/, detector/, controller/ and OpenCV.
 void AddEpisodeCommand(CLI::App& app);
+void AddEpisodeBench(CLI::App& bench);
 
 // Scenarios, sweeps and the regression gate (issue 8), with scenes/, controller/ and OpenCV.
 void AddCheckCommand(CLI::App& app);

@@ -192,6 +192,9 @@ void AddBenchCommand(CLI::App& app) {
 #ifdef FFDTB_HAVE_DETECTORS
   AddDetectorBench(*bench);
 #endif
+#ifdef FFDTB_HAVE_EPISODE
+  AddEpisodeBench(*bench);
+#endif
 }
 
 }  // namespace ffd::eval
