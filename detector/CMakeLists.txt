@@ -30,6 +30,10 @@ if(NOT Torch_FOUND)
   message(STATUS "detector: LibTorch not found, skipping ffd_detector")
   return()
 endif()
+if(FFDTB_FUZZ)
+  message(STATUS "detector: fuzz build, skipping ffd_detector (fuzz/ compiles its readers)")
+  return()
+endif()
 
 # Torch-free pieces (config, JSON, codec, assignment) and the LibTorch pieces in few, cohesive
 # translation units (each LibTorch TU costs ~20 s to compile here).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -50,7 +51,8 @@ void Parse(const std::string& s, const std::string& where, double* out) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || errno == ERANGE) Bad(where, "a number", s);
+  if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    Bad(where, "a finite number", s);
   *out = v;
 }
 void Parse(const std::string& s, const std::string& where, bool* out) {
@@ -179,29 +181,40 @@ void ModelConfig::Validate() const {
   Require(!backbone_layers.empty() && backbone_layers.size() == backbone_channels.size(),
           "model.backbone_layers", "non-empty and as long as model.backbone_channels",
           Format(backbone_layers) + " vs " + Format(backbone_channels));
+  // Upper bounds too: a weights file's metadata sizes the model before a byte of it is checked,
+  // and one absurd file must not allocate gigabytes in an episode thread (docs/reliability.md).
+  Require(backbone_layers.size() <= 8, "model.backbone_layers", "at most 8 stages",
+          Format(backbone_layers));
   for (int n : backbone_layers)
-    Require(n >= 1, "model.backbone_layers", ">= 1 each", Format(backbone_layers));
+    Require(n >= 1 && n <= 64, "model.backbone_layers", "in [1, 64] each", Format(backbone_layers));
   for (int c : backbone_channels) {
-    Require(c >= 1, "model.backbone_channels", ">= 1 each", Format(backbone_channels));
+    Require(c >= 1 && c <= 4096, "model.backbone_channels", "in [1, 4096] each",
+            Format(backbone_channels));
   }
   int total = 1;
   for (int s : StageStrides()) total *= s;
   Require(total == tile_size, "model.tile_size", "reachable by the stage strides",
           std::to_string(tile_size));
-  Require(image_width > 0 && image_width % tile_size == 0, "model.image_width",
-          "a positive multiple of model.tile_size", std::to_string(image_width));
-  Require(image_height > 0 && image_height % tile_size == 0, "model.image_height",
-          "a positive multiple of model.tile_size", std::to_string(image_height));
+  Require(image_width > 0 && image_width <= 8192 && image_width % tile_size == 0,
+          "model.image_width", "a multiple of model.tile_size in [1, 8192]",
+          std::to_string(image_width));
+  Require(image_height > 0 && image_height <= 8192 && image_height % tile_size == 0,
+          "model.image_height", "a multiple of model.tile_size in [1, 8192]",
+          std::to_string(image_height));
   Require(queries_per_tile >= 1 && queries_per_tile <= 256, "model.queries_per_tile", "in [1, 256]",
           std::to_string(queries_per_tile));
-  Require(query_dim >= 4, "model.query_dim", ">= 4", std::to_string(query_dim));
-  Require(lor_repeats >= 0, "model.lor_repeats", ">= 0", std::to_string(lor_repeats));
-  Require(ccgc_expansion >= 1, "model.ccgc_expansion", ">= 1", std::to_string(ccgc_expansion));
+  Require(query_dim >= 4 && query_dim <= 4096, "model.query_dim", "in [4, 4096]",
+          std::to_string(query_dim));
+  Require(lor_repeats >= 0 && lor_repeats <= 64, "model.lor_repeats", "in [0, 64]",
+          std::to_string(lor_repeats));
+  Require(ccgc_expansion >= 1 && ccgc_expansion <= 16, "model.ccgc_expansion", "in [1, 16]",
+          std::to_string(ccgc_expansion));
   Require(ccgc_gate == "sigmoid" || ccgc_gate == "softmax", "model.ccgc_gate", "sigmoid or softmax",
           ccgc_gate);
   Require(downsample == "conv" || downsample == "pool", "model.downsample", "conv or pool",
           downsample);
-  Require(box_ffn_layers >= 1, "model.box_ffn_layers", ">= 1", std::to_string(box_ffn_layers));
+  Require(box_ffn_layers >= 1 && box_ffn_layers <= 16, "model.box_ffn_layers", "in [1, 16]",
+          std::to_string(box_ffn_layers));
 }
 
 void TrainConfig::Validate() const {

@@ -31,7 +31,7 @@ std::vector<ConfigEntry> ReadDetectorConfig(const std::string& config) {
   if (config.empty()) return {};
   std::vector<std::string> lines;
   std::vector<std::string> wheres;
-  if (config.find('=') != std::string::npos) {
+  if (IsInlineDetectorConfig(config)) {
     std::stringstream ss(config);
     std::string part;
     while (std::getline(ss, part, ';')) {

@@ -16,6 +16,12 @@ struct ConfigEntry {
   std::string where;  // "file 'x.cfg' line 3" or "config 'a=1;b=2'", for errors
 };
 
+// Whether `config` is inline pairs rather than a file name (the one rule; scenario loaders use it
+// to resolve only file names against their folder). Header-only: no link dependency.
+inline bool IsInlineDetectorConfig(const std::string& config) {
+  return config.find('=') != std::string::npos;
+}
+
 // Empty `config`: no entries. Throws std::invalid_argument when a file cannot be read or a line is
 // not `key = value`, and for a key given twice.
 std::vector<ConfigEntry> ReadDetectorConfig(const std::string& config);

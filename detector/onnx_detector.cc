@@ -127,6 +127,12 @@ void OnnxDetector::Init(const std::string& bytes, const std::string& source) {
     throw std::invalid_argument(who + "'" + source + "' input '" + io.inputs.front().name +
                                 "' is " + Dims(in_dims) + "; expected [1, 3, H, W]");
   }
+  // Bounded as input_width/input_height are: the size allocates the input buffer of every call.
+  constexpr int64_t kMaxInputSide = 8192;
+  if (in_dims[2] > kMaxInputSide || in_dims[3] > kMaxInputSide)
+    throw std::invalid_argument(
+        who + "'" + source + "' input '" + io.inputs.front().name + "' is " + Dims(in_dims) +
+        "; expected [1, 3, H, W] with H, W <= " + std::to_string(kMaxInputSide));
   const int declared_h = static_cast<int>(in_dims[2]), declared_w = static_cast<int>(in_dims[3]);
   impl_->width = config_.input_width > 0 ? config_.input_width : declared_w;
   impl_->height = config_.input_height > 0 ? config_.input_height : declared_h;

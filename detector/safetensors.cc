@@ -187,15 +187,24 @@ TensorFile ReadSafetensors(const std::string& path) {
       if (shape == nullptr || offsets == nullptr || offsets->Items().size() != 2) {
         throw std::runtime_error("needs shape and data_offsets [begin, end]");
       }
-      int64_t numel = 1;
+      // Elements and bytes in uint64 with overflow checks: a shape from the file may multiply past
+      // int64 (and would then pass the offsets check).
+      uint64_t numel = 1;
       for (const Json& s : shape->Items()) {
         if (s.AsInt() < 0) throw std::runtime_error("negative dimension");
         e.shape.push_back(s.AsInt());
-        numel *= s.AsInt();
+        if (__builtin_mul_overflow(numel, static_cast<uint64_t>(s.AsInt()), &numel))
+          throw std::runtime_error("shape overflows 64 bits");
       }
+      if (e.shape.size() > 16) throw std::runtime_error("more than 16 dimensions");
       e.begin = static_cast<uint64_t>(offsets->Items()[0].AsInt());
       e.end = static_cast<uint64_t>(offsets->Items()[1].AsInt());
-      const uint64_t expected = static_cast<uint64_t>(numel) * c10::elementSize(e.type);
+      uint64_t expected = 0;
+      if (__builtin_mul_overflow(numel, c10::elementSize(e.type), &expected) ||
+          expected > data_size)
+        throw std::runtime_error("shape of " + std::to_string(numel) +
+                                 " elements needs more than " + "the file's " +
+                                 std::to_string(data_size) + " data bytes");
       if (e.end < e.begin || e.end - e.begin != expected) {
         throw std::runtime_error(
             "data_offsets [" + std::to_string(e.begin) + ", " + std::to_string(e.end) + "] hold " +

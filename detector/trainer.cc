@@ -13,6 +13,7 @@
 #include <future>
 #include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "detector/augment.h"
@@ -161,22 +162,50 @@ double Trainer::EvaluateAp50(const PackedDataset& data, int batch_size) {
 }
 
 void Trainer::SaveCheckpoint() const {
-  std::filesystem::create_directories(train_.out_dir);
+  namespace fs = std::filesystem;
+  fs::create_directories(train_.out_dir);
+  // The optimiser state first, under its iteration's name; then the weights, renamed into place
+  // last (WriteSafetensors), name it: a kill at any moment leaves a matching pair.
+  const std::string optim_name = "checkpoint_optim_" + std::to_string(iteration_) + ".pt";
+  const std::string optim = train_.out_dir + "/" + optim_name;
+  torch::save(*optimizer_, optim + ".tmp");
+  fs::rename(optim + ".tmp", optim);
   FfdModel model = model_;
-  KeyValues extra{{"iteration", std::to_string(iteration_)}};
+  KeyValues extra{{"iteration", std::to_string(iteration_)}, {"optimizer_state", optim_name}};
   for (const auto& [k, v] : ToKeyValues(train_)) extra.emplace_back("train." + k, v);
   SaveModel(train_.out_dir + "/checkpoint.safetensors", model, extra);
-  const std::string optim = train_.out_dir + "/checkpoint_optim.pt";
-  torch::save(*optimizer_, optim + ".tmp");
-  std::filesystem::rename(optim + ".tmp", optim);
+  std::error_code error;  // older states: no longer named by the checkpoint
+  for (const auto& entry : fs::directory_iterator(train_.out_dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name != optim_name && name.rfind("checkpoint_optim", 0) == 0)
+      fs::remove(entry.path(), error);
+  }
 }
 
 bool Trainer::TryResume() {
   const std::string weights = train_.out_dir + "/checkpoint.safetensors";
-  const std::string optim = train_.out_dir + "/checkpoint_optim.pt";
-  if (!std::filesystem::exists(weights) || !std::filesystem::exists(optim)) return false;
-  LoadWeights(weights, model_);  // checks config and shapes
+  if (!std::filesystem::exists(weights)) return false;
   const TensorFile file = ReadSafetensors(weights);
+  // A checkpoint continues only the run that wrote it: the keys that shape the trajectory must
+  // match (the run's length, where it writes and how it reports may change).
+  static const std::set<std::string> kMayChange = {
+      "out_dir",          "epochs",   "max_iterations", "time_budget_s", "val_every",
+      "checkpoint_every", "progress", "device",         "threads",       "data_threads"};
+  std::string changed;
+  for (const auto& [key, value] : ToKeyValues(train_)) {
+    const std::string* stored = file.FindMetadata("train." + key);
+    if (kMayChange.count(key) || stored == nullptr || *stored == value) continue;
+    changed += (changed.empty() ? "" : ", ") + key + " = " + *stored + " (now " + value + ")";
+  }
+  if (!changed.empty())
+    throw std::runtime_error("checkpoint '" + weights + "' was trained with " + changed +
+                             "; resume with the same training config or use a new out_dir");
+  const std::string* state = file.FindMetadata("optimizer_state");
+  const std::string optim = train_.out_dir + "/" + (state ? *state : "checkpoint_optim.pt");
+  if (!std::filesystem::exists(optim))
+    throw std::runtime_error("checkpoint '" + weights + "' names optimiser state '" + optim +
+                             "', which is missing");
+  LoadWeights(weights, model_);  // checks config and shapes
   const std::string* it = file.FindMetadata("iteration");
   if (it == nullptr) throw std::runtime_error("checkpoint '" + weights + "' lacks 'iteration'");
   torch::load(*optimizer_, optim);

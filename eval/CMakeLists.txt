@@ -11,6 +11,7 @@ add_library(ffd_eval
   coco_params.cc
   coco_summary.cc
   detection_types.cc
+  interrupt.cc
   machine_info.cc
   pr_curves.cc
 )
@@ -55,7 +56,8 @@ endif()
 if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOUND)
   target_sources(ffd_eval PRIVATE
     cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc config_fields.cc episode_adapter.cc
-    episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_outputs.cc
+    episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_identity.cc
+    run_outputs.cc
     scenario.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc sweep_plot.cc
     world_effects.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS

@@ -1,9 +1,12 @@
 #include "eval/cli.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+
+#include "eval/interrupt.h"
 
 namespace ffd::eval {
 
@@ -67,6 +70,28 @@ std::string ResolveAssetPath(const std::string& path) {
   return path;  // let the loader report the path the user gave
 }
 
+namespace {
+
+// Every number option of every subcommand refuses NaN and infinity (CLI11 parses "nan", "inf"
+// into a double, and range checks let NaN through).
+void RefuseNonFiniteNumbers(CLI::App* app) {
+  const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end != text.c_str() && !std::isfinite(x))
+          return "expected a finite number, got " + text;
+        return "";
+      },
+      "", "finite");
+  for (CLI::Option* option : app->get_options())
+    if (option->get_type_name().find("FLOAT") != std::string::npos) option->check(finite);
+  for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; }))
+    RefuseNonFiniteNumbers(sub);
+}
+
+}  // namespace
+
 int RunCli(int argc, char** argv) {
   CLI::App app{
       "ffdtb: the FFD aerial fruit-harvesting testbed (MuJoCo scenes, FFD detector, grasp "
@@ -74,15 +99,22 @@ int RunCli(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   for (const auto& command : Commands()) command.add(app);
+  RefuseNonFiniteNumbers(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;  // --help is a success
+  } catch (const Interrupted& e) {
+    std::cerr << "ffdtb: " << e.what() << "\n";
+    return kExitInterrupted;
+  } catch (const RunFailed& e) {
+    std::cerr << "ffdtb: failed: " << e.what() << "\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "ffdtb: error: " << e.what() << "\n";
-    return 1;
+    return kExitBadInput;
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace ffd::eval

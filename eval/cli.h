@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,19 @@ struct CommandEntry {
 
 // Every subcommand of this build, sorted by name.
 std::vector<CommandEntry> Commands();
+
+// Exit codes of every subcommand (docs/reliability.md).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;         // it ran, but episodes failed or the gate failed
+inline constexpr int kExitBadInput = 2;       // bad arguments or input files, or an I/O error
+inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM; resumable
+
+// Thrown by a subcommand that ran to the end but must not report success (episodes that failed,
+// a regression): the one-line message, exit code kExitFailed.
+class RunFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Runs the tool; returns the process exit code.
 int RunCli(int argc, char** argv);

@@ -28,6 +28,16 @@ inline std::string BarCells(double fraction) {
   return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
 }
 
+// One line on stderr for an episode that did not end ok, always (a bar is cleared first):
+// "<what>: episode <id> exception: <message>".
+inline void PrintEpisodeFailure(const std::string& what, const std::string& id,
+                                const std::string& status, const std::string& message) {
+  std::fprintf(stderr, "%s%s: episode %s %s: %s\n", StderrIsTerminal() ? "\r\033[K" : "",
+               what.c_str(), id.c_str(), status.c_str(),
+               message.empty() ? "(no message)" : message.c_str());
+  std::fflush(stderr);
+}
+
 inline void PrintProgress(const std::string& what, int64_t done, int64_t total) {
   if (!StderrIsTerminal()) {
     std::fprintf(stderr, "%s %lld/%lld\n", what.c_str(), static_cast<long long>(done),

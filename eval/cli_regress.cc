@@ -4,10 +4,12 @@
 #include <memory>
 
 #include "eval/cli.h"
+#include "eval/cli_progress.h"
 #include "eval/coco_io.h"
 #include "eval/episode_adapter.h"
 #include "eval/output_paths.h"
 #include "eval/regress.h"
+#include "eval/run_outputs.h"
 
 namespace ffd::eval {
 namespace {
@@ -25,7 +27,10 @@ void RunRegress(const RegressArgs& args) {
                                         : args.baseline;
   nlohmann::json baseline;
   if (!args.update) baseline = ReadBaseline(baseline_path);  // fail before running anything
-  const auto results = RunSuite(suite, MakeEpisodeFn(), args.jobs);
+  const auto results = RunSuite(
+      suite, MakeEpisodeFn(), args.jobs, [](const std::string& scenario, const EpisodeRecord& r) {
+        PrintEpisodeFailure(scenario, EpisodeId(r.seed), r.status, r.message);
+      });
   if (args.update) {
     WriteFileAtomic(baseline_path, BaselineJson(suite, results).dump(2) + "\n");
     std::printf("wrote baseline %s\n", baseline_path.c_str());
@@ -34,7 +39,7 @@ void RunRegress(const RegressArgs& args) {
   const GateReport report = CompareToBaseline(suite, results, baseline);
   std::fputs(FormatGateReport(report).c_str(), stdout);
   std::fflush(stdout);
-  if (report.failed) throw std::runtime_error("regression gate failed against " + baseline_path);
+  if (report.failed) throw RunFailed("regression gate failed against " + baseline_path);
 }
 
 }  // namespace

@@ -129,17 +129,33 @@ cv::Mat Preview(const cv::Mat& bgr, const scenes::GroundTruth& gt) {
 }
 #endif
 
+// --out as an absolute, normal path without a trailing slash. Refuses what replacing would delete
+// beyond a dataset: "", ".", "..", the root, the working directory and its ancestors.
+fs::path DatasetFolder(const std::string& arg) {
+  if (arg.empty()) throw std::invalid_argument("render-dataset: --out DIR is required");
+  fs::path out = fs::absolute(arg).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();  // "D/" names D
+  const fs::path cwd = fs::current_path().lexically_normal();
+  const fs::path rel = cwd.lexically_relative(out);
+  const bool holds_cwd = !rel.empty() && *rel.begin() != "..";
+  if (out == out.root_path() || out.filename() == "." || out.filename() == ".." || holds_cwd)
+    throw std::invalid_argument("render-dataset: --out '" + arg + "' is " + out.string() +
+                                (holds_cwd ? ", the working directory or one above it" : "") +
+                                "; name a new folder for the dataset");
+  return out;
+}
+
 void RunRenderDataset(const RenderDatasetArgs& args) {
   const scenes::DatasetPreset& preset = scenes::FindDatasetPreset(args.preset);
   scenes::DatasetSeeds(args.split);  // fail early on a bad split
   const scenes::SceneSpec spec = scenes::PresetSpec(preset, args.overrides);
   const int views = args.views_per_scene > 0 ? args.views_per_scene : preset.views_per_scene;
-  if (args.out.empty()) throw std::invalid_argument("render-dataset: --out DIR is required");
-  const fs::path out(args.out), partial(args.out + ".partial");
-  if (fs::exists(out) && !args.overwrite) {
-    throw std::invalid_argument("render-dataset: " + out.string() +
-                                " exists (pass --overwrite to replace it)");
-  }
+  const fs::path out = DatasetFolder(args.out);
+  const fs::path partial = out.parent_path() / (out.filename().string() + ".partial");
+  for (const fs::path& p : {out, partial})
+    if (fs::exists(p) && !args.overwrite)
+      throw std::invalid_argument("render-dataset: " + p.string() +
+                                  " exists (pass --overwrite to replace it)");
   const bool packed = args.format == "packed";
 #ifndef FFDTB_HAVE_OPENCV
   if (!packed)
@@ -230,8 +246,12 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     packed_bases.Write((partial / "base.safetensors").string());
   }
   coco.Write((partial / "annotations.json").string());
-  if (fs::exists(out)) fs::remove_all(out);
+  // The old folder moves aside before the new one takes its name, and goes only after that.
+  const fs::path old = partial.string() + ".replaced";  // scratch, like the .partial folder
+  fs::remove_all(old);
+  if (fs::exists(out)) fs::rename(out, old);
   fs::rename(partial, out);
+  fs::remove_all(old);
   std::printf("wrote    %s: %d images, %d annotations (preset %s, split %s, scenes from #%llu)\n",
               out.c_str(), coco.num_images(), coco.num_annotations(), preset.name.c_str(),
               args.split.c_str(), static_cast<unsigned long long>(args.first_scene));

@@ -7,6 +7,7 @@
 #include "eval/cli_progress.h"
 #include "eval/episode_adapter.h"
 #include "eval/episode_summary.h"
+#include "eval/interrupt.h"
 #include "eval/output_paths.h"
 #include "eval/run_outputs.h"
 #include "eval/scenario.h"
@@ -24,6 +25,9 @@ void RunRun(const RunArgs& args) {
   const ResolvedScenario scenario = LoadScenario(ResolveAssetPath(args.scenario));
   RunOptions options;
   options.out_dir = SafeJoin(args.out, scenario.name);
+  const FolderLock lock(options.out_dir);
+  InstallStopHandlers();
+  options.stop = StopRequested;
   EpisodeProgressBar bar(scenario.name, static_cast<int64_t>(scenario.seeds.size()),
                          scenario.scenario.task.time_limit);
   const EpisodeFn run_episode = MakeEpisodeFn(
@@ -38,7 +42,12 @@ void RunRun(const RunArgs& args) {
   };
   options.jobs = args.jobs;
   options.progress = [&](int64_t done, int64_t) { bar.Done(done); };
-  const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options);
+  options.failed = [&](const std::string& id, const EpisodeRecord& r) {
+    PrintEpisodeFailure(scenario.name, id, r.status, r.message);
+  };
+  ResumeStats stats;
+  const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options, &stats);
+  std::printf("episodes       %s\n", DescribeResume(stats).c_str());
   for (const std::string& path : WriteRunOutputs(options.out_dir, scenario, episodes))
     std::printf("wrote          %s\n", path.c_str());
   const RecordSection& record = scenario.scenario.record;
@@ -50,6 +59,18 @@ void RunRun(const RunArgs& args) {
   }
   std::fputs(FormatSummaryTable(Aggregate(episodes)).c_str(), stdout);
   std::fflush(stdout);
+  if (StopRequested())
+    throw Interrupted("interrupted: the files above hold the " + std::to_string(episodes.size()) +
+                      " of " + std::to_string(scenario.seeds.size()) +
+                      " episodes that finished; run the same command again to resume");
+  if (stats.failed > 0) {
+    std::string ids;
+    for (const EpisodeRecord& r : episodes)
+      if (EpisodeFailed(r)) ids += (ids.empty() ? "" : ", ") + EpisodeId(r.seed);
+    throw RunFailed(std::to_string(stats.failed) + " of " + std::to_string(episodes.size()) +
+                    " episodes threw (" + ids + "; messages above and in " + options.out_dir +
+                    "/episodes.jsonl); running again retries each once");
+  }
 }
 
 }  // namespace

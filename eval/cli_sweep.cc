@@ -8,6 +8,7 @@
 #include "eval/cli_progress.h"
 #include "eval/detector_sweep.h"
 #include "eval/episode_adapter.h"
+#include "eval/interrupt.h"
 #include "eval/output_paths.h"
 #include "eval/slurm.h"
 #include "eval/sweep.h"
@@ -57,26 +58,48 @@ void RunSweepCommand(const SweepArgs& args) {
       std::printf("wrote          %s\n", path.c_str());
     return;
   }
+  int64_t failed = 0;
   if (!args.merge_only) {
     SweepRunOptions options;
     options.out_dir = out;
     options.shard = ParseShard(args.shard);
     options.jobs = args.jobs;
     options.progress = [&](int64_t done, int64_t total) { PrintProgress(plan.name, done, total); };
+    InstallStopHandlers();
+    options.stop = StopRequested;
+    options.failed = [&](const std::string& id, const nlohmann::json& line) {
+      const auto print = [&](const std::string& what, const nlohmann::json& r) {
+        if (r.value("status", "ok") != "ok")
+          PrintEpisodeFailure(what, id, r.value("status", ""), r.value("message", ""));
+      };
+      if (line.contains("episode")) print(plan.name, line["episode"]);
+      if (line.contains("detectors"))
+        for (const auto& [label, r] : line["detectors"].items()) print(plan.name + " " + label, r);
+    };
     const SweepRunStats stats = plan.DetectorOnly()
                                     ? RunDetectorSweep(plan, MakeDetectorSetFn(), options)
                                     : RunSweep(plan, MakeEpisodeFn(), options);
-    std::printf("shard %s       %lld runs: %lld resumed, %lld run now\n", args.shard.c_str(),
-                static_cast<long long>(stats.total), static_cast<long long>(stats.skipped),
-                static_cast<long long>(stats.ran));
+    std::printf("shard %s       %s\n", args.shard.c_str(), DescribeResume(stats, "runs").c_str());
+    std::fflush(stdout);
+    if (StopRequested())
+      throw Interrupted("interrupted: the runs that finished are in " + out +
+                        "; run the same command again to resume (merge after)");
+    failed = stats.failed;
   }
-  if (args.no_merge) return;
+  const auto check_failed = [&] {
+    std::fflush(stdout);
+    if (failed > 0)
+      throw RunFailed(std::to_string(failed) + " runs of shard " + args.shard +
+                      " threw (messages above and in " + out +
+                      "); running the shard again retries each once");
+  };
+  if (args.no_merge) return check_failed();
   const SweepMergeResult merged = MergeSweep(plan, out, args.partial, !args.no_plots);
-  std::printf("merged         %lld of %lld runs (%lld duplicates ignored)\n",
+  std::printf("merged         %lld of %lld runs (%lld duplicates, %lld stale lines left out)\n",
               static_cast<long long>(merged.found), static_cast<long long>(merged.expected),
-              static_cast<long long>(merged.duplicates));
+              static_cast<long long>(merged.duplicates), static_cast<long long>(merged.stale));
   for (const std::string& path : merged.files) std::printf("wrote          %s\n", path.c_str());
-  std::fflush(stdout);
+  check_failed();
 }
 
 }  // namespace

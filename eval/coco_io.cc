@@ -1,6 +1,10 @@
 #include "eval/coco_io.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -96,22 +100,34 @@ std::string ReadFile(const std::string& path) {
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
+  // Written and synced beside the target, renamed over it, then the folder synced: after a crash
+  // the file holds either the old bytes or the new ones.
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot open " + tmp + " for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed");
-    }
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open " + tmp + " for writing");
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    written += static_cast<size_t>(n);
+  }
+  const bool ok = written == bytes.size() && ::fsync(fd) == 0;
+  if (::close(fd) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": write failed");
   }
   std::error_code error;
   std::filesystem::rename(tmp, path, error);
   if (error) {
     std::remove(tmp.c_str());
     throw std::runtime_error(path + ": cannot rename " + tmp + ": " + error.message());
+  }
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  if (const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
   }
 }
 
@@ -120,14 +136,25 @@ namespace {
 // Both readers parse with a callback that converts each annotation / detection as soon as its
 // object is complete and drops it from the DOM, so a results list of millions of detections never
 // exists as a JSON tree.
+// Every parse is bounded (kMaxJsonDepth: deeper input overflowed the stack). nlohmann refuses
+// numbers that overflow ("1e999", out_of_range) and JSON has no NaN: every number is finite.
 template <typename Input>
 json ParseWithCallback(Input&& input, const std::string& source,
                        const json::parser_callback_t& callback) {
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t event,
+                                              json& parsed) {
+    if (depth > kMaxJsonDepth)
+      throw std::runtime_error(source + ": JSON nested deeper than " +
+                               std::to_string(kMaxJsonDepth) + " levels");
+    return callback ? callback(depth, event, parsed) : true;
+  };
   try {
-    return json::parse(std::forward<Input>(input), callback);
+    return json::parse(std::forward<Input>(input), bounded);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                              e.what());
+  } catch (const json::exception& e) {
+    throw std::runtime_error(source + ": " + e.what());
   }
 }
 
@@ -379,6 +406,10 @@ nlohmann::json ResultToJson(const EvalResult& result, const std::vector<SummaryL
                    {"honour_ignore_flag", p.honour_ignore_flag}};
   out["num_images"] = result.num_images;
   return out;
+}
+
+json ParseJson(const std::string& text, const std::string& source) {
+  return ParseWithCallback(text, source, nullptr);
 }
 
 }  // namespace ffd::eval

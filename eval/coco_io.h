@@ -58,4 +58,10 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes);
 // Reads a whole file; throws std::runtime_error naming the path.
 std::string ReadFile(const std::string& path);
 
+// JSON from files users hand us: at most kMaxJsonDepth levels of nesting, every number finite
+// (an overflow like 1e999 is refused); throws std::runtime_error naming `source` (and the byte of
+// a syntax error).
+inline constexpr int kMaxJsonDepth = 64;
+nlohmann::json ParseJson(const std::string& text, const std::string& source);
+
 }  // namespace ffd::eval

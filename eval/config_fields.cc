@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
+
+#include "scenes/yaml_keys.h"
 
 namespace ffd::eval {
 namespace {
@@ -301,9 +304,20 @@ std::string RangeText(double lo, double hi, const char* unit) {
   return text;
 }
 
+namespace {
+
+YAML::Node NoDuplicateKeys(const YAML::Node& root, const std::string& name) {
+  if (const std::optional<YAML::Node> key = scenes::FindDuplicateKey(root))
+    throw ConfigError(name + ":" + std::to_string(key->Mark().line + 1) + ": key '" +
+                      key->Scalar() + "' given twice");
+  return root;
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& name) {
   try {
-    return YAML::Load(text);
+    return NoDuplicateKeys(YAML::Load(text), name);
   } catch (const YAML::Exception& e) {
     throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) +
                       ": YAML syntax error: " + e.msg);
@@ -312,7 +326,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& name) {
 
 YAML::Node ParseYamlFile(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    return NoDuplicateKeys(YAML::LoadFile(path), path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot read the file");
   } catch (const YAML::Exception& e) {

@@ -10,8 +10,8 @@
 
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
-#include "eval/cli.h"
 #include "eval/label_boxes.h"
+#include "eval/run_identity.h"
 #include "scenes/dataset.h"
 #include "scenes/label.h"
 #include "scenes/registry.h"
@@ -66,11 +66,9 @@ std::vector<View> RenderViews(const ResolvedScenario& scenario, uint64_t seed,
 
 EpisodeRecord Evaluate(const SweepDetector& entry, const std::vector<View>& views, int width,
                        int height) {
-  detector::DetectorSpec spec{entry.detector.name, entry.detector.weights,
-                              static_cast<float>(entry.detector.score_threshold),
-                              entry.detector.config};
-  if (spec.name == "ffd" && spec.weights.empty())
-    spec.weights = ResolveAssetPath("assets/models/ffd_default.safetensors");
+  const detector::DetectorSpec spec{entry.detector.name, DetectorWeightsFile(entry.detector),
+                                    static_cast<float>(entry.detector.score_threshold),
+                                    entry.detector.config};
   const std::unique_ptr<detector::Detector> det = detector::MakeDetector(spec);
   auto* oracle = dynamic_cast<detector::OracleDetector*>(det.get());
   EpisodeRecord record;

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "controller/outcome.h"
-#include "eval/cli.h"
 #include "eval/episode.h"
 #include "eval/output_paths.h"
+#include "eval/run_identity.h"
 #include "eval/scenario.h"
 
 namespace ffd::eval {
@@ -25,10 +25,8 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.spawn = static_cast<int>(s.vehicle.spawn);
   c.start_offset = {s.vehicle.offset[0], s.vehicle.offset[1], s.vehicle.offset[2]};
   c.start_yaw_offset = s.vehicle.yaw_offset_deg * M_PI / 180;
-  c.detector = {s.detector.name, s.detector.weights, static_cast<float>(s.detector.score_threshold),
-                s.detector.config};
-  if (c.detector.name == "ffd" && c.detector.weights.empty())
-    c.detector.weights = ResolveAssetPath("assets/models/ffd_default.safetensors");
+  c.detector = {s.detector.name, DetectorWeightsFile(s.detector),
+                static_cast<float>(s.detector.score_threshold), s.detector.config};
   c.odometry = {s.odometry.latency,        s.odometry.position_noise, s.odometry.position_bias,
                 s.odometry.drift_rate,     s.odometry.velocity_noise, s.odometry.attitude_noise,
                 s.odometry.yaw_drift_rate, s.odometry.rate_noise};

@@ -41,7 +41,30 @@ void ValidateEpisodeRecord(const EpisodeRecord& r) {
     if (!(a.duration >= 0) || !(a.start_time >= 0))
       throw std::invalid_argument(where + ": times must be >= 0");
   }
-  if (!(r.sim_time >= 0)) throw std::invalid_argument("episode sim_time must be >= 0");
+  if (!(r.sim_time >= 0) || !std::isfinite(r.sim_time))
+    throw std::invalid_argument("episode sim_time must be finite and >= 0");
+  // JSON has no NaN or infinity (nlohmann writes null, which no resume reads back): a record
+  // holding one is refused here, before it is written.
+  const auto finite_box = [](const Box& b) {
+    return std::isfinite(b.x0) && std::isfinite(b.y0) && std::isfinite(b.x1) && std::isfinite(b.y1);
+  };
+  for (const FrameRecord& f : r.frames) {
+    const std::string where =
+        "episode " + std::to_string(r.seed) + " frame " + std::to_string(f.frame);
+    if (!std::isfinite(f.time)) throw std::invalid_argument(where + ": time is not finite");
+    for (const Detection& d : f.detections)
+      if (!std::isfinite(d.score) || !finite_box(d.bbox))
+        throw std::invalid_argument(where + ": a detection with a non-finite score or box (score " +
+                                    std::to_string(d.score) + ")");
+    for (const GroundTruthBox& g : f.gt)
+      if (!finite_box(g.bbox))
+        throw std::invalid_argument(where + ": a non-finite ground truth box");
+  }
+  for (double ms : r.detector_latency_ms)
+    if (!std::isfinite(ms)) throw std::invalid_argument("a detector latency is not finite");
+  for (const auto& [stage, seconds] : r.stage_seconds)
+    if (!std::isfinite(seconds))
+      throw std::invalid_argument("stage time '" + stage + "' is not finite");
 }
 
 EpisodeRecord RunEpisodeSafely(const EpisodeFn& fn, const ResolvedScenario& scenario,

@@ -55,6 +55,11 @@ struct EpisodeRecord {
   std::map<std::string, double> stage_seconds;  // wall s per loop stage (step, render, ...)
 };
 
+// Whether the testbed failed to run an episode (it threw): such episodes are retried once on
+// resume, fail the gate and make the tools exit kExitFailed. unstable and nan are simulation
+// results, counted in summaries.
+inline bool EpisodeFailed(const EpisodeRecord& record) { return record.status == "exception"; }
+
 // Runs one episode of a scenario with a seed. May throw; see RunEpisodeSafely.
 using EpisodeFn = std::function<EpisodeRecord(const ResolvedScenario&, uint64_t seed)>;
 

@@ -1,7 +1,14 @@
 #include "eval/output_paths.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+
+#include "scenes/seeds.h"
 
 namespace ffd::eval {
 
@@ -17,7 +24,38 @@ std::string SanitizeName(const std::string& name) {
   const size_t first = out.find_first_not_of('.');
   out = first == std::string::npos ? "" : out.substr(first);
   if (out.size() > 100) out.resize(100);
-  return out.empty() ? "unnamed" : out;
+  if (out.empty()) out = "unnamed";
+  if (out == name) return out;
+  // Changed: the original's digest keeps different names apart ("a/b", "a b", "a_b").
+  char suffix[16];
+  std::snprintf(suffix, sizeof(suffix), "-%08llx",
+                static_cast<unsigned long long>(scenes::Fnv1a64(name) & 0xffffffffULL));
+  return out + suffix;
+}
+
+std::string CheckName(const std::string& name, const std::string& what) {
+  if (name.empty() || name.size() > kMaxNameBytes)
+    throw std::invalid_argument(what + ": '" + name + "' must be 1 to " +
+                                std::to_string(kMaxNameBytes) + " bytes long");
+  // UTF-8: lead bytes and their continuation bytes, no overlong forms, surrogates or > U+10FFFF.
+  for (size_t i = 0; i < name.size();) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    uint32_t cp = n == 1 ? c : n == 2 ? c & 0x1f : n == 3 ? c & 0x0f : c & 0x07;
+    bool ok = n > 0 && i + n <= name.size();
+    for (size_t k = 1; ok && k < n; ++k) {
+      const auto d = static_cast<unsigned char>(name[i + k]);
+      ok = (d >> 6) == 0x2;
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    const uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    ok = ok && cp >= min_cp[n] && cp <= 0x10ffff && !(cp >= 0xd800 && cp <= 0xdfff);
+    if (!ok) throw std::invalid_argument(what + ": not valid UTF-8 at byte " + std::to_string(i));
+    if (cp < 0x20 || cp == 0x7f || c == '/' || c == '\\')
+      throw std::invalid_argument(what + ": '" + name + "' holds a control character, '/' or '\\'");
+    i += n;
+  }
+  return name;
 }
 
 std::string SafeJoin(const std::string& dir, const std::string& name) {
@@ -27,6 +65,23 @@ std::string SafeJoin(const std::string& dir, const std::string& name) {
   if (rel.empty() || *rel.begin() == "..")
     throw std::runtime_error("output name '" + name + "' would leave the folder " + dir);
   return joined.string();
+}
+
+FolderLock::FolderLock(const std::string& dir) {
+  EnsureDirectory(dir);
+  const std::string path = (fs::path(dir) / ".ffdtb.lock").string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path + ": cannot open the lock file");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw std::runtime_error(dir +
+                             ": another ffdtb process is writing this folder; wait for it to end "
+                             "or use another --out");
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void EnsureDirectory(const std::string& dir) {

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "eval/coco_io.h"
+
 namespace ffd::eval {
 namespace {
 
@@ -105,12 +107,7 @@ PackedImages ReadPackedImages(const std::string& path) {
     throw std::runtime_error("packed dataset: '" + path + "' is truncated or not safetensors");
   std::string text(length, '\0');
   in.read(text.data(), static_cast<std::streamsize>(length));
-  nlohmann::json header;
-  try {
-    header = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("packed dataset: '" + path + "' header: " + e.what());
-  }
+  const nlohmann::json header = ParseJson(text, "packed dataset: '" + path + "' header");
   if (header.value("__metadata__", nlohmann::json::object()).value("format", "") != "ffd-dataset" ||
       !header.contains("images")) {
     throw std::runtime_error("packed dataset: '" + path + "' is not an FFD packed dataset");
@@ -118,11 +115,16 @@ PackedImages ReadPackedImages(const std::string& path) {
   const nlohmann::json& images = header["images"];
   const auto shape = images.at("shape").get<std::vector<std::int64_t>>();
   const auto offsets = images.at("data_offsets").get<std::vector<std::uint64_t>>();
-  if (images.at("dtype") != "U8" || shape.size() != 4 || shape[3] != 3 || offsets.size() != 2 ||
+  // Each size bounded before multiplying: negative or huge dimensions must not wrap to a match.
+  const bool sizes_ok = shape.size() == 4 && shape[0] >= 0 && shape[0] <= (1 << 24) &&
+                        shape[1] >= 1 && shape[1] <= 8192 && shape[2] >= 1 && shape[2] <= 8192 &&
+                        shape[3] == 3;
+  if (images.at("dtype") != "U8" || !sizes_ok || offsets.size() != 2 || offsets[1] < offsets[0] ||
       offsets[1] - offsets[0] != static_cast<std::uint64_t>(shape[0] * shape[1] * shape[2] * 3) ||
-      8 + length + offsets[1] > size) {
+      offsets[1] > size || 8 + length + offsets[1] > size) {
     throw std::runtime_error("packed dataset: '" + path +
-                             "': images must be U8 [N, H, W, 3] inside the file");
+                             "': images must be U8 [N, H, W, 3] (H, W in [1, 8192]) inside the "
+                             "file");
   }
   PackedImages out;
   out.count = static_cast<int>(shape[0]);

@@ -2,11 +2,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <set>
 
 #include "eval/coco_io.h"
 #include "eval/episode_summary.h"
+#include "eval/output_paths.h"
 #include "eval/parallel.h"
+#include "eval/run_identity.h"
 #include "eval/stats.h"
 
 namespace ffd::eval {
@@ -36,7 +39,8 @@ json TallyJson(const ScenarioTally& t) {
           {"target_fruit", t.target_fruit},
           {"AP", t.ap},
           {"AP_S", t.ap_s},
-          {"failed_episodes", t.failed_episodes}};
+          {"failed_episodes", t.failed_episodes},
+          {"threw", t.threw}};
 }
 
 ScenarioTally TallyFromJson(const json& j, const std::string& where) {
@@ -50,6 +54,7 @@ ScenarioTally TallyFromJson(const json& j, const std::string& where) {
     t.ap = j.at("AP").get<double>();
     t.ap_s = j.at("AP_S").get<double>();
     t.failed_episodes = j.value("failed_episodes", int64_t{0});
+    t.threw = j.value("threw", int64_t{0});
     return t;
   } catch (const json::exception& e) {
     throw std::runtime_error(where + ": malformed baseline entry: " + e.what());
@@ -112,6 +117,13 @@ Suite LoadSuite(const std::string& path) {
   });
   if (!root["version"]) throw ConfigError(path + ": version: missing; expected version: 1");
   if (files.empty()) throw ConfigError(path + ": scenarios: expected at least one scenario file");
+  if (!name.empty()) {
+    try {
+      CheckName(name, "name");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(Where(path, root["name"]) + ": " + e.what());
+    }
+  }
   suite.name = name.empty() ? fs::path(path).stem().string() : name;
   const fs::path dir = fs::path(path).parent_path();
   std::set<std::string> names;
@@ -137,11 +149,13 @@ ScenarioTally Tally(const std::vector<EpisodeRecord>& episodes) {
   t.ap = a.ap_paper.ap;
   t.ap_s = a.ap_paper.ap_s;
   t.failed_episodes = a.episodes - a.statuses.at("ok");
+  t.threw = a.statuses.at("exception");
   return t;
 }
 
 std::vector<std::pair<std::string, ScenarioTally>> RunSuite(const Suite& suite, const EpisodeFn& fn,
-                                                            int jobs) {
+                                                            int jobs,
+                                                            const SuiteFailureFn& failed) {
   struct Job {
     size_t scenario;
     uint64_t seed;
@@ -150,8 +164,12 @@ std::vector<std::pair<std::string, ScenarioTally>> RunSuite(const Suite& suite, 
   for (size_t s = 0; s < suite.scenarios.size(); ++s)
     for (uint64_t seed : suite.scenarios[s].seeds) work.push_back({s, seed});
   std::vector<EpisodeRecord> records(work.size());
+  std::mutex mutex;
   ParallelFor(work.size(), jobs, [&](size_t i) {
-    records[i] = RunEpisodeSafely(fn, suite.scenarios[work[i].scenario], work[i].seed);
+    const ResolvedScenario& scenario = suite.scenarios[work[i].scenario];
+    records[i] = RunEpisodeSafely(fn, scenario, work[i].seed);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (failed && records[i].status != "ok") failed(scenario.name, records[i]);
   });
   std::vector<std::pair<std::string, ScenarioTally>> out;
   for (size_t s = 0; s < suite.scenarios.size(); ++s) {
@@ -172,15 +190,38 @@ GateReport CompareToBaseline(const Suite& suite,
   if (!baseline.is_object() || !baseline.contains("scenarios") ||
       !baseline["scenarios"].is_object())
     throw std::runtime_error("baseline: expected {\"scenarios\": {NAME: {...}}}");
+  const auto mismatch = [&](const std::string& scenario, const std::string& metric,
+                            const std::string& note) {
+    GateRow row;
+    row.scenario = scenario;
+    row.metric = metric;
+    row.failed = true;
+    row.note = note;
+    report.rows.push_back(row);
+  };
   for (const auto& [name, cand] : results) {
     if (!baseline["scenarios"].contains(name)) {
-      GateRow row;
-      row.scenario = name;
-      row.metric = "-";
-      row.note = "new scenario: not in the baseline (run with --update to add it)";
-      report.rows.push_back(row);
+      mismatch(name, "-", "new scenario: not in the baseline (add it deliberately with --update)");
       continue;
     }
+    const ResolvedScenario* scenario = nullptr;
+    for (const ResolvedScenario& s : suite.scenarios)
+      if (s.name == name) scenario = &s;
+    if (scenario) {
+      const json seeds = baseline.value("seeds", json::object()).value(name, json());
+      if (seeds != json(scenario->seeds))
+        mismatch(name, "seeds",
+                 "the baseline ran seeds " + seeds.dump() + ", the suite " +
+                     json(scenario->seeds).dump() + " (update the baseline deliberately)");
+      const json digest = baseline.value("fingerprints", json::object()).value(name, json());
+      if (!digest.is_null() && digest != IdentityOf(*scenario).scenario)
+        mismatch(name, "scenario",
+                 "edited since the baseline was made (update the baseline deliberately)");
+    }
+    if (cand.threw > 0)
+      mismatch(name, "episodes",
+               std::to_string(cand.threw) + " of " + std::to_string(cand.episodes) +
+                   " episodes threw (messages above)");
     const ScenarioTally base = TallyFromJson(baseline["scenarios"][name], "baseline " + name);
     ++compared;
     for (auto [total, t] : {std::pair{&base_total, &base}, std::pair{&cand_total, &cand}}) {
@@ -206,12 +247,7 @@ GateReport CompareToBaseline(const Suite& suite,
   for (const auto& [name, entry] : baseline["scenarios"].items()) {
     bool present = false;
     for (const auto& r : results) present = present || r.first == name;
-    if (present) continue;
-    GateRow row;
-    row.scenario = name;
-    row.metric = "-";
-    row.note = "in the baseline but not in the suite";
-    report.rows.push_back(row);
+    if (!present) mismatch(name, "-", "in the baseline but not in the suite");
   }
   for (const GateRow& row : report.rows) report.failed = report.failed || row.failed;
   return report;
@@ -220,22 +256,31 @@ GateReport CompareToBaseline(const Suite& suite,
 json ReadBaseline(const std::string& path) {
   if (!fs::exists(path))
     throw std::runtime_error(path + ": no baseline; create it deliberately with --update");
-  try {
-    return json::parse(ReadFile(path));
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(path + ": malformed baseline JSON: " + e.what());
-  }
+  return ParseJson(ReadFile(path), path + " (baseline)");
 }
 
 json BaselineJson(const Suite& suite,
                   const std::vector<std::pair<std::string, ScenarioTally>>& results) {
   json scenarios = json::object();
-  for (const auto& [name, tally] : results) scenarios[name] = TallyJson(tally);
-  json seeds = json::object();
-  for (const auto& s : suite.scenarios) seeds[s.name] = s.seeds;
-  return {{"version", 1},          {"suite", suite.name},
-          {"alpha", suite.alpha},  {"ap_margin", suite.ap_margin},
-          {"seeds", seeds},        {"versions", VersionsJson()},
+  for (const auto& [name, tally] : results) {
+    if (tally.threw > 0)
+      throw std::runtime_error("scenario " + name + ": " + std::to_string(tally.threw) + " of " +
+                               std::to_string(tally.episodes) +
+                               " episodes threw; a run with failed episodes is no baseline");
+    scenarios[name] = TallyJson(tally);
+  }
+  json seeds = json::object(), fingerprints = json::object();
+  for (const auto& s : suite.scenarios) {
+    seeds[s.name] = s.seeds;
+    fingerprints[s.name] = IdentityOf(s).scenario;
+  }
+  return {{"version", 1},
+          {"suite", suite.name},
+          {"alpha", suite.alpha},
+          {"ap_margin", suite.ap_margin},
+          {"seeds", seeds},
+          {"fingerprints", fingerprints},
+          {"versions", VersionsJson()},
           {"scenarios", scenarios}};
 }
 

@@ -5,12 +5,17 @@
 //     test on the counts (eval/stats.h), p < alpha (default 0.05);
 //     The same test runs on the counts pooled over the suite's scenarios (row "(all)").
 //   - in-loop AP or AP_S (paper sizes) is lower than the baseline's by more than ap_margin
-//     (default 0.05, absolute).
+//     (default 0.05, absolute);
+//   - the run does not match the baseline: a scenario in one and not the other, other seeds, or
+//     a scenario edited since the baseline (its fingerprint, eval/run_identity.h, detector part
+//     aside: the detector is what the gate tests);
+//   - an episode threw (the testbed failed, so the counts mean nothing).
 // Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file).
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,13 +39,17 @@ struct ScenarioTally {
   int64_t episodes = 0, attempts = 0, successes = 0, picked = 0, target_fruit = 0;
   double ap = -1, ap_s = -1;    // paper sizes; -1: no ground truth
   int64_t failed_episodes = 0;  // status other than ok
+  int64_t threw = 0;            // status exception (EpisodeFailed)
 };
 
 ScenarioTally Tally(const std::vector<EpisodeRecord>& episodes);
 
 // Runs every scenario's episodes (jobs threads); result per scenario name, in suite order.
+// `failed`, when set, hears each episode that did not end ok (scenario name, record), as it ends.
+using SuiteFailureFn = std::function<void(const std::string& scenario, const EpisodeRecord&)>;
 std::vector<std::pair<std::string, ScenarioTally>> RunSuite(const Suite& suite, const EpisodeFn& fn,
-                                                            int jobs);
+                                                            int jobs,
+                                                            const SuiteFailureFn& failed = nullptr);
 
 struct GateRow {
   std::string scenario, metric;     // metric: success, picked, AP, AP_S
@@ -63,6 +72,8 @@ GateReport CompareToBaseline(const Suite& suite,
 // Reads a baseline file; throws std::runtime_error naming the path (missing: says how to create
 // it).
 nlohmann::json ReadBaseline(const std::string& path);
+// The baseline of a run: tallies, seeds and each scenario's fingerprint. Throws
+// std::runtime_error when an episode threw: such a run is no baseline.
 nlohmann::json BaselineJson(const Suite& suite,
                             const std::vector<std::pair<std::string, ScenarioTally>>& results);
 // The table of every check ("FAIL" rows first is left to the reader: suite order is kept).

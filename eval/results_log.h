@@ -1,14 +1,17 @@
-// JSON Lines results, one object per episode with a unique "id", appended and flushed as each
+// JSON Lines results, one object per episode with an "id", appended, flushed and synced as each
 // episode ends, so a killed run resumes without losing or repeating an episode: opening the log
-// reads the complete lines already there (a torn last line from a kill is cut off) and Has(id)
-// says what to skip. Append is thread-safe.
+// reads the complete lines already there (a torn last line from a kill is cut off) and Find(id)
+// gives what may be reused. An episode run again (its record was stale or it threw) appends a new
+// line for its id; the last line of an id wins. Append is thread-safe.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +26,10 @@ class ResultsLog {
   ResultsLog& operator=(const ResultsLog&) = delete;
 
   bool Has(const std::string& id) const;
-  // Writes one line (`entry` must hold a string "id" not yet in the log) and flushes it.
+  // The entry of `id`, if logged.
+  std::optional<nlohmann::json> Find(const std::string& id) const;
+  // Writes one line (`entry` must hold a string "id"; it supersedes an earlier entry of that id),
+  // flushes and fsyncs it.
   void Append(const nlohmann::json& entry);
   // Every entry by id (those read at open and those appended since).
   std::map<std::string, nlohmann::json> Entries() const;
@@ -35,10 +41,18 @@ class ResultsLog {
   std::map<std::string, nlohmann::json> entries_;
 };
 
-// Reads the complete lines of JSON Lines files; the first entry of an id wins (a shard run twice),
-// later duplicates are counted in *duplicates. Throws std::runtime_error on a malformed complete
-// line (path and line number).
-std::map<std::string, nlohmann::json> ReadResults(const std::vector<std::string>& paths,
-                                                  int64_t* duplicates = nullptr);
+struct ReadResultsStats {
+  int64_t duplicates = 0;  // accepted entries of an id already read from an earlier file
+  int64_t stale = 0;       // entries `accept` refused (an edited sweep's)
+};
+
+// Reads the complete lines of JSON Lines files (in each file the last line of an id wins). Entries
+// that `accept` (when set) refuses are dropped and counted stale; of the rest, the first file's
+// entry of an id wins (a shard run twice) and later ones are counted duplicates. Throws
+// std::runtime_error on a malformed complete line (path and line number).
+std::map<std::string, nlohmann::json> ReadResults(
+    const std::vector<std::string>& paths,
+    const std::function<bool(const nlohmann::json&)>& accept = nullptr,
+    ReadResultsStats* stats = nullptr);
 
 }  // namespace ffd::eval

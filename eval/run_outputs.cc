@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <mutex>
+#include <optional>
+#include <set>
 
 #include "eval/coco_io.h"
 #include "eval/episode_summary.h"
@@ -14,40 +16,86 @@ namespace {
 
 using nlohmann::json;
 
-std::string EpisodeId(uint64_t seed) { return "s" + std::to_string(seed); }
-
 json Xywh(const Box& b) { return json::array({b.x0, b.y0, b.Width(), b.Height()}); }
 
 }  // namespace
 
+std::string EpisodeId(uint64_t seed) { return "s" + std::to_string(seed); }
+
 std::vector<EpisodeRecord> RunScenario(const ResolvedScenario& scenario, const EpisodeFn& fn,
-                                       const RunOptions& options) {
+                                       const RunOptions& options, ResumeStats* stats) {
+  ResumeStats local;
+  if (!stats) stats = &local;
+  *stats = ResumeStats{};
+  std::set<uint64_t> unique(scenario.seeds.begin(), scenario.seeds.end());
+  if (unique.size() != scenario.seeds.size())
+    throw std::invalid_argument(scenario.source + ": episodes.seeds: a seed is listed twice");
   EnsureDirectory(options.out_dir);
   ResultsLog log(SafeJoin(options.out_dir, "episodes.jsonl"));
-  std::vector<uint64_t> pending;
-  for (uint64_t seed : scenario.seeds)
-    if (!log.Has(EpisodeId(seed))) pending.push_back(seed);
-  if (options.max_episodes >= 0 && static_cast<int64_t>(pending.size()) > options.max_episodes)
+  const RunIdentity identity = IdentityOf(scenario);
+  struct Pending {
+    uint64_t seed;
+    int64_t tries;  // runs of this episode before this one
+  };
+  std::vector<Pending> pending;
+  std::vector<std::string> reasons;
+  for (uint64_t seed : scenario.seeds) {
+    const std::optional<json> line = log.Find(EpisodeId(seed));
+    std::string reason = line ? RerunReason(*line, FingerprintJson(identity, seed),
+                                            line->value("status", "") == "exception")
+                              : "new";
+    if (reason.empty()) {
+      try {
+        EpisodeRecordFromJson(*line, "");
+      } catch (const std::invalid_argument&) {
+        reason = "its record does not read back";
+      }
+    }
+    if (reason.empty()) {
+      ++stats->skipped;
+      continue;
+    }
+    const bool retry = line && reason == kRetryReason;
+    pending.push_back({seed, retry ? line->value("tries", int64_t{1}) : 0});
+    reasons.push_back(reason);
+  }
+  if (options.max_episodes >= 0 && static_cast<int64_t>(pending.size()) > options.max_episodes) {
     pending.resize(static_cast<size_t>(options.max_episodes));
-  const int64_t total = static_cast<int64_t>(scenario.seeds.size());
-  int64_t done = total - static_cast<int64_t>(pending.size());
+    reasons.resize(pending.size());
+  }
+  stats->total = static_cast<int64_t>(scenario.seeds.size());
+  int64_t done = stats->skipped;
   std::mutex mutex;
   ParallelFor(pending.size(), options.jobs, [&](size_t i) {
-    EpisodeRecord record = RunEpisodeSafely(fn, scenario, pending[i]);
+    if (options.stop && options.stop()) return;  // not started: it stays pending
+    const uint64_t seed = pending[i].seed;
+    const EpisodeRecord record = RunEpisodeSafely(fn, scenario, seed);
     json line = EpisodeRecordToJson(record);
-    line["id"] = EpisodeId(pending[i]);
+    line["id"] = EpisodeId(seed);
+    line["fingerprint"] = FingerprintJson(identity, seed);
+    line["tries"] = pending[i].tries + 1;
     log.Append(line);
     std::lock_guard<std::mutex> lock(mutex);
     ++done;
-    if (options.progress) options.progress(done, total);
+    ++stats->ran;
+    ++stats->reasons[reasons[i]];
+    if (record.status != "ok" && options.failed) options.failed(EpisodeId(seed), record);
+    if (options.progress) options.progress(done, stats->total);
   });
   std::vector<EpisodeRecord> records;
   const auto entries = log.Entries();
   for (uint64_t seed : scenario.seeds) {
     const auto it = entries.find(EpisodeId(seed));
-    if (it != entries.end())
-      records.push_back(
-          EpisodeRecordFromJson(it->second, options.out_dir + " episode " + it->first));
+    if (it == entries.end()) continue;
+    // A line not run again (a stop, max_episodes) that is another scenario's or does not read
+    // back is no record of this run: left out, it runs on the next resume.
+    if (!RerunReason(it->second, FingerprintJson(identity, seed), false).empty()) continue;
+    try {
+      records.push_back(EpisodeRecordFromJson(it->second, options.out_dir + " " + it->first));
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    stats->failed += EpisodeFailed(records.back());
   }
   return records;
 }
@@ -117,8 +165,12 @@ std::vector<std::string> WriteRunOutputs(const std::string& out_dir,
                                          const std::vector<EpisodeRecord>& episodes) {
   EnsureDirectory(out_dir);
   // Render everything before writing anything.
+  nlohmann::json resolved = ResolvedScenarioToJson(scenario);
+  const RunIdentity identity = IdentityOf(scenario);
+  resolved["identity"] = {
+      {"scenario", identity.scenario}, {"detector", identity.detector}, {"build", identity.build}};
   const std::vector<std::pair<std::string, std::string>> files = {
-      {"resolved.json", ResolvedScenarioToJson(scenario).dump(2) + "\n"},
+      {"resolved.json", resolved.dump(2) + "\n"},
       {"ground_truth.json", CocoGroundTruthJson(episodes).dump() + "\n"},
       {"detections.json", CocoResultsJson(episodes).dump() + "\n"},
       {"attempts.jsonl", AttemptsJsonl(episodes)},

@@ -1,7 +1,10 @@
 #include "eval/scenario.h"
 
 #include <filesystem>
+#include <set>
 
+#include "detector/detector_config.h"  // header-only: the inline config rule
+#include "eval/output_paths.h"
 #include "scenes/registry.h"
 #include "scenes/seeds.h"
 
@@ -225,9 +228,16 @@ ResolvedScenario ScenarioFromNode(const YAML::Node& root, const std::string& fil
                       ": episodes: give either seeds or first + count, not both");
   s.scene.spec = ResolvePath(s.scene.spec, base_dir);
   s.detector.weights = ResolvePath(s.detector.weights, base_dir);
-  s.detector.config = ResolvePath(s.detector.config, base_dir);
+  if (!detector::IsInlineDetectorConfig(s.detector.config))
+    s.detector.config = ResolvePath(s.detector.config, base_dir);
   r.scene_spec = ResolveScene(s, root, file, base_dir);
   if (!s.episodes.seeds.empty()) {
+    std::set<int64_t> seen;
+    for (size_t i = 0; i < s.episodes.seeds.size(); ++i)
+      if (!seen.insert(s.episodes.seeds[i]).second)
+        throw ConfigError(Where(file, root["episodes"]["seeds"][i]) +
+                          ": episodes.seeds: " + std::to_string(s.episodes.seeds[i]) +
+                          " is listed twice (each seed is one episode)");
     r.seeds.assign(s.episodes.seeds.begin(), s.episodes.seeds.end());
   } else {
     if (s.episodes.first + s.episodes.count - 1 > kSeedMax)
@@ -235,6 +245,13 @@ ResolvedScenario ScenarioFromNode(const YAML::Node& root, const std::string& fil
                         std::to_string(s.episodes.first + s.episodes.count - 1) +
                         " exceeds the evaluation seed range [0, " + std::to_string(kSeedMax) + "]");
     for (int64_t i = 0; i < s.episodes.count; ++i) r.seeds.push_back(s.episodes.first + i);
+  }
+  if (!s.name.empty()) {
+    try {
+      CheckName(s.name, "name");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(WhereKey(root, file, {"name"}) + ": " + e.what());
+    }
   }
   r.name = s.name.empty() ? fs::path(file).stem().string() : s.name;
   return r;

@@ -1,7 +1,9 @@
 #include "eval/slurm.h"
 
 #include <filesystem>
+#include <regex>
 #include <stdexcept>
+#include <utility>
 
 #include "eval/coco_io.h"
 #include "eval/output_paths.h"
@@ -14,27 +16,63 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
+namespace {
+
+// Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
+bool IsSlurmTime(const std::string& t) {
+  static const std::regex kTime(R"(^(\d{1,6}-)?\d{1,6}(:\d{1,2}){0,2}$)");
+  return std::regex_match(t, kTime);
+}
+
+// A path for an #SBATCH line, which sbatch reads itself (no shell): one line, no quote, in double
+// quotes, with % doubled (sbatch expands %a, %j, ... in --output).
+std::string SbatchPath(const std::string& path, const std::string& what) {
+  for (char c : path)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f || c == '"')
+      throw std::invalid_argument("--emit-slurm: " + what + " '" + path +
+                                  "' holds a control character or '\"'");
+  std::string out = "\"";
+  for (char c : path) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;  // the caller appends the file name and the closing quote
+}
+
+}  // namespace
+
 std::vector<std::string> EmitSlurm(const SlurmOptions& o, const std::string& dir) {
   if (o.shards < 1 || o.jobs < 1)
     throw std::invalid_argument("--emit-slurm: shards and -j must be >= 1, got " +
                                 std::to_string(o.shards) + " and " + std::to_string(o.jobs));
+  if (!IsSlurmTime(o.time_limit))
+    throw std::invalid_argument("--slurm-time '" + o.time_limit +
+                                "': expected a Slurm time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S");
+  for (const auto& [path, what] :
+       {std::pair{&o.ffdtb, "the ffdtb path"}, std::pair{&o.sweep_file, "the sweep file"},
+        std::pair{&o.out_dir, "--out"}})
+    SbatchPath(*path, what);  // one line each, also where they are shell-quoted
   const std::string name = SanitizeName(o.job_name);
   std::string header =
       "#!/bin/bash\n#SBATCH --job-name=" + name + "\n#SBATCH --time=" + o.time_limit + "\n";
-  if (!o.partition.empty()) header += "#SBATCH --partition=" + SanitizeName(o.partition) + "\n";
+  if (!o.partition.empty()) {
+    static const std::regex kPartition(R"(^[A-Za-z0-9_.,-]{1,100}$)");
+    if (!std::regex_match(o.partition, kPartition))
+      throw std::invalid_argument(
+          "--slurm-partition '" + o.partition +
+          "': expected partition names of A-Z a-z 0-9 _ . - (comma-separated)");
+    header += "#SBATCH --partition=" + o.partition + "\n";
+  }
   const std::string logs = ShellQuote(o.out_dir + "/slurm");
   const std::string array =
       header + "#SBATCH --array=0-" + std::to_string(o.shards - 1) +
-      "\n#SBATCH --cpus-per-task=" + std::to_string(o.jobs) + "\n#SBATCH --output=" + o.out_dir +
-      "/slurm/shard-%a.log\n" + "set -euo pipefail\n" +
-      "# One shard per array task; a requeued task resumes its results.\n" + "exec " +
-      ShellQuote(o.ffdtb) + " sweep " + ShellQuote(o.sweep_file) +
+      "\n#SBATCH --cpus-per-task=" + std::to_string(o.jobs) +
+      "\n#SBATCH --output=" + SbatchPath(o.out_dir, "--out") + "/slurm/shard-%a.log\"\n" +
+      "set -euo pipefail\n" + "# One shard per array task; a requeued task resumes its results.\n" +
+      "exec " + ShellQuote(o.ffdtb) + " sweep " + ShellQuote(o.sweep_file) +
       " --shard \"${SLURM_ARRAY_TASK_ID}/" + std::to_string(o.shards) + "\" -j " +
       std::to_string(o.jobs) + " --no-merge --out " + ShellQuote(o.out_dir) + "\n";
-  const std::string merge = header + "#SBATCH --cpus-per-task=1\n#SBATCH --output=" + o.out_dir +
-                            "/slurm/merge.log\nset -euo pipefail\nexec " + ShellQuote(o.ffdtb) +
-                            " sweep " + ShellQuote(o.sweep_file) + " --merge-only --out " +
-                            ShellQuote(o.out_dir) + "\n";
+  const std::string merge =
+      header + "#SBATCH --cpus-per-task=1\n#SBATCH --output=" + SbatchPath(o.out_dir, "--out") +
+      "/slurm/merge.log\"\nset -euo pipefail\nexec " + ShellQuote(o.ffdtb) + " sweep " +
+      ShellQuote(o.sweep_file) + " --merge-only --out " + ShellQuote(o.out_dir) + "\n";
   const std::string array_path = SafeJoin(dir, "sweep_array.sbatch");
   const std::string merge_path = SafeJoin(dir, "sweep_merge.sbatch");
   const std::string submit =

@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 
+#include "detector/detector_config.h"  // header-only: the inline config rule
 #include "eval/output_paths.h"
 #include "eval/parallel.h"
 #include "eval/results_log.h"
+#include "eval/run_identity.h"
 #include "scenes/dataset.h"
 #include "scenes/rng.h"
 #include "scenes/seeds.h"
@@ -19,7 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int64_t kMaxAxisValues = 10000;
-constexpr int64_t kMaxRuns = 10'000'000;
+// Every point holds a resolved scenario and every run a line of the plan: both bounded before
+// they are built (docs/reliability.md).
+constexpr int64_t kMaxPoints = 10'000;
+constexpr int64_t kMaxRuns = 1'000'000;  // points x seeds
 
 struct SweepFields {
   int64_t version = 1;
@@ -32,7 +38,7 @@ void VisitSweep(SweepFields& s, FieldVisitor& v) {
   v.Text("name", s.name, {}, "sweep name for the output folder; \"\" = the file's stem");
   v.Text("base", s.base, {}, "base scenario, relative to the sweep file");
   v.Text("mode", s.mode, {"grid", "random"}, "cartesian product or random sampling");
-  v.Integer("samples", s.samples, 0, 1'000'000, "random mode: points drawn");
+  v.Integer("samples", s.samples, 0, kMaxPoints, "random mode: points drawn");
   v.Integer("sample_seed", s.sample_seed, 0, INT64_MAX, "random mode: seed of the draw");
 }
 
@@ -44,10 +50,11 @@ std::string FormatValue(double x) {
 
 double NumberAt(const YAML::Node& node, const std::string& file, const std::string& key) {
   try {
-    if (node.IsScalar()) return node.as<double>();
+    if (node.IsScalar())
+      if (const double x = node.as<double>(); std::isfinite(x)) return x;
   } catch (const YAML::Exception&) {
   }
-  throw ConfigError(Where(file, node) + ": axes." + key + ": expected a number");
+  throw ConfigError(Where(file, node) + ": axes." + key + ": expected a finite number");
 }
 
 SweepAxis ParseAxis(const std::string& key, const YAML::Node& node, const std::string& file,
@@ -127,6 +134,11 @@ std::vector<uint64_t> ParseSeeds(const YAML::Node& node, const std::string& file
     });
     for (int64_t i = 0; i < count; ++i) list.push_back(first + i);
   }
+  std::set<int64_t> seen;
+  for (size_t i = 0; i < list.size(); ++i)
+    if (!seen.insert(list[i]).second)
+      throw ConfigError(Where(file, node.IsSequence() ? node[i] : node) +
+                        ": seeds: " + std::to_string(list[i]) + " is listed twice");
   return {list.begin(), list.end()};
 }
 
@@ -166,7 +178,8 @@ std::vector<SweepDetector> ParseDetectors(const YAML::Node& node, const std::str
       throw ConfigError(Where(file, node[i]) + ": " + prefix + "label: '" + d.label +
                         "' is listed twice; give each entry a unique label");
     for (std::string* path : {&d.detector.weights, &d.detector.config}) {
-      const bool inline_config = path == &d.detector.config && path->find('=') != std::string::npos;
+      const bool inline_config =
+          path == &d.detector.config && detector::IsInlineDetectorConfig(*path);
       if (!path->empty() && !inline_config && !fs::path(*path).is_absolute())
         *path = (fs::path(dir) / *path).lexically_normal().string();
     }
@@ -239,6 +252,13 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
   SweepPlan plan;
   plan.source = file;
   plan.mode = f.mode;
+  if (!f.name.empty()) {
+    try {
+      CheckName(f.name, "name");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(Where(file, root["name"]) + ": " + e.what());
+    }
+  }
   plan.name = SanitizeName(f.name.empty() ? fs::path(file).stem().string() : f.name);
   const YAML::Node axes = root["axes"];
   if (!axes || !axes.IsMap() || axes.size() == 0)
@@ -281,8 +301,10 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
   } else {
     double total = 1;
     for (const SweepAxis& axis : plan.axes) total *= static_cast<double>(axis.values.size());
-    if (total > kMaxRuns)
-      throw ConfigError(file + ": axes: " + FormatValue(total) + " points; too many");
+    if (total > kMaxPoints)
+      throw ConfigError(file + ": axes: " + FormatValue(total) +
+                        " points (the product of the axis lengths); at most " +
+                        std::to_string(kMaxPoints));
     std::vector<size_t> idx(plan.axes.size(), 0);
     for (int64_t p = 0; p < static_cast<int64_t>(total); ++p) {
       std::vector<YAML::Node> point;
@@ -295,6 +317,12 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
     }
   }
 
+  if (!seeds.empty() &&
+      static_cast<double>(points.size()) * static_cast<double>(seeds.size()) > kMaxRuns)
+    throw ConfigError(file + ": " + std::to_string(points.size()) + " points x " +
+                      std::to_string(seeds.size()) + " seeds exceed " + std::to_string(kMaxRuns) +
+                      " runs; fewer points or seeds");
+  int64_t runs = 0;
   for (size_t p = 0; p < points.size(); ++p) {
     SweepPoint point;
     point.index = static_cast<int64_t>(p);
@@ -312,6 +340,11 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
     label += ")";
     point.scenario = ScenarioFromNode(node, label, base_dir.empty() ? "." : base_dir);
     if (!seeds.empty()) point.scenario.seeds = seeds;
+    runs += static_cast<int64_t>(point.scenario.seeds.size());
+    if (runs > kMaxRuns)
+      throw ConfigError(file + ": " + std::to_string(points.size()) +
+                        " points x their seeds exceed " + std::to_string(kMaxRuns) +
+                        " runs (at point " + std::to_string(p) + "); fewer points or seeds");
     plan.points.push_back(std::move(point));
   }
   if (plan.DetectorOnly())
@@ -360,6 +393,20 @@ std::vector<SweepRun> ShardRuns(const SweepPlan& plan, const Shard& shard) {
   return runs;
 }
 
+std::vector<RunIdentity> PlanIdentities(const SweepPlan& plan) {
+  std::string detectors;  // detector-only: every listed detector, in order
+  for (const SweepDetector& d : plan.detectors)
+    detectors += d.label + "=" + DetectorDigest(d.detector) + ";";
+  std::vector<RunIdentity> out;
+  for (const SweepPoint& point : plan.points) {
+    out.push_back(IdentityOf(point.scenario));
+    if (plan.DetectorOnly())
+      out.back().detector = detectors + "views=" + plan.eval_set.preset + "/" +
+                            std::to_string(plan.eval_set.views_per_scene);
+  }
+  return out;
+}
+
 std::string ShardResultsName(const Shard& shard) {
   return "results-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".jsonl";
 }
@@ -378,32 +425,65 @@ nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
 
 namespace {
 
-// The shard's runs not yet in its results file, each turned into its results line by `line`.
+// Whether a results line records an episode (or, detector-only, a detector) that threw.
+bool LineThrew(const nlohmann::json& line) {
+  if (line.contains("episode")) return line["episode"].value("status", "") == "exception";
+  if (line.contains("detectors"))
+    for (const auto& [label, record] : line["detectors"].items())
+      if (record.value("status", "") == "exception") return true;
+  return false;
+}
+
+// The shard's runs its results file cannot stand for (eval/run_identity.h), each turned into its
+// results line by `line`.
 SweepRunStats RunShard(const SweepPlan& plan, const SweepRunOptions& options,
                        const std::function<nlohmann::json(const SweepRun&)>& line) {
   EnsureDirectory(options.out_dir);
   ResultsLog log(SafeJoin(options.out_dir, ShardResultsName(options.shard)));
   const std::vector<SweepRun> runs = ShardRuns(plan, options.shard);
+  const std::vector<RunIdentity> identities = PlanIdentities(plan);
   SweepRunStats stats;
   stats.total = static_cast<int64_t>(runs.size());
-  std::vector<SweepRun> pending;
+  struct Pending {
+    SweepRun run;
+    int64_t tries;  // runs of this one before this
+  };
+  std::vector<Pending> pending;
+  std::vector<std::string> reasons;
   for (const SweepRun& run : runs) {
-    if (log.Has(run.id))
+    const std::optional<nlohmann::json> entry = log.Find(run.id);
+    const nlohmann::json want =
+        FingerprintJson(identities[static_cast<size_t>(run.point)], run.seed);
+    const std::string reason = entry ? RerunReason(*entry, want, LineThrew(*entry)) : "new";
+    if (reason.empty()) {
       ++stats.skipped;
-    else
-      pending.push_back(run);
+      continue;
+    }
+    pending.push_back({run, reason == kRetryReason ? entry->value("tries", int64_t{1}) : 0});
+    reasons.push_back(reason);
   }
-  if (options.max_episodes >= 0 && static_cast<int64_t>(pending.size()) > options.max_episodes)
+  if (options.max_episodes >= 0 && static_cast<int64_t>(pending.size()) > options.max_episodes) {
     pending.resize(static_cast<size_t>(options.max_episodes));
+    reasons.resize(pending.size());
+  }
   std::mutex progress_mutex;
   int64_t done = stats.skipped;
   ParallelFor(pending.size(), options.jobs, [&](size_t i) {
-    log.Append(line(pending[i]));
+    if (options.stop && options.stop()) return;  // not started: it stays pending
+    const SweepRun& run = pending[i].run;
+    nlohmann::json entry = line(run);
+    entry["fingerprint"] = FingerprintJson(identities[static_cast<size_t>(run.point)], run.seed);
+    entry["tries"] = pending[i].tries + 1;
+    log.Append(entry);
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
+    ++stats.ran;
+    ++stats.reasons[reasons[i]];
+    if (options.failed && LineThrew(entry)) options.failed(run.id, entry);
     if (options.progress) options.progress(done, stats.total);
   });
-  stats.ran = static_cast<int64_t>(pending.size());
+  for (const SweepRun& run : runs)
+    if (const auto entry = log.Find(run.id); entry && LineThrew(*entry)) ++stats.failed;
   return stats;
 }
 

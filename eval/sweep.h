@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "eval/episode_record.h"
+#include "eval/run_identity.h"
 #include "eval/scenario.h"
 
 namespace ffd::eval {
@@ -104,15 +105,21 @@ struct SweepRunOptions {
   int jobs = 1;               // worker threads, one EpisodeFn call each
   int64_t max_episodes = -1;  // stop after this many new episodes (-1: all); tests simulate a kill
   std::function<void(int64_t done, int64_t total)> progress;  // may be empty
+  // Hears each run that ended with a status other than ok: its id and results line.
+  std::function<void(const std::string& id, const nlohmann::json& line)> failed;
+  std::function<bool()> stop;  // as RunOptions::stop
 };
 
-struct SweepRunStats {
-  int64_t total = 0;    // runs in the shard
-  int64_t skipped = 0;  // already in the results file (resumed)
-  int64_t ran = 0;      // episodes run now
-};
+// Runs of the shard: total, reused (skipped), run now and why, failed.
+using SweepRunStats = ResumeStats;
 
-// Runs the shard's runs that are not yet in its results file, appending one line per episode.
+// The identity (eval/run_identity.h) of each point's runs, by point index; a detector-only plan's
+// detector part covers every listed detector and the eval set.
+std::vector<RunIdentity> PlanIdentities(const SweepPlan& plan);
+
+// Runs the shard's runs that its results file cannot stand for (no line, a line of another
+// definition, detector, weights or build, or one that threw and was not yet retried), appending
+// one line per episode with its "fingerprint" and "tries".
 SweepRunStats RunSweep(const SweepPlan& plan, const EpisodeFn& fn, const SweepRunOptions& options);
 
 // A detector-only run: the records (one per plan.detectors entry, in order; frames = the rendered
@@ -130,12 +137,14 @@ nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
 
 struct SweepMergeResult {
   int64_t expected = 0, found = 0, duplicates = 0;
+  int64_t stale = 0;               // lines of another definition (edited since they ran), left out
   std::vector<std::string> files;  // written
 };
 
 // Reads every results-*.jsonl in out_dir, and writes sweep.csv (one row per point: axis values,
 // episodes, statuses, success and picked rates with Wilson intervals, AP and AP_S with bootstrap
-// intervals, time per pick) and, with `plots`, plots/<metric>__<axis>.png. Missing runs are an
+// intervals, time per pick) and, with `plots`, plots/<metric>__<axis>.png. Only lines whose
+// fingerprint matches the plan count; the others are stale and left out. Missing runs are an
 // error unless `allow_partial`. A detector-only plan writes one row per (point, detector): runs,
 // images, ground truth, detections, exceptions, AP, AP_S and AP50 with bootstrap intervals over
 // runs, median latency; its plots draw one line per detector.

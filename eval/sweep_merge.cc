@@ -54,27 +54,37 @@ std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const Sw
   }
   if (error) throw std::runtime_error(out_dir + ": cannot list: " + error.message());
   std::sort(files.begin(), files.end());
-  const auto entries = ReadResults(files, &result->duplicates);
-
   std::map<std::string, const SweepRun*> by_id;
   for (const SweepRun& run : plan.runs) by_id[run.id] = &run;
-  std::vector<std::pair<const SweepRun*, nlohmann::json>> out;
+  const std::vector<RunIdentity> identities = PlanIdentities(plan);
   const char* payload = plan.DetectorOnly() ? "detectors" : "episode";
-  for (const auto& [id, entry] : entries) {
-    const auto it = by_id.find(id);
-    if (it == by_id.end() || !entry.contains(payload) ||
-        entry.value("values", nlohmann::json()) != SweepResultLine(plan, *it->second, {})["values"])
-      throw std::runtime_error(out_dir + ": result '" + id +
-                               "' does not belong to this sweep definition (edited since it ran?); "
-                               "use a new --out folder");
-    out.emplace_back(it->second, entry);
-  }
+  // A line counts only when its fingerprint is this plan's run's: an edited base scenario,
+  // detector list or axis leaves stale lines, never mixed ones.
+  const auto accept = [&](const nlohmann::json& entry) {
+    const auto it = by_id.find(entry.at("id").get<std::string>());
+    if (it == by_id.end() || !entry.contains(payload)) return false;
+    const SweepRun& run = *it->second;
+    return RerunReason(entry, FingerprintJson(identities[static_cast<size_t>(run.point)], run.seed),
+                       false)
+        .empty();
+  };
+  ReadResultsStats read;
+  const auto entries = ReadResults(files, accept, &read);
+  result->duplicates = read.duplicates;
+  result->stale = read.stale;
+  std::vector<std::pair<const SweepRun*, nlohmann::json>> out;
+  for (const auto& [id, entry] : entries) out.emplace_back(by_id.at(id), entry);
   result->expected = static_cast<int64_t>(plan.runs.size());
   result->found = static_cast<int64_t>(entries.size());
   if (result->found < result->expected && !allow_partial)
-    throw std::runtime_error(out_dir + ": " + std::to_string(result->found) + " of " +
-                             std::to_string(result->expected) +
-                             " runs have results; run the missing shards or merge with --partial");
+    throw std::runtime_error(
+        out_dir + ": " + std::to_string(result->found) + " of " + std::to_string(result->expected) +
+        " runs have results" +
+        (result->stale ? " (" + std::to_string(result->stale) +
+                             " stale lines of an edited sweep, scenario, detector or build left "
+                             "out; running the sweep again replaces them)"
+                       : "") +
+        "; run the missing shards or merge with --partial");
   return out;
 }
 

@@ -34,6 +34,17 @@ std::vector<int> EncodeRle(const std::vector<int>& pixels, int width, int height
 }
 
 std::vector<int> DecodeRle(const std::vector<int>& counts, int width, int height) {
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument("RLE of a " + std::to_string(width) + " x " +
+                                std::to_string(height) + " image: sizes must be positive");
+  long total = 0;
+  for (const int c : counts) {
+    if (c < 0) throw std::invalid_argument("RLE count " + std::to_string(c) + " is negative");
+    total += c;
+    if (total > static_cast<long>(width) * height)
+      throw std::invalid_argument("RLE counts cover more than the " + std::to_string(width) +
+                                  " x " + std::to_string(height) + " image");
+  }
   std::vector<int> pixels;
   long cursor = 0;
   for (size_t k = 0; k < counts.size(); ++k) {
@@ -111,8 +122,16 @@ void CocoBuilder::Write(const std::string& path) const {
 nlohmann::json LoadCocoJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read COCO file " + path);
+  // Bounded nesting: a deep file would otherwise exhaust the stack (eval's ParseJson does the
+  // same).
+  constexpr int kMaxDepth = 64;
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(in, [&](int depth, nlohmann::json::parse_event_t,
+                                         nlohmann::json&) {
+      if (depth > kMaxDepth)
+        throw std::runtime_error(path + ": JSON nested deeper than " + std::to_string(kMaxDepth));
+      return true;
+    });
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path + ": not valid JSON: " + e.what());
   }
@@ -144,9 +163,21 @@ std::vector<std::string> CheckCoco(const nlohmann::json& coco) {
     }
     const auto [w, h] = it->second;
     const auto& seg = a.at("segmentation");
-    if (seg.at("size")[0] != h || seg.at("size")[1] != w)
+    const auto& size = seg.at("size");
+    if (!size.is_array() || size.size() != 2 || size[0] != h || size[1] != w)
       problems.push_back(where + ": RLE size differs from image");
-    const std::vector<int> pixels = DecodeRle(seg.at("counts").get<std::vector<int>>(), w, h);
+    const auto& b = a.at("bbox");
+    if (!b.is_array() || b.size() != 4) {
+      problems.push_back(where + ": bbox " + b.dump() + " is not [x, y, w, h]");
+      continue;
+    }
+    std::vector<int> pixels;
+    try {
+      pixels = DecodeRle(seg.at("counts").get<std::vector<int>>(), w, h);
+    } catch (const std::invalid_argument& e) {
+      problems.push_back(where + ": " + e.what());
+      continue;
+    }
     if (static_cast<int>(pixels.size()) != a.at("area").get<int>()) {
       problems.push_back(where + ": area " + std::to_string(a.at("area").get<int>()) +
                          " != mask pixels " + std::to_string(pixels.size()));
@@ -159,7 +190,6 @@ std::vector<std::string> CheckCoco(const nlohmann::json& coco) {
       y0 = std::min(y0, i / w);
       y1 = std::max(y1, i / w);
     }
-    const auto& b = a.at("bbox");
     if (b[0] != x0 || b[1] != y0 || b[2] != x1 + 1 - x0 || b[3] != y1 + 1 - y0) {
       problems.push_back(where + ": bbox " + b.dump() + " != mask extent [" + std::to_string(x0) +
                          "," + std::to_string(y0) + "," + std::to_string(x1 + 1 - x0) + "," +
@@ -181,7 +211,15 @@ DatasetStats ComputeStats(const nlohmann::json& coco, double bin_width) {
       ++s.ignored;
       continue;
     }
-    const double w = a.at("bbox")[2], h = a.at("bbox")[3];
+    const auto& box = a.at("bbox");
+    if (!box.is_array() || box.size() != 4 || !box[2].is_number() || !box[3].is_number())
+      throw std::runtime_error("annotation " + a.value("id", nlohmann::json()).dump() +
+                               ": bbox must be [x, y, w, h], got " + box.dump());
+    const double w = box[2], h = box[3];
+    if (!(w >= 0 && h >= 0 && std::isfinite(w * h)))
+      throw std::runtime_error("annotation " + a.value("id", nlohmann::json()).dump() +
+                               ": bbox width and height must be finite and >= 0, got " +
+                               box.dump());
     ++s.instances;
     sw += w;
     sh += h;

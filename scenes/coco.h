@@ -18,6 +18,7 @@ namespace ffd::scenes {
 // zeros (possibly empty).
 std::vector<int> EncodeRle(const std::vector<int>& pixels, int width, int height);
 // Inverse of EncodeRle: row-major indices of the set pixels, sorted.
+// Throws std::invalid_argument on a non-positive size, a negative count or counts past the image.
 std::vector<int> DecodeRle(const std::vector<int>& counts, int width, int height);
 
 struct CocoImageInfo {

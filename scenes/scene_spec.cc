@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scenes/registry.h"
+#include "scenes/yaml_keys.h"
 
 namespace ffd::scenes {
 namespace {
@@ -357,6 +358,8 @@ SceneSpec SceneSpecFromYaml(const std::string& yaml, const std::string& name) {
   } catch (const YAML::Exception& e) {
     throw SpecError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (const std::string dup = DuplicateKeyError(root); !dup.empty())
+    throw SpecError(name + ": " + dup);
   SceneSpec spec = DefaultSpec("orchard");
   LoadInto(root, name, &spec);
   return spec;
@@ -371,6 +374,8 @@ SceneSpec LoadSceneSpec(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (const std::string dup = DuplicateKeyError(root); !dup.empty())
+    throw SpecError(path + ": " + dup);
   SceneSpec spec = DefaultSpec("orchard");
   LoadInto(root, path, &spec);
   return spec;

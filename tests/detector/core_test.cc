@@ -167,6 +167,27 @@ TEST(ConfigTest, KeyValuesRoundTripAndDiffNamesKeys) {
   EXPECT_EQ(diff[0].rfind("model.backbone_channels", 0), 0u);
 }
 
+// A weights file's metadata sizes the model before any tensor is checked: absurd sizes are
+// refused instead of allocating gigabytes, and numbers must be finite.
+TEST(ConfigTest, ModelSizesFromAFileAreBounded) {
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"model.query_dim", "1000000"},
+           {"model.lor_repeats", "100000"},
+           {"model.ccgc_expansion", "4096"},
+           {"model.box_ffn_layers", "1000"},
+           {"model.backbone_channels", "8,16,32,64,1000000"},
+           {"model.image_width", "1048576"}}) {
+    KeyValues kv = ToKeyValues(ModelConfig());
+    for (auto& [k, v] : kv)
+      if (k == key) v = value;
+    EXPECT_THROW(ModelConfigFromKeyValues(kv, "w.safetensors"), std::invalid_argument) << key;
+  }
+  ModelConfig model;
+  TrainConfig train;
+  for (const char* text : {"lr = nan\n", "weight_decay = inf\n", "box_weight = nan\n"})
+    EXPECT_THROW(ApplyConfigText(text, "t.cfg", &model, &train), std::invalid_argument) << text;
+}
+
 TEST(ConfigTest, StageStridesGiveTheTileSize) {
   ModelConfig c;
   EXPECT_EQ(c.StageStrides(), (std::vector<int>{2, 2, 2, 2, 2}));

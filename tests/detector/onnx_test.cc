@@ -330,6 +330,18 @@ TEST(OnnxDetectorTest, MissingTruncatedAndMisSizedFilesGiveClearErrors) {
             std::string::npos);
 }
 
+// The declared input size allocates the input buffer of every call: bounded before it is used.
+TEST(OnnxDetectorTest, AHugeDeclaredInputIsRefused) {
+  onnx::Model m;
+  m.inputs = {{"images", {1, 3, 1000000, 1000000}}};
+  m.outputs = {{"scores", {1, 10}}, {"boxes", {1, 10, 4}}};
+  m.nodes.push_back({"Relu", {"images"}, {"scores"}, {}, "relu"});
+  const std::string path = TempPath("huge.onnx");
+  WriteFileAtomically(path, onnx::Serialize(m));
+  EXPECT_NE(ErrorOf({"onnx", path, 0.5f, "layout=ffd"}).find("H, W <= 8192"), std::string::npos)
+      << ErrorOf({"onnx", path, 0.5f, "layout=ffd"});
+}
+
 TEST(OnnxDetectorTest, ConfigFileAndInlineTextAgree) {
   const std::string path = TempPath("onnx.cfg");
   std::ofstream(path) << "# a YOLOv8 export\nlayout = yolov8\ninput_width = 640\n"

@@ -297,6 +297,56 @@ TEST(WeightsTest, FilesWithoutDownsampleKeyLoadAsPooled) {
   EXPECT_TRUE(torch::equal(model->forward(x).boxes, loaded->forward(x).boxes));
 }
 
+// A header whose shape multiplies past 64 bits (2^32 x 2^32 x 2 float32 elements) once wrapped to
+// a small number that matched its data offsets.
+TEST(WeightsTest, AShapeThatOverflowsIsRefused) {
+  for (const std::string shape :
+       {"[4294967296, 4294967296, 2]", "[4294967296, 4294967296]", "[1000000, 1000000]"}) {
+    std::string header =
+        "{\"t\": {\"dtype\": \"F32\", \"shape\": " + shape + ", \"data_offsets\": [0, 0]}}";
+    while ((header.size() + 8) % 8 != 0) header.push_back(' ');
+    std::string bytes(8, '\0');
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>((header.size() >> (8 * i)) & 0xFF);
+    const std::string path = TempPath("overflow.safetensors");
+    std::ofstream(path, std::ios::binary) << bytes << header;
+    try {
+      ReadSafetensors(path);
+      ADD_FAILURE() << shape << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("tensor 't'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The checkpoint is a pair written in an order that a kill cannot split (the weights, renamed
+// last, name their optimiser state), and it resumes only the training config that wrote it.
+TEST(CheckpointTest, ResumesOnlyTheSameTrainingConfigFromAMatchingPair) {
+  TrainConfig tc;
+  tc.out_dir = TempPath("checkpoint");
+  std::filesystem::remove_all(tc.out_dir);
+  tc.progress = false;
+  Trainer(TinyConfig(), tc).SaveCheckpoint();
+  const TensorFile file = ReadSafetensors(tc.out_dir + "/checkpoint.safetensors");
+  ASSERT_NE(file.FindMetadata("optimizer_state"), nullptr);
+  EXPECT_TRUE(std::filesystem::exists(tc.out_dir + "/" + *file.FindMetadata("optimizer_state")));
+  EXPECT_TRUE(Trainer(TinyConfig(), tc).TryResume());
+  TrainConfig longer = tc;
+  longer.max_iterations = 1000;  // extending the run is fine
+  EXPECT_TRUE(Trainer(TinyConfig(), longer).TryResume());
+  TrainConfig other = tc;
+  other.lr = 0.5;
+  try {
+    Trainer(TinyConfig(), other).TryResume();
+    ADD_FAILURE() << "resumed with another learning rate";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("was trained with lr = "), std::string::npos) << what;
+    EXPECT_NE(what.find("(now 0.5"), std::string::npos) << what;
+  }
+  std::filesystem::remove(tc.out_dir + "/" + *file.FindMetadata("optimizer_state"));
+  EXPECT_THROW(Trainer(TinyConfig(), tc).TryResume(), std::runtime_error);
+}
+
 TEST(WeightsTest, TruncatedFileGivesAClearError) {
   FfdModel model(TinyConfig());
   const std::string path = TempPath("truncated.safetensors");

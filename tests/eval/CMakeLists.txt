@@ -26,6 +26,9 @@ if(TARGET ffd_detector_core AND TARGET ffd_scenes)
     LABELS render)
   target_compile_definitions(eval_packed_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_packed_dataset_test ffdtb)
+  ffdtb_add_gtest(eval_render_dataset_test SOURCES render_dataset_test.cc LABELS render)
+  target_compile_definitions(eval_render_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_render_dataset_test ffdtb)
 endif()
 
 # Episode runner (issue 7): setup pieces (fast), then whole episodes (rendering, a minute each).
@@ -58,6 +61,13 @@ if(TARGET ffd_eval AND TARGET ffd_controller AND OpenCV_FOUND)
       LABELS render slow)
     target_compile_definitions(eval_episode_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
     add_dependencies(eval_episode_scenario_test ffdtb)
+    # SIGKILL at random moments, resume, compare with an uninterrupted run (run and sweep).
+    if(Python3_Interpreter_FOUND)
+      add_test(NAME eval_kill_test
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py
+                       $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/kill_test 5)
+      set_tests_properties(eval_kill_test PROPERTIES LABELS "render;slow" TIMEOUT 900)
+    endif()
   endif()
 endif()
 

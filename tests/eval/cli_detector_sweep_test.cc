@@ -80,7 +80,7 @@ TEST_F(CliDetectorSweepTest, ABadDetectorIsOneLineNamingTheKeyAndNothingIsWritte
                        << "detectors: [{name: oracle}, {name: yolo}]\n"
                        << "axes: {sensor.gaussian_noise: [0, 5]}\n";
   const Result r = RunTool("sweep " + sweep.string() + " --out " + (dir_ / "out").string());
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // bad input
   EXPECT_NE(r.output.find("bad.yaml:3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("detectors[1].name"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("yolo"), std::string::npos) << r.output;

@@ -44,7 +44,7 @@ TEST_F(CliScenarioTest, CheckPrintsTheResolvedScenario) {
 TEST_F(CliScenarioTest, CheckErrorIsOneLineWithFileLineAndKey) {
   const std::string bad = Write("bad.yaml", "version: 1\ntask:\n  target_fruit: 0\n");
   const Result r = RunTool("check " + bad);
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "bad input";
   EXPECT_EQ(r.output,
             "ffdtb: error: " + bad + ":3: task.target_fruit: 0 is out of range; valid: [1, 100]\n");
 }
@@ -60,7 +60,7 @@ TEST_F(CliScenarioTest, CheckSweepsAndSuites) {
 TEST_F(CliScenarioTest, RunChecksTheScenarioBeforeRunningAnything) {
   const Result r = RunTool("run " + Write("bad.yaml", "version: 1\nbogus: 1\n") + " --out " +
                            (dir_ / "out").string());
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "bad input";
   EXPECT_NE(r.output.find("unknown key 'bogus'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
@@ -76,8 +76,35 @@ TEST_F(CliScenarioTest, EmitSlurmWritesScriptsWithoutRunning) {
 TEST_F(CliScenarioTest, RegressWithoutBaselineSaysHowToCreateOne) {
   const Result r =
       RunTool("regress " + kAssets + "/suites/ci.yaml --baseline " + (dir_ / "none.json").string());
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "bad input";
   EXPECT_NE(r.output.find("create it deliberately with --update"), std::string::npos) << r.output;
+}
+
+// Episodes that throw (here: a weights file that is not there) are failures, never "success
+// 0 / 0" with exit 0: each exception is printed with its episode id, the exit code is 1, and
+// running again retries each once and says so.
+TEST_F(CliScenarioTest, RunExitsOneAndPrintsEachExceptionWhenEpisodesThrow) {
+  const std::string scenario =
+      Write("throws.yaml",
+            "version: 1\nname: throws\nscene: {type: orchard, overrides: [\"orchard.rows=1\", "
+            "\"orchard.trees_per_row=1\", \"orchard.background_trees=0\"]}\n"
+            "detector: {name: ffd, weights: /nonexistent/w.safetensors}\n"
+            "task: {target_fruit: 1, time_limit: 1}\nepisodes: {seeds: [0, 1]}\n");
+  const std::string out = (dir_ / "out").string();
+  Result r = RunTool("run " + scenario + " --out " + out + " -j 2");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  for (const char* id : {"episode s0 exception: ", "episode s1 exception: "})
+    EXPECT_NE(r.output.find(std::string("throws: ") + id), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/w.safetensors"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 of 2 episodes threw"), std::string::npos) << r.output;
+  r = RunTool("run " + scenario + " --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("2 episodes: 0 reused, 2 run now (2 threw last time: retried once)"),
+            std::string::npos)
+      << r.output;
+  r = RunTool("run " + scenario + " --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("2 episodes: 2 reused, 0 run now"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "eval/coco_io.h"
 #include "tests/eval/run_tool.h"
 
 namespace {
@@ -30,6 +31,36 @@ TEST_F(CliTest, HelpListsTheSubcommands) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.output.find("render"), std::string::npos);
   EXPECT_NE(r.output.find("bench"), std::string::npos);
+}
+
+// Number options refuse NaN and infinity before anything runs (exit 2: bad input).
+TEST_F(CliTest, NumberOptionsRefuseNanAndInfinity) {
+  for (const char* value : {"nan", "-inf", "INF", "1e999"}) {
+    const Result r = RunTool(std::string("detect --score-threshold ") + value + " --out " +
+                             (dir_ / "out").string());
+    if (r.output.find("not expected: detect") != std::string::npos) GTEST_SKIP() << "no detect";
+    EXPECT_EQ(r.exit_code, 2) << value << ": " << r.output;
+    // NaN passes every range check (comparisons are false): it needs the finite check.
+    if (std::string(value) == "nan") {
+      EXPECT_NE(r.output.find("finite"), std::string::npos) << r.output;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// Results of 100 000 nested arrays overflowed the stack (exit 139): the parser stops at
+// kMaxJsonDepth with one line.
+TEST_F(CliTest, DeeplyNestedJsonIsAnErrorNotACrash) {
+  const fs::path gt = dir_ / "gt.json", deep = dir_ / "deep.json";
+  std::ofstream(gt) << R"({"images": [{"id": 1, "width": 4, "height": 4}], "annotations": [],
+                           "categories": [{"id": 1, "name": "fruit"}]})";
+  std::ofstream(deep) << std::string(100000, '[') << std::string(100000, ']');
+  const Result r = RunTool("eval-detections --gt " + gt.string() + " --dt " + deep.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("nested deeper than 64"), std::string::npos) << r.output;
+  // Numbers that overflow to infinity are refused too.
+  EXPECT_THROW(ffd::eval::ParseJson("[{\"score\": 1e999}]", "inf.json"), std::runtime_error);
+  EXPECT_EQ(ffd::eval::ParseJson("[{\"score\": 1e300}]", "big.json")[0]["score"], 1e300);
 }
 
 TEST_F(CliTest, MissingSceneFileIsOneLineWithThePath) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -105,7 +106,17 @@ record: {ground_truth_every: 2}
 
   r = RunTool("regress " + bad + " --baseline " + baseline);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("FAIL  tiny"), std::string::npos) << r.output;
+  // The regression is caught by the AP check of episodes that ran, not by a failure to run.
+  bool ap_failed = false;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("FAIL  tiny", 0) != 0) continue;
+    EXPECT_NE(line.find("dropped by more than the margin"), std::string::npos) << r.output;
+    ap_failed = ap_failed || line.find(" AP ") != std::string::npos;
+  }
+  EXPECT_TRUE(ap_failed) << r.output;
+  EXPECT_EQ(r.output.find("threw"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("no attempts"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("regression gate failed"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }

@@ -64,6 +64,23 @@ TEST(PackedDatasetWriter, RejectsInconsistentInput) {
   EXPECT_THROW(PackedDatasetWriter(0, 2, false), std::invalid_argument);
 }
 
+// Negative dimensions multiplied to a positive size that matched the offsets: each size is
+// bounded before the product.
+TEST(PackedImagesReader, RefusesNegativeAndHugeDimensions) {
+  const fs::path dir = TempDir("dims");
+  for (const std::string shape : {"[-1, -1, 2, 3]", "[1, -2, -2, 3]", "[1, 100000, 100000, 3]"}) {
+    std::string header =
+        "{\"__metadata__\": {\"format\": \"ffd-dataset\"}, \"images\": "
+        "{\"dtype\": \"U8\", \"shape\": " +
+        shape + ", \"data_offsets\": [0, 6]}}";
+    std::string bytes(8, '\0');
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>((header.size() >> (8 * i)) & 0xFF);
+    const fs::path path = dir / "neg.safetensors";
+    std::ofstream(path, std::ios::binary) << bytes << header << std::string(6, 'x');
+    EXPECT_THROW(ReadPackedImages(path.string()), std::runtime_error) << shape;
+  }
+}
+
 // Every non-ignored COCO annotation is a packed box, and each box is the extent of its instance.
 TEST(RenderDatasetPacked, BoxesMatchInstanceMapsAndCoco) {
   const fs::path dir = TempDir("render");

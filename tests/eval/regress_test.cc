@@ -101,16 +101,61 @@ TEST_F(RegressTest, UpdateWritesABaselineThatReadsBack) {
   EXPECT_THROW(ReadBaseline((dir_ / "missing.json").string()), std::runtime_error);
 }
 
-TEST_F(RegressTest, NewAndMissingScenariosAreReportedNotFailed) {
+// A baseline that does not cover the suite proves nothing about the missing part.
+TEST_F(RegressTest, NewAndMissingScenariosFailTheGate) {
   nlohmann::json baseline = baseline_;
   baseline["scenarios"]["gone"] = baseline["scenarios"]["b"];
   baseline["scenarios"].erase("b");
   const GateReport report =
       CompareToBaseline(suite_, RunSuite(suite_, testing::MakeFakeEpisodeFn(), 1), baseline);
-  EXPECT_FALSE(report.failed);
+  EXPECT_TRUE(report.failed);
   const std::string table = FormatGateReport(report);
+  EXPECT_NE(table.find("FAIL  b "), std::string::npos) << table;
   EXPECT_NE(table.find("new scenario"), std::string::npos) << table;
+  EXPECT_NE(table.find("FAIL  gone"), std::string::npos) << table;
   EXPECT_NE(table.find("in the baseline but not in the suite"), std::string::npos) << table;
+}
+
+TEST_F(RegressTest, OtherSeedsThanTheBaselinesFailTheGate) {
+  nlohmann::json baseline = baseline_;
+  baseline["seeds"]["a"][0] = 1000;
+  const GateReport report =
+      CompareToBaseline(suite_, RunSuite(suite_, testing::MakeFakeEpisodeFn(), 1), baseline);
+  EXPECT_TRUE(report.failed);
+  bool seeds_row = false;
+  for (const GateRow& row : report.rows)
+    seeds_row = seeds_row || (row.metric == "seeds" && row.failed);
+  EXPECT_TRUE(seeds_row) << FormatGateReport(report);
+}
+
+TEST_F(RegressTest, AScenarioEditedSinceTheBaselineFailsTheGate) {
+  nlohmann::json baseline = baseline_;
+  baseline["fingerprints"]["b"] = "fnv1a64:0000000000000000";
+  const GateReport report =
+      CompareToBaseline(suite_, RunSuite(suite_, testing::MakeFakeEpisodeFn(), 1), baseline);
+  EXPECT_TRUE(report.failed);
+  EXPECT_NE(FormatGateReport(report).find("edited since the baseline"), std::string::npos);
+}
+
+// Episodes that threw: the counts of the rest may still look fine, but the gate fails, reports
+// each one, and no baseline is made from such a run.
+TEST_F(RegressTest, EpisodesThatThrewFailTheGateAndMakeNoBaseline) {
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  const EpisodeFn flaky = [&](const ResolvedScenario& s, uint64_t seed) {
+    if (seed == 5) throw std::runtime_error("weights file missing");
+    return fake(s, seed);
+  };
+  std::vector<std::string> heard;
+  const auto results =
+      RunSuite(suite_, flaky, 2, [&](const std::string& scenario, const EpisodeRecord& r) {
+        heard.push_back(scenario + " " + std::to_string(r.seed) + " " + r.message);
+      });
+  EXPECT_EQ(heard, std::vector<std::string>{"a 5 weights file missing"});
+  const GateReport report = CompareToBaseline(suite_, results, baseline_);
+  EXPECT_TRUE(report.failed);
+  EXPECT_NE(FormatGateReport(report).find("1 of 20 episodes threw"), std::string::npos)
+      << FormatGateReport(report);
+  EXPECT_THROW(BaselineJson(suite_, results), std::runtime_error);
 }
 
 TEST(ShippedSuiteTest, CiSuiteLoads) {

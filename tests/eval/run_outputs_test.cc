@@ -2,11 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 
 #include "eval/coco_io.h"
 #include "eval/coco_summary.h"
 #include "eval/episode_summary.h"
+#include "eval/output_paths.h"
+#include "eval/results_log.h"
 #include "tests/eval/fake_episode.h"
 
 namespace ffd::eval {
@@ -108,6 +114,184 @@ TEST_F(RunOutputsTest, ExceptionsAndBadRecordsAreCountedAsStatuses) {
   EXPECT_EQ(a.statuses.at("ok"), 1);
   EXPECT_EQ(a.statuses.at("exception"), 2);
   EXPECT_EQ(a.statuses.at("unstable"), 1);
+}
+
+// Resume reuses a record only when its fingerprint matches: an edited scenario (same name, same
+// folder) runs every episode again instead of reporting the old ones under the new scenario.
+TEST_F(RunOutputsTest, AnEditedScenarioRunsAgainInsteadOfResuming) {
+  int calls = 0;
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  const EpisodeFn counting = [&](const ResolvedScenario& s, uint64_t seed) {
+    ++calls;
+    return fake(s, seed);
+  };
+  RunOptions options;
+  options.out_dir = dir_.string();
+  RunScenario(scenario_, counting, options);
+  ASSERT_EQ(calls, 4);
+  const ResolvedScenario edited = ScenarioFromYaml(
+      "version: 1\nname: r\ntask: {target_fruit: 3}\ndetector: {name: color}\n"
+      "episodes: {first: 10, count: 4}\n",
+      "r.yaml");
+  ResumeStats stats;
+  const auto records = RunScenario(edited, counting, options, &stats);
+  EXPECT_EQ(calls, 8) << "every episode again";
+  EXPECT_EQ(records.size(), 4u);
+  EXPECT_EQ(stats.skipped, 0);
+  EXPECT_EQ(stats.ran, 4);
+  EXPECT_EQ(stats.reasons.at("the detector, its config or weights changed"), 4);
+  // A scene edit is a scenario change; the same scenario again reuses everything.
+  const ResolvedScenario scene_edit = ScenarioFromYaml(
+      "version: 1\nname: r\ntask: {target_fruit: 3}\ndetector: {name: color}\n"
+      "scene: {overrides: [\"orchard.rows=2\"]}\nepisodes: {first: 10, count: 4}\n",
+      "r.yaml");
+  RunScenario(scene_edit, counting, options, &stats);
+  EXPECT_EQ(stats.reasons.at("the scenario changed"), 4);
+  RunScenario(scene_edit, counting, options, &stats);
+  EXPECT_EQ(stats.skipped, 4);
+  EXPECT_EQ(stats.ran, 0);
+  EXPECT_EQ(DescribeResume(stats), "4 episodes: 4 reused, 0 run now");
+  // Each line carries its fingerprint.
+  const std::string log = ReadFile((dir_ / "episodes.jsonl").string());
+  const nlohmann::json last = nlohmann::json::parse(log.substr(log.rfind('\n', log.size() - 2)));
+  EXPECT_EQ(last["fingerprint"]["seed"], 13);
+  EXPECT_EQ(last["fingerprint"]["scenario"], IdentityOf(scene_edit).scenario);
+}
+
+TEST_F(RunOutputsTest, MoreSeedsReuseTheEpisodesAlreadyRun) {
+  RunOptions options;
+  options.out_dir = dir_.string();
+  RunScenario(scenario_, testing::MakeFakeEpisodeFn(), options);
+  const ResolvedScenario more = ScenarioFromYaml(
+      "version: 1\nname: r\ntask: {target_fruit: 3}\nepisodes: {first: 10, count: 6}\n", "r.yaml");
+  ResumeStats stats;
+  EXPECT_EQ(RunScenario(more, testing::MakeFakeEpisodeFn(), options, &stats).size(), 6u);
+  EXPECT_EQ(stats.skipped, 4);
+  EXPECT_EQ(stats.reasons.at("new"), 2);
+}
+
+// The weights' bytes are in the fingerprint, not their path: a retrained file runs again.
+TEST_F(RunOutputsTest, NewWeightsInTheSameFileRunAgain) {
+  fs::create_directories(dir_);
+  const std::string weights = (dir_ / "w.safetensors").string();
+  WriteFileAtomic(weights, "first weights");
+  const std::string yaml = "version: 1\nname: w\ndetector: {name: ffd, weights: " + weights +
+                           "}\nepisodes: {count: 2}\n";
+  RunOptions options;
+  options.out_dir = (dir_ / "out").string();
+  ResumeStats stats;
+  RunScenario(ScenarioFromYaml(yaml, "w.yaml"), testing::MakeFakeEpisodeFn(), options, &stats);
+  EXPECT_EQ(stats.ran, 2);
+  RunScenario(ScenarioFromYaml(yaml, "w.yaml"), testing::MakeFakeEpisodeFn(), options, &stats);
+  EXPECT_EQ(stats.ran, 0);
+  WriteFileAtomic(weights, "retrained weights, longer");
+  RunScenario(ScenarioFromYaml(yaml, "w.yaml"), testing::MakeFakeEpisodeFn(), options, &stats);
+  EXPECT_EQ(stats.reasons.at("the detector, its config or weights changed"), 2);
+}
+
+// An episode that threw runs once more on resume, with its exception reported each time; one
+// that throws again stays failed and is not retried a third time.
+TEST_F(RunOutputsTest, AnEpisodeThatThrewIsRetriedOnceOnResume) {
+  std::map<uint64_t, int> calls;
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  const EpisodeFn flaky = [&](const ResolvedScenario& s, uint64_t seed) {
+    const int call = ++calls[seed];
+    if (seed == 11 && call == 1) throw std::runtime_error("weights not found");
+    if (seed == 12) throw std::runtime_error("always broken");
+    return fake(s, seed);
+  };
+  std::vector<std::string> failed;
+  RunOptions options;
+  options.out_dir = dir_.string();
+  options.failed = [&](const std::string& id, const EpisodeRecord& r) {
+    failed.push_back(id + " " + r.message);
+  };
+  ResumeStats stats;
+  RunScenario(scenario_, flaky, options, &stats);
+  EXPECT_EQ(stats.failed, 2);
+  EXPECT_EQ(failed, (std::vector<std::string>{"s11 weights not found", "s12 always broken"}));
+  failed.clear();
+  const auto resumed = RunScenario(scenario_, flaky, options, &stats);
+  EXPECT_EQ(stats.reasons.at(kRetryReason), 2);
+  EXPECT_EQ(stats.skipped, 2);
+  EXPECT_EQ(stats.failed, 1);
+  EXPECT_EQ(failed, std::vector<std::string>{"s12 always broken"});
+  EXPECT_EQ(resumed[1].status, "ok");
+  RunScenario(scenario_, flaky, options, &stats);
+  EXPECT_EQ(stats.ran, 0) << "retried once only";
+  EXPECT_EQ(stats.failed, 1);
+  EXPECT_EQ(calls[12], 2);
+}
+
+// JSON has no infinity: an inf score would be written as null and break every later resume. The
+// record is refused before it is written, and a record that does not read back runs again.
+TEST_F(RunOutputsTest, AnInfiniteScoreNeverReachesTheLogAndResumeSurvivesABadLine) {
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  const EpisodeFn inf_score = [&](const ResolvedScenario& s, uint64_t seed) {
+    EpisodeRecord r = fake(s, seed);
+    if (seed == 12) r.frames.at(0).detections.at(0).score = INFINITY;
+    return r;
+  };
+  RunOptions options;
+  options.out_dir = dir_.string();
+  const auto records = RunScenario(scenario_, inf_score, options);
+  EXPECT_EQ(records.at(2).status, "exception");
+  EXPECT_NE(records.at(2).message.find("non-finite score"), std::string::npos);
+  const std::string log = ReadFile((dir_ / "episodes.jsonl").string());
+  EXPECT_EQ(log.find("null"), std::string::npos) << "no number became null";
+  // A line written by an older build with a null score: resume runs that episode again.
+  nlohmann::json line = nlohmann::json::parse(log.substr(0, log.find('\n')));
+  line["frames"][0]["dt"][0]["score"] = nullptr;
+  { std::ofstream(dir_ / "episodes.jsonl", std::ios::app) << line.dump() << "\n"; }
+  ResumeStats stats;
+  EXPECT_EQ(RunScenario(scenario_, fake, options, &stats).size(), 4u);
+  EXPECT_EQ(stats.reasons.at("its record does not read back"), 1);
+}
+
+// A stop (SIGINT, SIGTERM) starts no new episode; those in flight finish and are logged, the
+// records returned are what finished, and a resume completes the same summary.
+TEST_F(RunOutputsTest, AStopFinishesTheEpisodesInFlightAndResumes) {
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  std::atomic<int> started{0};
+  const EpisodeFn counting = [&](const ResolvedScenario& s, uint64_t seed) {
+    ++started;
+    return fake(s, seed);
+  };
+  RunOptions options;
+  options.out_dir = (dir_ / "stopped").string();
+  options.jobs = 2;
+  std::atomic<int> polled{0};
+  options.stop = [&] { return polled++ >= 2; };  // polled once per episode: two start
+  ResumeStats stats;
+  const auto partial = RunScenario(scenario_, counting, options, &stats);
+  EXPECT_EQ(partial.size(), 2u);
+  EXPECT_EQ(stats.ran, 2);
+  EXPECT_EQ(DescribeResume(stats), "4 episodes: 0 reused, 2 run now (2 new), 2 left");
+  options.stop = nullptr;
+  const auto resumed = RunScenario(scenario_, counting, options, &stats);
+  EXPECT_EQ(stats.skipped, 2);
+  EXPECT_EQ(started.load(), 4);
+  RunOptions fresh;
+  fresh.out_dir = (dir_ / "fresh").string();
+  EXPECT_EQ(AggregateToJson(Aggregate(resumed)),
+            AggregateToJson(Aggregate(RunScenario(scenario_, fake, fresh))));
+}
+
+// Two processes on one output folder would interleave records: the second is refused.
+TEST_F(RunOutputsTest, OneWriterPerOutputFolderAndResultsLog) {
+  fs::create_directories(dir_);
+  {
+    const FolderLock lock(dir_.string());
+    EXPECT_THROW(FolderLock second(dir_.string()), std::runtime_error);
+    const ResultsLog log((dir_ / "episodes.jsonl").string());
+    EXPECT_THROW(ResultsLog((dir_ / "episodes.jsonl").string()), std::runtime_error);
+  }
+  EXPECT_NO_THROW(FolderLock again(dir_.string())) << "released with its holder";
+}
+
+TEST(ScenarioSeedsTest, ASeedListedTwiceIsRefusedAtLoad) {
+  EXPECT_THROW(ScenarioFromYaml("version: 1\nepisodes: {seeds: [1, 2, 1]}\n", "d.yaml"),
+               ConfigError);
 }
 
 TEST(EpisodeSummaryTest, AnEmptyGroupHasUndefinedMetricsNotAnError) {

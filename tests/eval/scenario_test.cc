@@ -204,5 +204,27 @@ TEST(ScenarioTest, DocsTableIsGeneratedFromTheCode) {
       << "docs/scenarios.md is out of date; paste `ffdtb check --keys`";
 }
 
+// detector.config is inline pairs when it holds '=' (detector/detector_config.h), else a file
+// relative to the scenario: only the file is resolved.
+TEST(ScenarioTest, InlineDetectorConfigIsKeptAndAConfigFileIsResolved) {
+  const ResolvedScenario inline_config = ScenarioFromYaml(
+      "version: 1\ndetector: {name: oracle, config: \"recall=0.5\"}\n", "i.yaml", "/some/dir");
+  EXPECT_EQ(inline_config.scenario.detector.config, "recall=0.5");
+  const ResolvedScenario file_config = ScenarioFromYaml(
+      "version: 1\ndetector: {name: oracle, config: oracle.cfg}\n", "f.yaml", "/some/dir");
+  EXPECT_EQ(file_config.scenario.detector.config, "/some/dir/oracle.cfg");
+}
+
+// yaml-cpp keeps both entries of a repeated key and a lookup sees one: refused, with the line.
+TEST(ScenarioTest, ADuplicateKeyIsRefusedWithItsLine) {
+  try {
+    ScenarioFromYaml("version: 1\ntask:\n  time_limit: 5\n  time_limit: 500\n", "dup.yaml");
+    FAIL() << "accepted a duplicate key";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "dup.yaml:4: key 'time_limit' given twice");
+  }
+  EXPECT_THROW(ScenarioFromYaml("version: 1\nversion: 1\n", "dup.yaml"), ConfigError);
+}
+
 }  // namespace
 }  // namespace ffd::eval

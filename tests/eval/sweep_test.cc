@@ -203,14 +203,70 @@ TEST_F(SweepTest, ExceptionsEndTheEpisodeNotTheSweep) {
   EXPECT_EQ(entries.at("p0000-s4")["episode"]["message"], "simulated detector crash");
 }
 
-TEST_F(SweepTest, ResultsOfAnEditedSweepAreRejected) {
+// Lines of an edited sweep are stale: the merge leaves them out (never mixes them in) and says so.
+TEST_F(SweepTest, ResultsOfAnEditedSweepAreLeftOutOfTheMerge) {
   const SweepPlan plan = Plan(kGrid);
   SweepRunOptions options;
   options.out_dir = Out("edited");
   RunSweep(plan, testing::MakeFakeEpisodeFn(), options);
   std::string edited = kGrid;
   edited.replace(edited.find("[0, 10]"), 7, "[0, 20]");
-  EXPECT_THROW(MergeSweep(Plan(edited), options.out_dir, true, false), std::runtime_error);
+  EXPECT_THROW(MergeSweep(Plan(edited), options.out_dir, false, false), std::runtime_error);
+  const SweepMergeResult partial = MergeSweep(Plan(edited), options.out_dir, true, false);
+  EXPECT_EQ(partial.found, 6) << "the points with noise 0 are unchanged";
+  EXPECT_EQ(partial.stale, 6);
+  // Running the edited sweep replaces exactly the stale runs.
+  const SweepRunStats stats = RunSweep(Plan(edited), testing::MakeFakeEpisodeFn(), options);
+  EXPECT_EQ(stats.skipped, 6);
+  EXPECT_EQ(stats.reasons.at("the scenario changed"), 6);
+  EXPECT_EQ(MergeSweep(Plan(edited), options.out_dir, false, false).found, 12);
+}
+
+// An edited base scenario keeps every axis value the same: axis values alone would merge the old
+// episodes silently; fingerprints run them again.
+TEST_F(SweepTest, AnEditedBaseScenarioRunsTheSweepAgain) {
+  SweepRunOptions options;
+  options.out_dir = Out("base_edit");
+  RunSweep(Plan(kGrid), testing::MakeFakeEpisodeFn(), options);
+  WriteFileAtomic((dir_ / "base.yaml").string(),
+                  "version: 1\nname: base\ntask: {target_fruit: 2}\nepisodes: {count: 2}\n");
+  EXPECT_THROW(MergeSweep(Plan(kGrid), options.out_dir, false, false), std::runtime_error);
+  const SweepRunStats stats = RunSweep(Plan(kGrid), testing::MakeFakeEpisodeFn(), options);
+  EXPECT_EQ(stats.skipped, 0);
+  EXPECT_EQ(stats.reasons.at("the scenario changed"), 12);
+  EXPECT_EQ(MergeSweep(Plan(kGrid), options.out_dir, false, false).found, 12);
+}
+
+TEST_F(SweepTest, AThrowingRunIsRetriedOnceOnResume) {
+  const SweepPlan plan = Plan(kGrid);
+  int calls = 0;
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  const EpisodeFn flaky = [&](const ResolvedScenario& s, uint64_t seed) {
+    if (seed == 4 && calls++ < 6) throw std::runtime_error("first try fails");
+    return fake(s, seed);
+  };
+  SweepRunOptions options;
+  options.out_dir = Out("retry");
+  EXPECT_EQ(RunSweep(plan, flaky, options).failed, 6);
+  const SweepRunStats again = RunSweep(plan, flaky, options);
+  EXPECT_EQ(again.reasons.at(kRetryReason), 6);
+  EXPECT_EQ(again.failed, 0);
+}
+
+TEST_F(SweepTest, SizeIsBoundedAsPointsTimesSeeds) {
+  // 50 x 100 points is within the point limit; x 300 seeds is 1.5 million runs.
+  EXPECT_THROW(Plan("version: 1\nbase: base.yaml\naxes:\n"
+                    "  sensor.gaussian_noise: {start: 0, stop: 49, step: 1}\n"
+                    "  wind.direction_deg: {start: -180, stop: -81, step: 1}\n"
+                    "seeds: {first: 0, count: 300}\n"),
+               ConfigError);
+  EXPECT_THROW(Plan("version: 1\nbase: base.yaml\nmode: random\nsamples: 100000000\n"
+                    "axes: {wind.mean_speed: {uniform: [0, 1]}}\n"),
+               ConfigError);
+  EXPECT_THROW(Plan("version: 1\nbase: base.yaml\naxes: {wind.mean_speed: [1]}\n"
+                    "seeds: [1, 2, 1]\n"),
+               ConfigError)
+      << "a seed listed twice";
 }
 
 TEST_F(SweepTest, PlotsArePngsPerMetricAndAxis) {
@@ -228,11 +284,33 @@ TEST_F(SweepTest, PlotsArePngsPerMetricAndAxis) {
              fs::copy_options::recursive | fs::copy_options::overwrite_existing);
 }
 
+// Names that sanitise alike keep folders of their own: the changed ones carry their digest.
+TEST(OutputPathsTest, DifferentNamesNeverShareAFolder) {
+  const std::set<std::string> folders = {SanitizeName("a/b"), SanitizeName("a b"),
+                                         SanitizeName("a_b"), SanitizeName("a\\b")};
+  EXPECT_EQ(folders.size(), 4u);
+  EXPECT_EQ(SanitizeName("a_b"), "a_b");
+  EXPECT_EQ(SanitizeName("a b"), SanitizeName("a b")) << "stable";
+}
+
+TEST(OutputPathsTest, NamesAreUtf8OfBoundedLengthWithoutControlCharacters) {
+  EXPECT_EQ(CheckName("caf\xc3\xa9 r\xc3\xa4tt", "name"), "caf\xc3\xa9 r\xc3\xa4tt");
+  for (const std::string& bad : {std::string("\xff\xfe"), std::string("a\nb"), std::string("a/b"),
+                                 std::string(101, 'x'), std::string(""), std::string("\xc0\xaf"),
+                                 std::string("\xed\xa0\x80"), std::string("\xe2\x82")})
+    EXPECT_THROW(CheckName(bad, "name"), std::invalid_argument) << bad;
+  // At load time, so `ffdtb check` refuses it before any episode runs.
+  EXPECT_THROW(
+      SweepFromYaml("version: 1\nname: \"a\\tb\"\nbase: b.yaml\naxes: {a: [1]}\n", "s.yaml", "."),
+      ConfigError);
+  EXPECT_THROW(ScenarioFromYaml("version: 1\nname: bad\xffname\n", "n.yaml"), ConfigError);
+}
+
 TEST(OutputPathsTest, NamesCannotEscapeTheOutputFolder) {
-  EXPECT_EQ(SanitizeName("../x"), "_x");
-  EXPECT_EQ(SanitizeName("../../etc/passwd"), "_.._etc_passwd");
-  EXPECT_EQ(SanitizeName(".."), "unnamed");
-  EXPECT_EQ(SanitizeName("/abs"), "_abs");
+  EXPECT_EQ(SanitizeName("../x").substr(0, 3), "_x-");
+  EXPECT_EQ(SanitizeName("../../etc/passwd").substr(0, 15), "_.._etc_passwd-");
+  EXPECT_EQ(SanitizeName("..").substr(0, 8), "unnamed-");
+  EXPECT_EQ(SanitizeName("/abs").substr(0, 5), "_abs-");
   EXPECT_EQ(SanitizeName("ok-name_1.2"), "ok-name_1.2");
   for (const std::string evil : {"../x", "..", "/etc/passwd", "a/../../b", "..\\..\\c"}) {
     const fs::path joined = SafeJoin("/tmp/out", evil);
@@ -240,10 +318,14 @@ TEST(OutputPathsTest, NamesCannotEscapeTheOutputFolder) {
   }
 }
 
-TEST_F(SweepTest, SweepNameIsSanitised) {
+TEST_F(SweepTest, SweepNameIsCheckedAndSanitised) {
   std::string yaml = kGrid;
   yaml.replace(yaml.find("name: grid"), 10, "name: ../../evil");
-  EXPECT_EQ(Plan(yaml).name, "_.._evil");
+  EXPECT_THROW(Plan(yaml), ConfigError) << "'/' is refused at load";
+  yaml = kGrid;
+  yaml.replace(yaml.find("name: grid"), 10, "name: my grid");
+  EXPECT_EQ(Plan(yaml).name, SanitizeName("my grid"));
+  EXPECT_EQ(Plan(yaml).name.substr(0, 8), "my_grid-");
 }
 
 TEST_F(SweepTest, EmitsASlurmArrayAndADependentMerge) {
@@ -264,6 +346,37 @@ TEST_F(SweepTest, EmitsASlurmArrayAndADependentMerge) {
   EXPECT_NE(merge.find("--merge-only"), std::string::npos);
   EXPECT_NE(submit.find("--dependency=afterok:"), std::string::npos);
   EXPECT_NE(fs::status(files[2]).permissions() & fs::perms::owner_exec, fs::perms::none);
+  EXPECT_NE(array.find("#SBATCH --output=\"" + o.out_dir + "/slurm/shard-%a.log\""),
+            std::string::npos)
+      << array;
+}
+
+// #SBATCH lines are read by sbatch, not a shell: a newline there would start a shell line of the
+// script. Times must be Slurm times; paths one line without quotes; % is doubled.
+TEST_F(SweepTest, SlurmLinesCannotBeInjected) {
+  SlurmOptions o;
+  o.ffdtb = "/opt/ffdtb";
+  o.sweep_file = "/data/s.yaml";
+  o.out_dir = Out("inject");
+  for (const std::string time : {"1:00:00\nrm -rf ~", "soon", "1:00:00:00", ""}) {
+    o.time_limit = time;
+    EXPECT_THROW(EmitSlurm(o, o.out_dir), std::invalid_argument) << time;
+  }
+  for (const std::string time : {"30", "1:30", "02:00:00", "2-12", "2-12:30", "2-12:30:00"}) {
+    o.time_limit = time;
+    EXPECT_NO_THROW(EmitSlurm(o, o.out_dir)) << time;
+  }
+  o.time_limit = "1:00:00";
+  o.partition = "gpu\n#SBATCH --mem=1T";
+  EXPECT_THROW(EmitSlurm(o, o.out_dir), std::invalid_argument);
+  o.partition = "";
+  for (const std::string& path : {Out("a\nb"), Out("a\"b")}) {
+    o.out_dir = path;
+    EXPECT_THROW(EmitSlurm(o, Out("inject")), std::invalid_argument) << path;
+  }
+  o.out_dir = Out("100%a");
+  const std::string array = ReadFile(EmitSlurm(o, Out("inject"))[0]);
+  EXPECT_NE(array.find("100%%a/slurm/shard-%a.log"), std::string::npos) << array;
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "scenes/coco.h"
 
@@ -43,6 +46,33 @@ GroundTruth TwoFruit() {
   hidden.ignore = true;
   gt.fruit = {a, b, hidden};
   return gt;
+}
+
+// Sizes and counts from a file: an image of height 0 divided by zero, counts past the image
+// allocated without end.
+TEST(RleTest, DecodeRefusesSizesAndCountsThatDoNotFit) {
+  EXPECT_THROW(DecodeRle({0, 3}, 4, 0), std::invalid_argument);
+  EXPECT_THROW(DecodeRle({0, 3}, 0, 4), std::invalid_argument);
+  EXPECT_THROW(DecodeRle({0, -3}, 2, 2), std::invalid_argument);
+  EXPECT_THROW(DecodeRle({1, 2000000000}, 2, 2), std::invalid_argument);
+  EXPECT_EQ(DecodeRle({1, 3}, 2, 2).size(), 3u);
+}
+
+TEST(CocoTest, StatsAndCheckReportMalformedFilesInsteadOfCrashing) {
+  nlohmann::json coco = {{"images", {{{"id", 1}, {"width", 4}, {"height", 0}}}},
+                         {"annotations",
+                          {{{"id", 1},
+                            {"image_id", 1},
+                            {"bbox", {0, 0, 2, 2}},
+                            {"area", 4},
+                            {"visible_fraction", 1.0},
+                            {"segmentation", {{"size", {0, 4}}, {"counts", {0, 4}}}}}}}};
+  const std::vector<std::string> problems = CheckCoco(coco);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.back().find("sizes must be positive"), std::string::npos) << problems.back();
+  coco["annotations"][0]["bbox"] = {0, 0};
+  EXPECT_THROW(ComputeStats(coco), std::runtime_error);
+  EXPECT_FALSE(CheckCoco(coco).empty());
 }
 
 TEST(CocoTest, WrittenFileLoadsBackConsistent) {

@@ -25,6 +25,16 @@ TEST(SceneSpecTest, OutOfRangeValueNamesFileLineKeyAndRange) {
   EXPECT_NE(error.find("[0.005, 0.1] m"), std::string::npos) << error;
 }
 
+TEST(SceneSpecTest, ADuplicateKeyIsAnErrorWithItsLine) {
+  EXPECT_EQ(ErrorOf("orchard:\n  rows: 2\n  rows: 30\n"),
+            "test.yaml: line 3: key 'rows' given twice");
+}
+
+TEST(SceneSpecTest, NanAndInfinityAreOutOfRange) {
+  for (const char* value : {".nan", ".inf", "-.inf"})
+    EXPECT_NE(ErrorOf(std::string("fruit:\n  radius_mean: ") + value + "\n"), "") << value;
+}
+
 TEST(SceneSpecTest, UnknownKeyIsAnErrorListingValidKeys) {
   const std::string error = ErrorOf("orchard:\n  rows: 2\n  treez: 3\n");
   EXPECT_NE(error.find("test.yaml:3"), std::string::npos) << error;
