@@ -8,6 +8,9 @@ option(FFDTB_REQUIRE_ALL "Fail configuration when any module's dependencies are 
 option(FFDTB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FFDTB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FFDTB_WERROR "Treat compiler warnings as errors" OFF)
+# libFuzzer targets (clang; scripts/fuzz.sh). Leaves out detector/ (the fuzz targets compile the
+# readers they need) to keep the sanitizer build short.
+option(FFDTB_FUZZ "Build the fuzz targets with libFuzzer" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,6 +37,12 @@ if(FFDTB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(FFDTB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FFDTB_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FfdtbDependencies)
@@ -52,5 +61,6 @@ if(FFDTB_BUILD_TESTS AND GTest_FOUND)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 
 ffdtb_print_summary()

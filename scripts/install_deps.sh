@@ -4,6 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config ccache clang-format
+  clang libclang-rt-14-dev
   libmujoco-dev libosmesa6-dev libegl-dev libgl-dev libopengl-dev
   libopencv-dev libeigen3-dev libbullet-dev libtorch-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev

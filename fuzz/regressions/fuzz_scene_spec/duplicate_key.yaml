@@ -1,0 +1,3 @@
+orchard:
+  rows: 2
+  rows: 30

@@ -1,0 +1,2 @@
+fruit:
+  radius_mean: .nan

@@ -1,0 +1,2 @@
+type: farm
+farm: {tiers: 2}
