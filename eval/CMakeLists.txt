@@ -11,13 +11,14 @@ add_library(ffd_eval
   coco_params.cc
   coco_summary.cc
   detection_types.cc
+  duplicate_rate.cc
   interrupt.cc
   machine_info.cc
   pr_curves.cc
 )
 target_include_directories(ffd_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(ffd_eval PRIVATE FFDTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_compile_definitions(ffd_eval PRIVATE FFDTB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(ffd_eval PRIVATE ffdtb_source_dir)
 target_link_libraries(ffd_eval PUBLIC ffd_sim CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE ffdtb_warnings)
 if(OpenCV_FOUND)
   target_sources(ffd_eval PRIVATE cli_render.cc image_io.cc)
@@ -47,7 +48,7 @@ endif()
 # The Detector registry (ffd_detector: LibTorch and OpenCV dnn): detectors over datasets, ONNX
 # export and the detector benchmark.
 if(TARGET ffd_detector AND OpenCV_FOUND)
-  target_sources(ffd_eval PRIVATE bench_detector.cc cli_detect.cc cli_export_onnx.cc)
+  target_sources(ffd_eval PRIVATE bench_detector.cc cli_coco_fit.cc cli_detect.cc dataset_detect.cc cli_export_onnx.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_DETECTORS)
   target_link_libraries(ffd_eval PUBLIC ffd_detector)
 endif()
@@ -56,8 +57,8 @@ endif()
 if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOUND)
   target_sources(ffd_eval PRIVATE
     cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc config_fields.cc episode_adapter.cc
-    episode_record.cc episode_summary.cc output_paths.cc regress.cc results_log.cc run_identity.cc
-    run_outputs.cc
+    episode_record.cc episode_summary.cc gate_datasets.cc output_paths.cc regress.cc results_log.cc
+    run_identity.cc run_outputs.cc
     scenario.cc slurm.cc stats.cc sweep.cc sweep_merge.cc sweep_metrics.cc sweep_plot.cc
     world_effects.cc)
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "eval/interrupt.h"
+#include "ffdtb/source_dir.h"
 
 namespace ffd::eval {
 
@@ -25,6 +26,7 @@ std::vector<CommandEntry> Commands() {
     {"dataset-stats", AddDatasetStatsCommand},
 #endif
 #ifdef FFDTB_HAVE_DETECTORS
+    {"coco-fit", AddCocoFitCommand},
     {"detect", AddDetectCommand},
 #endif
 #ifdef FFDTB_HAVE_DETECTOR

@@ -10,7 +10,8 @@
 //     a scenario edited since the baseline (its fingerprint, eval/run_identity.h, detector part
 //     aside: the detector is what the gate tests);
 //   - an episode threw (the testbed failed, so the counts mean nothing).
-// Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file).
+// Suite YAML (version 1): name, alpha, ap_margin, scenarios (paths relative to the suite file),
+// datasets (optional, gate_datasets.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "eval/episode_record.h"
+#include "eval/gate_datasets.h"
 #include "eval/scenario.h"
 
 namespace ffd::eval {
@@ -29,6 +31,7 @@ struct Suite {
   double alpha = 0.05;
   double ap_margin = 0.05;
   std::vector<ResolvedScenario> scenarios;  // names unique
+  std::vector<GateDataset> datasets;        // detector checks on fixed image sets (gate_datasets.h)
 };
 
 // Loads a suite and every scenario it lists; throws ConfigError naming file, line and key.
