@@ -28,9 +28,11 @@ endfunction()
 ffdtb_fuzz_target(fuzz_detector_config SOURCES ${PROJECT_SOURCE_DIR}/detector/detector_config.cc)
 ffdtb_fuzz_target(fuzz_onnx SOURCES ${PROJECT_SOURCE_DIR}/detector/onnx_proto.cc)
 
-if(Torch_FOUND)
-  # The weights reader and what its file's other half (LoadModel) needs; compiled here so the
-  # fuzz build skips the rest of detector/.
+if(TARGET ffd_detector_core)
+  ffdtb_fuzz_target(fuzz_safetensors LIBS ffd_detector_core)
+elseif(FFDTB_FUZZ AND Torch_FOUND)
+  # The weights reader and what its file's other half (LoadModel) needs, compiled here: the fuzz
+  # build leaves out the rest of detector/.
   ffdtb_fuzz_target(fuzz_safetensors
     SOURCES ${PROJECT_SOURCE_DIR}/detector/safetensors.cc ${PROJECT_SOURCE_DIR}/detector/json_lite.cc
             ${PROJECT_SOURCE_DIR}/detector/config.cc ${PROJECT_SOURCE_DIR}/detector/model.cc
