@@ -36,7 +36,7 @@ elseif(FFDTB_FUZZ AND Torch_FOUND)
   ffdtb_fuzz_target(fuzz_safetensors
     SOURCES ${PROJECT_SOURCE_DIR}/detector/safetensors.cc ${PROJECT_SOURCE_DIR}/detector/json_lite.cc
             ${PROJECT_SOURCE_DIR}/detector/config.cc ${PROJECT_SOURCE_DIR}/detector/model.cc
-    LIBS ${TORCH_LIBRARIES})
+    LIBS ffd_common ${TORCH_LIBRARIES})
   get_target_property(_torch_includes torch INTERFACE_INCLUDE_DIRECTORIES)
   if(_torch_includes)
     target_include_directories(fuzz_safetensors SYSTEM PRIVATE ${_torch_includes})
@@ -47,14 +47,15 @@ if(TARGET ffd_scenes)
   ffdtb_fuzz_target(fuzz_scene_spec LIBS ffd_scenes)
 endif()
 
-if(TARGET ffd_eval)
-  ffdtb_fuzz_target(fuzz_coco LIBS ffd_eval)
-  if(TARGET ffd_scenes)
-    ffdtb_fuzz_target(fuzz_packed_dataset LIBS ffd_eval)
-  endif()
-  if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOUND)
-    ffdtb_fuzz_target(fuzz_scenario_yaml LIBS ffd_eval)
-  endif()
+if(TARGET ffd_eval_metrics)
+  ffdtb_fuzz_target(fuzz_coco LIBS ffd_eval_metrics)
+  # The tool's packed-dataset reader (eval/tool/), its one source: the rest of the tool is not
+  # needed to read a file.
+  ffdtb_fuzz_target(fuzz_packed_dataset SOURCES ${PROJECT_SOURCE_DIR}/eval/tool/packed_dataset.cc
+                    LIBS ffd_eval_metrics)
+endif()
+if(TARGET ffd_eval_experiment)
+  ffdtb_fuzz_target(fuzz_scenario_yaml LIBS ffd_eval_experiment)
 endif()
 
 add_custom_target(fuzz_all DEPENDS ${FFDTB_FUZZ_TARGETS})

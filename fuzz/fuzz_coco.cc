@@ -1,7 +1,7 @@
 // The COCO ground-truth and results readers: the input is ground truth, a NUL byte, results.
 #include <stdexcept>
 
-#include "eval/coco_io.h"
+#include "eval/metrics/coco_io.h"
 #include "fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

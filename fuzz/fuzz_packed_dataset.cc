@@ -1,7 +1,7 @@
 // The packed-dataset reader (a safetensors file of images) that render-dataset's users feed back.
 #include <stdexcept>
 
-#include "eval/packed_dataset.h"
+#include "eval/tool/packed_dataset.h"
 #include "fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

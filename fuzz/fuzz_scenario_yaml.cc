@@ -4,9 +4,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "eval/regress.h"
-#include "eval/scenario.h"
-#include "eval/sweep.h"
+#include "eval/experiment/regress.h"
+#include "eval/experiment/scenario.h"
+#include "eval/experiment/sweep.h"
 #include "fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
