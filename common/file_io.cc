@@ -1,12 +1,15 @@
 #include "common/file_io.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iterator>
 #include <stdexcept>
 
@@ -68,6 +71,13 @@ void AtomicFile::Commit() {
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     Fail(path_, "cannot rename " + temp_ + " onto it", errno);
   committed_ = true;
+  // The rename lasts a power loss only once the folder is synced too (best effort: some file
+  // systems refuse to sync a folder).
+  const std::string folder = Folder(path_).empty() ? "." : Folder(path_);
+  if (const int dir_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
 }
 
 void WriteFileAtomic(const std::string& path, std::string_view bytes) {
@@ -82,6 +92,26 @@ std::string ReadFile(const std::string& path) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw std::runtime_error(path + ": read failed");
   return text;
+}
+
+int RemoveStaleTemporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    // ".<name>.tmp.<pid>.<n>": the pid is the next-to-last dot-separated field.
+    const std::string name = entry.path().filename().string();
+    const size_t tmp = name.rfind(".tmp.");
+    if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp == 0) continue;
+    const std::string rest = name.substr(tmp + 5);  // "<pid>.<n>"
+    char* end = nullptr;
+    const long pid = std::strtol(rest.c_str(), &end, 10);
+    if (end == rest.c_str() || *end != '.' || pid <= 0) continue;
+    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_error;
+    removed += fs::remove(entry.path(), remove_error) ? 1 : 0;
+  }
+  return removed;
 }
 
 }  // namespace ffd

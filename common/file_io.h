@@ -38,4 +38,9 @@ void WriteFileAtomic(const std::string& path, std::string_view bytes);
 // Reads a whole file; throws std::runtime_error naming the path.
 std::string ReadFile(const std::string& path);
 
+// Removes the temporaries that AtomicFile writers left in `dir` (not its subfolders) when they
+// were killed mid-write: ".<name>.tmp.<pid>.<n>" of a process no longer running. Returns how many
+// it removed. For the holder of a folder's lock, on taking it.
+int RemoveStaleTemporaries(const std::string& dir);
+
 }  // namespace ffd

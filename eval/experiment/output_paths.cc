@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/file_io.h"
 #include "scenes/seeds.h"
 
 namespace ffd::eval {
@@ -78,6 +79,7 @@ FolderLock::FolderLock(const std::string& dir) {
                              ": another ffdtb process is writing this folder; wait for it to end "
                              "or use another --out");
   }
+  RemoveStaleTemporaries(dir);  // the lock's holder is the folder's only writer
 }
 
 FolderLock::~FolderLock() {

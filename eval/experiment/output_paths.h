@@ -27,7 +27,8 @@ void EnsureDirectory(const std::string& dir);
 
 // An exclusive lock (flock) on `dir`/.ffdtb.lock (creating `dir`), held while the object lives:
 // two processes never write one output folder. Throws std::runtime_error naming the folder when
-// another process holds it. The lock ends with the process, even a killed one.
+// another process holds it. The lock ends with the process, even a killed one; taking it removes
+// the temporaries a killed holder left (common/file_io.h).
 class FolderLock {
  public:
   explicit FolderLock(const std::string& dir);

@@ -1,6 +1,7 @@
 #include "common/file_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -71,6 +72,24 @@ TEST_F(FileIoTest, ErrorsNameTheTarget) {
     EXPECT_EQ(std::string(e.what()).rfind(missing + ": ", 0), 0u) << e.what();
   }
   EXPECT_THROW(ReadFile(missing), std::runtime_error);
+}
+
+TEST_F(FileIoTest, RemovesOnlyTheTemporariesOfWritersNoLongerRunning) {
+  // A pid that is not running: a child that has exited and been reaped.
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  const std::string stale = ".a.json.tmp." + std::to_string(dead) + ".0";
+  const std::string mine = ".b.json.tmp." + std::to_string(::getpid()) + ".3";
+  for (const std::string& name : {stale, mine, std::string("c.tmp"), std::string(".tmp.1.2")})
+    std::ofstream(dir_ / name) << "x";
+  EXPECT_EQ(RemoveStaleTemporaries(dir_.string()), 1);
+  EXPECT_FALSE(fs::exists(dir_ / stale));
+  EXPECT_TRUE(fs::exists(dir_ / mine)) << "a running writer's temporary stays";
+  EXPECT_TRUE(fs::exists(dir_ / "c.tmp")) << "not an AtomicFile temporary";
+  EXPECT_TRUE(fs::exists(dir_ / ".tmp.1.2"));
+  EXPECT_EQ(RemoveStaleTemporaries((dir_ / "missing").string()), 0);
 }
 
 }  // namespace

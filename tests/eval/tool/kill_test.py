@@ -104,7 +104,8 @@ def main():
     counts = lines_per_id(os.path.join(b, "episodes.jsonl"))
     check(sorted(counts) == [f"s{s}" for s in range(1, 7)], f"episodes logged: {sorted(counts)}")
     check(all(n == 1 for n in counts.values()), f"an episode logged twice: {counts}")
-    leftovers = [n for n in os.listdir(b) if n.endswith(".tmp")]
+    # common/file_io.h's temporaries: ".<name>.tmp.<pid>.<n>" (and any older "<name>.tmp").
+    leftovers = [n for n in os.listdir(b) if ".tmp." in n or n.endswith(".tmp")]
     check(not leftovers, f"temporary files left: {leftovers}")
 
     # SIGINT: stops after the episodes in flight, summary of what finished, exit 130.
