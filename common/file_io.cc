@@ -114,4 +114,20 @@ int RemoveStaleTemporaries(const std::string& dir) {
   return removed;
 }
 
+std::string ReplaceableFolder(const std::string& arg, const std::string& what) {
+  namespace fs = std::filesystem;
+  if (arg.empty()) throw std::invalid_argument(what + ": --out DIR is required");
+  fs::path out = fs::weakly_canonical(fs::absolute(arg)).lexically_normal();
+  while (!out.has_filename() && out != out.root_path()) out = out.parent_path();  // "D/" names D
+  const fs::path cwd = fs::weakly_canonical(fs::current_path()).lexically_normal();
+  const fs::path rel = cwd.lexically_relative(out);
+  const bool holds_cwd = !rel.empty() && *rel.begin() != "..";
+  if (out == out.root_path() || holds_cwd)
+    throw std::invalid_argument(
+        what + ": --out '" + arg + "' is " + out.string() +
+        (holds_cwd ? ", the working directory or one of its ancestors" : ", the root") +
+        "; name a new folder");
+  return out.string();
+}
+
 }  // namespace ffd

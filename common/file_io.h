@@ -43,4 +43,10 @@ std::string ReadFile(const std::string& path);
 // it removed. For the holder of a folder's lock, on taking it.
 int RemoveStaleTemporaries(const std::string& dir);
 
+// The folder a command replaces whole (it writes "<folder>.partial" and renames that over the
+// folder; --overwrite deletes the old one): `arg` as an absolute, normal path without a trailing
+// slash, symbolic links resolved. Throws std::invalid_argument "<what>: ..." when `arg` is empty or
+// names the root, the working directory or one of its ancestors, which replacing would delete.
+std::string ReplaceableFolder(const std::string& arg, const std::string& what);
+
 }  // namespace ffd

@@ -101,14 +101,10 @@ void RunCocoFit(const CocoFitArgs& args) {
   if (!fs::is_regular_file(annotations))
     throw std::invalid_argument("coco-fit: " + annotations + " not found (expected a COCO folder)");
   const CocoGroundTruth gt = ReadCocoGroundTruth(annotations);
-  const fs::path out = fs::weakly_canonical(fs::absolute(args.out));
-  // --overwrite deletes OUT: never the input, the working directory or a folder above it.
-  const fs::path cwd = fs::weakly_canonical(fs::current_path());
-  const auto [end, rest] = std::mismatch(out.begin(), out.end(), cwd.begin(), cwd.end());
-  if (out == fs::weakly_canonical(fs::absolute(in)) || end == out.end())
-    throw std::invalid_argument("coco-fit: --out '" + args.out +
-                                "' must differ from the input folder and must not be the working "
-                                "directory or one of its ancestors");
+  // --overwrite deletes OUT: never the working directory or a folder above it, nor the input.
+  const fs::path out = ReplaceableFolder(args.out, "coco-fit");
+  if (out == fs::weakly_canonical(fs::absolute(in)).lexically_normal())
+    throw std::invalid_argument("coco-fit: --out '" + args.out + "' must differ from the input");
   if (fs::exists(out) && !args.overwrite)
     throw std::invalid_argument("coco-fit: " + out.string() +
                                 " exists (pass --overwrite to replace it)");

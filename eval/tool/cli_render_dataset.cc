@@ -22,6 +22,7 @@
 #include "eval/effects/image_io.h"
 #include "eval/effects/sensor_effects.h"
 #endif
+#include "common/file_io.h"
 #include "common/machine_info.h"
 #include "eval/tool/packed_dataset.h"
 #include "scenes/coco.h"
@@ -140,28 +141,12 @@ cv::Mat Preview(const cv::Mat& bgr, const scenes::GroundTruth& gt) {
 }
 #endif
 
-// --out as an absolute, normal path without a trailing slash. Refuses what replacing would delete
-// beyond a dataset: "", ".", "..", the root, the working directory and its ancestors.
-fs::path DatasetFolder(const std::string& arg) {
-  if (arg.empty()) throw std::invalid_argument("render-dataset: --out DIR is required");
-  fs::path out = fs::absolute(arg).lexically_normal();
-  if (!out.has_filename()) out = out.parent_path();  // "D/" names D
-  const fs::path cwd = fs::current_path().lexically_normal();
-  const fs::path rel = cwd.lexically_relative(out);
-  const bool holds_cwd = !rel.empty() && *rel.begin() != "..";
-  if (out == out.root_path() || out.filename() == "." || out.filename() == ".." || holds_cwd)
-    throw std::invalid_argument("render-dataset: --out '" + arg + "' is " + out.string() +
-                                (holds_cwd ? ", the working directory or one above it" : "") +
-                                "; name a new folder for the dataset");
-  return out;
-}
-
 void RunRenderDataset(const RenderDatasetArgs& args) {
   const scenes::DatasetPreset& preset = scenes::FindDatasetPreset(args.preset);
   scenes::DatasetSeeds(args.split);  // fail early on a bad split
   const scenes::SceneSpec spec = scenes::PresetSpec(preset, args.overrides);
   const int views = args.views_per_scene > 0 ? args.views_per_scene : preset.views_per_scene;
-  const fs::path out = DatasetFolder(args.out);
+  const fs::path out = ReplaceableFolder(args.out, "render-dataset");
   const fs::path partial = out.parent_path() / (out.filename().string() + ".partial");
   for (const fs::path& p : {out, partial})
     if (fs::exists(p) && !args.overwrite)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ffd {
 namespace {
@@ -90,6 +91,29 @@ TEST_F(FileIoTest, RemovesOnlyTheTemporariesOfWritersNoLongerRunning) {
   EXPECT_TRUE(fs::exists(dir_ / "c.tmp")) << "not an AtomicFile temporary";
   EXPECT_TRUE(fs::exists(dir_ / ".tmp.1.2"));
   EXPECT_EQ(RemoveStaleTemporaries((dir_ / "missing").string()), 0);
+}
+
+TEST_F(FileIoTest, AReplaceableFolderIsNeverTheWorkingDirectoryOrAboveIt) {
+  const fs::path work = dir_ / "work";
+  fs::create_directories(work / "sub");
+  const fs::path before = fs::current_path();
+  fs::current_path(work);
+  EXPECT_EQ(ReplaceableFolder("d/", "t"), fs::weakly_canonical(work / "d").string());
+  EXPECT_EQ(ReplaceableFolder("sub/../d", "t"), fs::weakly_canonical(work / "d").string());
+  EXPECT_EQ(ReplaceableFolder("sub", "t"), fs::weakly_canonical(work / "sub").string());
+  fs::create_directory_symlink(work, dir_ / "link");
+  const std::vector<std::string> refused = {".", "./",     "..",          "../..",
+                                            "/", "sub/..", work.string(), (dir_ / "link").string()};
+  for (const std::string& arg : refused) {
+    try {
+      ReplaceableFolder(arg, "t");
+      ADD_FAILURE() << arg << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("t: --out '" + arg + "'", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_THROW(ReplaceableFolder("", "t"), std::invalid_argument);
+  fs::current_path(before);
 }
 
 }  // namespace
