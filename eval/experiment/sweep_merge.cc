@@ -59,10 +59,17 @@ std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const Sw
   for (const SweepRun& run : plan.runs) by_id[run.id] = &run;
   const std::vector<RunIdentity> identities = PlanIdentities(plan);
   const char* payload = plan.DetectorOnly() ? "detectors" : "episode";
+  const char* other = plan.DetectorOnly() ? "episode" : "detectors";
   // A line counts only when its fingerprint is this plan's run's: an edited base scenario,
-  // detector list or axis leaves stale lines, never mixed ones.
+  // detector list or axis leaves stale lines, never mixed ones. Results of the other kind of
+  // sweep (episodes where detector results are asked for, or the reverse) are no stale version
+  // of this one: the folder is another sweep's.
   const auto accept = [&](const nlohmann::json& entry) {
     const auto it = by_id.find(entry.at("id").get<std::string>());
+    if (it != by_id.end() && !entry.contains(payload) && entry.contains(other))
+      throw std::runtime_error(out_dir + ": result '" + it->first + "' holds " +
+                               (plan.DetectorOnly() ? "episode" : "detector-only") +
+                               " results, not this sweep's; use a new --out folder");
     if (it == by_id.end() || !entry.contains(payload)) return false;
     const SweepRun& run = *it->second;
     return RerunReason(entry, FingerprintJson(identities[static_cast<size_t>(run.point)], run.seed),
