@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/config_fields.h"
+#include "eval/experiment/output_paths.h"
 #include "eval/experiment/regress.h"
 
 namespace ffd::eval {
@@ -55,6 +56,11 @@ std::vector<GateDataset> LoadGateDatasets(const YAML::Node& suite_root, const st
     if (d.name.empty() || d.folder.empty() || d.detector.empty())
       throw ConfigError(Where(path, list[i]) + ": datasets[" + std::to_string(i) +
                         "]: name, folder and detector are required");
+    try {
+      CheckName(d.name, "datasets[" + std::to_string(i) + "].name");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(Where(path, list[i]["name"]) + ": " + e.what());
+    }
     if (!names.insert(d.name).second)
       throw ConfigError(Where(path, list[i]) + ": datasets: the name '" + d.name +
                         "' appears twice; names key the baseline");
