@@ -188,6 +188,18 @@ TEST_F(RegressTest, DatasetApDropsBeyondTheMarginFailAndMissingDatasetsFail) {
   EXPECT_NE(FormatGateReport(renamed).find("not in the suite"), std::string::npos);
 }
 
+TEST_F(RegressTest, DatasetNamesAreCheckedLikeScenarioNames) {
+  WriteFileAtomic((dir_ / "suite_bad.yaml").string(),
+                  "version: 1\nname: unit\nscenarios: [scenarios/a.yaml]\ndatasets:\n"
+                  "  - {name: \"real/photos\", folder: data/photos, detector: color}\n");
+  try {
+    LoadSuite((dir_ / "suite_bad.yaml").string());
+    FAIL() << "a dataset name with '/' loaded";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("datasets[0].name"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ShippedSuiteTest, CiSuiteLoads) {
   const Suite suite = LoadSuite(FFDTB_SOURCE_DIR "/assets/scenarios/suites/ci.yaml");
   EXPECT_EQ(suite.name, "ci");
