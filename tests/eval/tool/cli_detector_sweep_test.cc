@@ -71,7 +71,7 @@ TEST_F(CliDetectorSweepTest, OracleStaysPerfectWhileTheColourBaselineDropsWithNo
   const std::string before = Read(dir_ / "out" / "sweep.csv");
   const Result again = RunTool(cmd);
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("4 runs: 4 resumed, 0 run now"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("4 runs: 4 reused, 0 run now"), std::string::npos) << again.output;
   EXPECT_EQ(Read(dir_ / "out" / "sweep.csv"), before);
 }
 
