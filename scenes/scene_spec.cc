@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "common/yaml_keys.h"
 #include "scenes/registry.h"
 
 namespace ffd::scenes {
@@ -362,6 +363,8 @@ SceneSpec SceneSpecFromYaml(const std::string& yaml, const std::string& name) {
   } catch (const YAML::Exception& e) {
     throw SpecError(name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (const std::string dup = DuplicateKeyError(root); !dup.empty())
+    throw SpecError(name + ": " + dup);
   SceneSpec spec = DefaultSpec("orchard");
   LoadInto(root, name, &spec);
   return spec;
@@ -376,6 +379,8 @@ SceneSpec LoadSceneSpec(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (const std::string dup = DuplicateKeyError(root); !dup.empty())
+    throw SpecError(path + ": " + dup);
   SceneSpec spec = DefaultSpec("orchard");
   LoadInto(root, path, &spec);
   return spec;

@@ -11,6 +11,7 @@ add_library(ffd_eval_experiment STATIC
   output_paths.cc
   regress.cc
   results_log.cc
+  run_identity.cc
   run_outputs.cc
   scenario.cc
   slurm.cc

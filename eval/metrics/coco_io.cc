@@ -93,14 +93,24 @@ namespace {
 // Both readers parse with a callback that converts each annotation / detection as soon as its
 // object is complete and drops it from the DOM, so a results list of millions of detections never
 // exists as a JSON tree.
+// Every parse is bounded (kMaxJsonDepth: deeper input overflowed the stack). nlohmann refuses
+// numbers that overflow ("1e999", out_of_range) and JSON has no NaN: every number is finite.
 template <typename Input>
 json ParseWithCallback(Input&& input, const std::string& source,
                        const json::parser_callback_t& callback) {
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxJsonDepth)
+      throw std::runtime_error(source + ": JSON nested deeper than " +
+                               std::to_string(kMaxJsonDepth) + " levels");
+    return callback ? callback(depth, event, parsed) : true;
+  };
   try {
-    return json::parse(std::forward<Input>(input), callback);
+    return json::parse(std::forward<Input>(input), bounded);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                              e.what());
+  } catch (const json::exception& e) {
+    throw std::runtime_error(source + ": " + e.what());
   }
 }
 
@@ -359,6 +369,10 @@ nlohmann::json ResultToJson(const EvalResult& result, const std::vector<SummaryL
                    {"honour_ignore_flag", p.honour_ignore_flag}};
   out["num_images"] = result.num_images;
   return out;
+}
+
+json ParseJson(const std::string& text, const std::string& source) {
+  return ParseWithCallback(text, source, nullptr);
 }
 
 }  // namespace ffd::eval

@@ -54,4 +54,10 @@ EvalResult EvaluateCoco(const CocoGroundTruth& gt, const std::vector<Detection>&
 nlohmann::json ResultToJson(const EvalResult& result, const std::vector<SummaryLine>& summary,
                             const std::vector<CocoCategory>& categories = {});
 
+// JSON from files users hand us: at most kMaxJsonDepth levels of nesting, every number finite
+// (an overflow like 1e999 is refused); throws std::runtime_error naming `source` (and the byte of
+// a syntax error).
+inline constexpr int kMaxJsonDepth = 64;
+nlohmann::json ParseJson(const std::string& text, const std::string& source);
+
 }  // namespace ffd::eval

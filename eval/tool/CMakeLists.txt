@@ -6,6 +6,7 @@ add_library(ffd_eval_tool STATIC
   cli.cc
   cli_bench.cc
   cli_eval_detections.cc
+  interrupt.cc
 )
 target_include_directories(ffd_eval_tool PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ffd_eval_tool PUBLIC ffd_eval_metrics ffd_common ffd_sim CLI11::CLI11

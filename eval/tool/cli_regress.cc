@@ -6,7 +6,10 @@
 #include "common/file_io.h"
 #include "eval/experiment/output_paths.h"
 #include "eval/experiment/regress.h"
+#include "eval/experiment/run_outputs.h"
+#include "eval/metrics/coco_io.h"
 #include "eval/tool/cli.h"
+#include "eval/tool/cli_progress.h"
 #include "eval/tool/dataset_detect.h"
 #include "eval/tool/episode_adapter.h"
 
@@ -47,7 +50,10 @@ void RunRegress(const RegressArgs& args) {
                                         : args.baseline;
   nlohmann::json baseline;
   if (!args.update) baseline = ReadBaseline(baseline_path);  // fail before running anything
-  const auto results = RunSuite(suite, MakeEpisodeFn(), args.jobs);
+  const auto results = RunSuite(
+      suite, MakeEpisodeFn(), args.jobs, [](const std::string& scenario, const EpisodeRecord& r) {
+        PrintEpisodeFailure(scenario, EpisodeId(r.seed), r.status, r.message);
+      });
   const DatasetScores datasets = ScoreDatasets(suite.datasets, ScoreDataset);
   if (args.update) {
     nlohmann::json out = BaselineJson(suite, results);
@@ -60,7 +66,7 @@ void RunRegress(const RegressArgs& args) {
   CompareDatasets(datasets, baseline, suite.ap_margin, &report);
   std::fputs(FormatGateReport(report).c_str(), stdout);
   std::fflush(stdout);
-  if (report.failed) throw std::runtime_error("regression gate failed against " + baseline_path);
+  if (report.failed) throw RunFailed("regression gate failed against " + baseline_path);
 }
 
 }  // namespace

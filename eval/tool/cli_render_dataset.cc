@@ -22,6 +22,7 @@
 #include "eval/effects/image_io.h"
 #include "eval/effects/sensor_effects.h"
 #endif
+#include "common/file_io.h"
 #include "common/machine_info.h"
 #include "eval/tool/packed_dataset.h"
 #include "scenes/coco.h"
@@ -145,12 +146,12 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
   scenes::DatasetSeeds(args.split);  // fail early on a bad split
   const scenes::SceneSpec spec = scenes::PresetSpec(preset, args.overrides);
   const int views = args.views_per_scene > 0 ? args.views_per_scene : preset.views_per_scene;
-  if (args.out.empty()) throw std::invalid_argument("render-dataset: --out DIR is required");
-  const fs::path out(args.out), partial(args.out + ".partial");
-  if (fs::exists(out) && !args.overwrite) {
-    throw std::invalid_argument("render-dataset: " + out.string() +
-                                " exists (pass --overwrite to replace it)");
-  }
+  const fs::path out = ReplaceableFolder(args.out, "render-dataset");
+  const fs::path partial = out.parent_path() / (out.filename().string() + ".partial");
+  for (const fs::path& p : {out, partial})
+    if (fs::exists(p) && !args.overwrite)
+      throw std::invalid_argument("render-dataset: " + p.string() +
+                                  " exists (pass --overwrite to replace it)");
   const bool packed = args.format == "packed";
 #ifndef FFDTB_HAVE_OPENCV
   if (!packed)
@@ -263,8 +264,12 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     packed_bases.Write((partial / "base.safetensors").string());
   }
   coco.Write((partial / "annotations.json").string());
-  if (fs::exists(out)) fs::remove_all(out);
+  // The old folder moves aside before the new one takes its name, and goes only after that.
+  const fs::path old = partial.string() + ".replaced";  // scratch, like the .partial folder
+  fs::remove_all(old);
+  if (fs::exists(out)) fs::rename(out, old);
   fs::rename(partial, out);
+  fs::remove_all(old);
   std::printf("wrote    %s: %d images, %d annotations (preset %s, split %s, scenes from #%llu)\n",
               out.c_str(), coco.num_images(), coco.num_annotations(), preset.name.c_str(),
               args.split.c_str(), static_cast<unsigned long long>(args.first_scene));

@@ -10,6 +10,7 @@
 
 #include "detector/oracle_detector.h"
 #include "detector/registry.h"
+#include "eval/experiment/run_identity.h"
 #include "eval/runner/label_boxes.h"
 #include "eval/tool/cli.h"
 #include "scenes/dataset.h"
@@ -66,11 +67,9 @@ std::vector<View> RenderViews(const ResolvedScenario& scenario, uint64_t seed,
 
 EpisodeRecord Evaluate(const SweepDetector& entry, const std::vector<View>& views, int width,
                        int height) {
-  detector::DetectorSpec spec{entry.detector.name, entry.detector.weights,
-                              static_cast<float>(entry.detector.score_threshold),
-                              entry.detector.config};
-  if (spec.name == "ffd" && spec.weights.empty())
-    spec.weights = ResolveAssetPath("assets/models/ffd_default.safetensors");
+  const detector::DetectorSpec spec{entry.detector.name, DetectorWeightsFile(entry.detector),
+                                    static_cast<float>(entry.detector.score_threshold),
+                                    entry.detector.config};
   const std::unique_ptr<detector::Detector> det = detector::MakeDetector(spec);
   auto* oracle = dynamic_cast<detector::OracleDetector*>(det.get());
   EpisodeRecord record;

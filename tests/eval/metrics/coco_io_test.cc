@@ -275,7 +275,7 @@ TEST(EvalDetectionsCommand, BadInputWritesNothing) {
                             (dir / "dt.json").string(), "--out", (dir / "results.json").string(),
                             "--pr-curves", (dir / "pr").string()});
   const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_EQ(code, 1);
+  EXPECT_EQ(code, kExitBadInput);
   EXPECT_NE(err.find("image_id 12345 is not in the ground truth"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_FALSE(fs::exists(dir / "results.json"));

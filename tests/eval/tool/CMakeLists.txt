@@ -20,6 +20,10 @@ if(TARGET ffd_detector_core AND TARGET ffd_scenes)
     LABELS render)
   target_compile_definitions(eval_packed_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_packed_dataset_test ffdtb)
+  # render-dataset's path safety: it never deletes outside its own scratch folder.
+  ffdtb_add_gtest(eval_render_dataset_test SOURCES render_dataset_test.cc LABELS render)
+  target_compile_definitions(eval_render_dataset_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
+  add_dependencies(eval_render_dataset_test ffdtb)
 endif()
 
 if(TARGET ffd_eval_experiment)
@@ -39,6 +43,14 @@ if(TARGET ffd_eval_experiment AND TARGET ffd_eval_runner)
     LABELS render slow)
   target_compile_definitions(eval_episode_scenario_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_episode_scenario_test ffdtb)
+  # SIGKILL at random moments, resume, compare with an uninterrupted run (run and sweep).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME eval_kill_test
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py
+                     $<TARGET_FILE:ffdtb> ${CMAKE_CURRENT_BINARY_DIR}/kill_test 5)
+    set_tests_properties(eval_kill_test PROPERTIES LABELS "render;slow" TIMEOUT 900)
+  endif()
   ffdtb_add_gtest(eval_cli_detector_sweep_test SOURCES cli_detector_sweep_test.cc LABELS render)
   target_compile_definitions(eval_cli_detector_sweep_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_cli_detector_sweep_test ffdtb)
