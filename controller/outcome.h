@@ -20,7 +20,8 @@ namespace ffd::controller {
   X(kCollision, "collision")           /* an impact felt by the IMU */                     \
   X(kCrash, "crash")                   /* attitude or altitude out of the flyable range */ \
   X(kTimeout, "timeout")               /* the attempt took longer than allowed */          \
-  X(kKnockedOff, "knocked_off")        /* the stem broke before the fingers held the fruit */
+  X(kKnockedOff, "knocked_off")        /* the stem broke before the fingers held the fruit */ \
+  X(kSimFault, "sim_fault")            /* the simulation faulted while the attempt was open */
 
 enum class Outcome {
 #define FFD_OUTCOME_ENUM(e, name) e,

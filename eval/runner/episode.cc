@@ -475,19 +475,21 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     }
   }
 
-  // An attempt still under way at the time limit counts, as a timeout.
+  // An attempt still under way at the time limit counts, as a timeout; one under way when the
+  // simulation faulted is a sim_fault, never judged on the state MuJoCo reset.
   const controller::Mission& mission = controller.mission();
-  if (end == EpisodeEnd::kTimeLimit && mission.attempt_open() &&
+  const bool faulted = end == EpisodeEnd::kDiverged;
+  if ((end == EpisodeEnd::kTimeLimit || faulted) && mission.attempt_open() &&
       judge.num_attempts() < config.targets) {
     controller::Attempt open;
     open.track_id = mission.target_id();
     open.target = mission.target();
     open.start_time = mission.attempt_start();
     open.end_time = state.time();
-    open.outcome = controller::Outcome::kTimeout;
+    open.outcome = faulted ? controller::Outcome::kSimFault : controller::Outcome::kTimeout;
     judge.AddAttempt(open);
   }
-  result.attempts = judge.Judge(state);
+  result.attempts = judge.Judge(state, !faulted);
   result.skipped_unreachable = static_cast<int>(mission.skipped().size());
   for (const controller::Attempt& a : mission.retried()) {
     ++result.retried_outcomes[controller::OutcomeName(a.outcome)];

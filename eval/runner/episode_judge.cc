@@ -74,6 +74,13 @@ void EpisodeJudge::AfterStep(const sim::WorldState& state) {
     if (!held) ft.held_since = -1;
   }
   for (const int f : touched) touch_left_[f] = touch_right_[f] = 0;
+  // Where the fruit that were ever held are, in case a later step faults (a few fruit at most).
+  for (size_t f = 0; f < fruit_.size(); ++f) {
+    FruitTruth& ft = fruit_[f];
+    if (ft.holds.empty() || ft.body < 0) continue;
+    ft.in_bin = InBin(state, static_cast<int>(f));
+    ft.position = Eigen::Vector3d(d->xpos + 3 * ft.body);
+  }
 }
 
 const AttemptRecord& EpisodeJudge::AddAttempt(const controller::Attempt& a) {
@@ -123,7 +130,7 @@ bool EpisodeJudge::InBin(const sim::WorldState& state, int f) const {
   return false;
 }
 
-std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state) const {
+std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state, bool healthy) const {
   std::vector<AttemptRecord> out = records_;
   std::map<int, int> last_on_fruit;
   for (const AttemptRecord& r : out) {
@@ -145,9 +152,11 @@ std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state) con
                     (!r.held || released_at < first_hold);
     if (r.knocked_off) r.outcome = controller::Outcome::kKnockedOff;
     const mjData* d = state.mj_data();
-    r.fruit_end =
-        ft.body >= 0 ? Eigen::Vector3d(d->xpos + 3 * ft.body) : info_.fruit[r.fruit].position;
-    r.in_bin = last_on_fruit[r.fruit] == r.index && InBin(state, r.fruit);
+    const bool in_bin = healthy ? InBin(state, r.fruit) : ft.in_bin;
+    r.fruit_end = ft.body < 0 ? info_.fruit[r.fruit].position
+                  : healthy   ? Eigen::Vector3d(d->xpos + 3 * ft.body)
+                              : ft.position;
+    r.in_bin = last_on_fruit[r.fruit] == r.index && in_bin;
     r.success = r.held && r.stem_released && r.in_bin;
   }
   return out;

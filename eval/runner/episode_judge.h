@@ -27,8 +27,9 @@ class EpisodeJudge {
   int num_attempts() const { return static_cast<int>(records_.size()); }
 
   // The records judged on the final state: stem released, picked, at rest in a bin, success.
-  // A fruit in the bin credits only the last attempt on it.
-  std::vector<AttemptRecord> Judge(const sim::WorldState& state) const;
+  // A fruit in the bin credits only the last attempt on it. After a simulation fault MuJoCo has
+  // reset the state, so `healthy` false judges where each fruit was at the last healthy step.
+  std::vector<AttemptRecord> Judge(const sim::WorldState& state, bool healthy = true) const;
 
  private:
   struct FruitTruth {
@@ -37,6 +38,9 @@ class EpisodeJudge {
     int qvel_adr = -1;                        // free joint velocity address
     double held_since = -1, first_held = -1;  // s
     std::vector<std::pair<double, double>> holds;  // s, [from, to] of each hold
+    // At the last step judged: at rest in a bin, and where (kept for fruit ever held).
+    bool in_bin = false;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
   };
   bool InBin(const sim::WorldState& state, int f) const;
 

@@ -9,7 +9,7 @@ namespace ffd::controller {
 namespace {
 
 TEST(OutcomeTest, EveryOutcomeHasOneUniqueNameThatRoundTrips) {
-  EXPECT_EQ(kNumOutcomes, 11);
+  EXPECT_EQ(kNumOutcomes, 12);
   std::set<std::string> names;
   for (int i = 0; i < kNumOutcomes; ++i) {
     const Outcome o = static_cast<Outcome>(i);

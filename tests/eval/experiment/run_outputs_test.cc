@@ -62,7 +62,7 @@ TEST_F(RunOutputsTest, WritesEveryFileAndCocoToolsRescoreTheSameAp) {
   EXPECT_EQ(summary["attempts"], 12);
   EXPECT_EQ(summary["target_fruit"], 12);
   EXPECT_EQ(summary["seeds"], nlohmann::json({10, 11, 12, 13}));
-  EXPECT_EQ(summary["outcomes"].size(), 11u);  // every controller outcome, zeros included
+  EXPECT_EQ(summary["outcomes"].size(), 12u);  // every controller outcome, zeros included
   const auto ci = summary["success_rate"]["ci95"];
   EXPECT_LE(ci[0].get<double>(), summary["success_rate"]["value"].get<double>());
   EXPECT_GE(ci[1].get<double>(), summary["success_rate"]["value"].get<double>());
