@@ -61,6 +61,9 @@ if(TARGET ffd_scenes AND TARGET ffd_controller AND OpenCV_FOUND AND yaml-cpp_FOU
   target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_SCENARIOS
                                       PRIVATE FFDTB_VERSION="${PROJECT_VERSION}")
   target_link_libraries(ffd_eval PUBLIC ffd_controller yaml-cpp)
+  add_subdirectory(report)
+  target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_REPORT)
+  target_link_libraries(ffd_eval PUBLIC ffd_report)
 endif()
 
 add_executable(ffdtb ffdtb_main.cc)

@@ -39,6 +39,10 @@ std::vector<CommandEntry> Commands() {
     {"run", AddRunCommand},
     {"sweep", AddSweepCommand},
 #endif
+#ifdef FFDTB_HAVE_REPORT
+    {"report", AddReportCommand},
+    {"sensitivity", AddSensitivityCommand},
+#endif
   };
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });

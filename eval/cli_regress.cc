@@ -8,13 +8,15 @@
 #include "eval/episode_adapter.h"
 #include "eval/output_paths.h"
 #include "eval/regress.h"
+#include "eval/report/report.h"
 
 namespace ffd::eval {
 namespace {
 
 struct RegressArgs {
   std::string suite, baseline;
-  bool update = false;
+  std::string out;  // "" = out/gate/<suite name>
+  bool update = false, no_report = false;
   int jobs = 1;
 };
 
@@ -33,6 +35,14 @@ void RunRegress(const RegressArgs& args) {
   }
   const GateReport report = CompareToBaseline(suite, results, baseline);
   std::fputs(FormatGateReport(report).c_str(), stdout);
+  // The verdict and the report stay in the output folder (CI keeps them), failed or not.
+  const std::string out = args.out.empty() ? SafeJoin("out/gate", suite.name) : args.out;
+  EnsureDirectory(out);
+  const std::string gate_path = SafeJoin(out, "gate.json");
+  WriteFileAtomic(gate_path,
+                  report::GateJson(suite, baseline_path, baseline, results, report).dump(2) + "\n");
+  std::printf("wrote          %s\n", gate_path.c_str());
+  if (!args.no_report) std::printf("wrote          %s\n", report::WriteReport(out).c_str());
   std::fflush(stdout);
   if (report.failed) throw std::runtime_error("regression gate failed against " + baseline_path);
 }
@@ -46,6 +56,9 @@ void AddRegressCommand(CLI::App& app) {
   cmd->add_option("--baseline", args->baseline,
                   "Baseline JSON (default assets/baselines/<suite name>.json)");
   cmd->add_flag("--update", args->update, "Rewrite the baseline from this run");
+  cmd->add_option("--out", args->out,
+                  "Folder for gate.json and report.html (default out/gate/<suite>)");
+  cmd->add_flag("--no-report", args->no_report, "Do not write report.html");
   cmd->add_option("-j,--jobs", args->jobs, "Parallel episodes")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));

@@ -8,6 +8,7 @@
 #include "eval/episode_adapter.h"
 #include "eval/episode_summary.h"
 #include "eval/output_paths.h"
+#include "eval/report/report.h"
 #include "eval/run_outputs.h"
 #include "eval/scenario.h"
 
@@ -18,6 +19,7 @@ struct RunArgs {
   std::string scenario = "assets/scenarios/farm_pick.yaml";
   std::string out = "out/runs";
   int jobs = 1;
+  bool no_report = false;
 };
 
 void RunRun(const RunArgs& args) {
@@ -48,6 +50,8 @@ void RunRun(const RunArgs& args) {
                 record.video && record.sample_frames > 0 ? ", " : "",
                 record.sample_frames > 0 ? "sample_*.png" : "");
   }
+  if (!args.no_report)
+    std::printf("wrote          %s\n", report::WriteReport(options.out_dir).c_str());
   std::fputs(FormatSummaryTable(Aggregate(episodes)).c_str(), stdout);
   std::fflush(stdout);
 }
@@ -66,6 +70,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("-j,--jobs", args->jobs, "Parallel episodes (one simulation state each)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  cmd->add_flag("--no-report", args->no_report, "Do not write OUT/<name>/report.html");
   cmd->callback([args] { RunRun(*args); });
 }
 

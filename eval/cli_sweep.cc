@@ -9,6 +9,7 @@
 #include "eval/detector_sweep.h"
 #include "eval/episode_adapter.h"
 #include "eval/output_paths.h"
+#include "eval/report/report.h"
 #include "eval/slurm.h"
 #include "eval/sweep.h"
 
@@ -21,7 +22,7 @@ struct SweepArgs {
   std::string shard = "0/1";
   int jobs = 1;
   bool merge_only = false, no_merge = false, partial = false, no_plots = false;
-  bool emit_slurm = false;
+  bool emit_slurm = false, no_report = false;
   int slurm_shards = 4;
   std::string slurm_time = "02:00:00", slurm_partition;
 };
@@ -76,6 +77,7 @@ void RunSweepCommand(const SweepArgs& args) {
               static_cast<long long>(merged.found), static_cast<long long>(merged.expected),
               static_cast<long long>(merged.duplicates));
   for (const std::string& path : merged.files) std::printf("wrote          %s\n", path.c_str());
+  if (!args.no_report) std::printf("wrote          %s\n", report::WriteReport(out).c_str());
   std::fflush(stdout);
 }
 
@@ -95,6 +97,7 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_flag("--no-merge", args->no_merge, "Only run (a shard); merge later");
   cmd->add_flag("--partial", args->partial, "Merge even when some runs have no results");
   cmd->add_flag("--no-plots", args->no_plots, "Write sweep.csv only");
+  cmd->add_flag("--no-report", args->no_report, "Do not write report.html after the merge");
   cmd->add_flag("--emit-slurm", args->emit_slurm,
                 "Write Slurm scripts (job array over shards + dependent merge) into --out");
   cmd->add_option("--slurm-shards", args->slurm_shards, "Array tasks for --emit-slurm")

@@ -213,6 +213,39 @@ void CheckDetectorAxis(const SweepAxis& axis, const std::string& file, const YAM
                       "under detectors:");
 }
 
+// Scalar leaves of `j` under dotted keys (array items as key[i]); nulls left out.
+void Flatten(const nlohmann::json& j, const std::string& key, nlohmann::json* out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) Flatten(v, key.empty() ? k : key + "." + k, out);
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i) Flatten(j[i], key + "[" + std::to_string(i) + "]", out);
+  } else if (!j.is_null()) {
+    (*out)[key] = j;
+  }
+}
+
+// Every point's conditions: the flattened fields that differ between points (and are set in all).
+void SetConditions(std::vector<SweepPoint>* points) {
+  std::vector<nlohmann::json> flat;
+  for (const SweepPoint& p : *points) {
+    nlohmann::json j = ResolvedScenarioToJson(p.scenario);
+    nlohmann::json f = nlohmann::json::object();
+    Flatten(j["resolved"]["scene_spec"], "scene_spec", &f);
+    for (const char* drop : {"resolved", "name", "source", "versions", "episodes"}) j.erase(drop);
+    Flatten(j, "", &f);
+    flat.push_back(f);
+  }
+  for (const auto& [key, value] : flat.front().items()) {
+    bool everywhere = true, differs = false;
+    for (const nlohmann::json& f : flat) {
+      everywhere = everywhere && f.contains(key);
+      differs = differs || (f.contains(key) && f[key] != value);
+    }
+    if (!everywhere || !differs) continue;
+    for (size_t p = 0; p < points->size(); ++p) (*points)[p].conditions[key] = flat[p][key];
+  }
+}
+
 SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::string& dir) {
   if (!root.IsMap()) throw ConfigError(file + ": a sweep must be a YAML mapping");
   const std::set<std::string> known = {"version",   "name",    "base",    "mode",
@@ -314,6 +347,7 @@ SweepPlan BuildPlan(const YAML::Node& root, const std::string& file, const std::
     if (!seeds.empty()) point.scenario.seeds = seeds;
     plan.points.push_back(std::move(point));
   }
+  SetConditions(&plan.points);
   if (plan.DetectorOnly())
     plan.eval_set =
         ParseEvalSet(root["eval_set"], file, plan.points.front().scenario.scene_spec.type);
@@ -373,6 +407,7 @@ nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
           {"point", run.point},
           {"seed", run.seed},
           {"values", values},
+          {"conditions", point.conditions},
           {"episode", EpisodeRecordToJson(record)}};
 }
 

@@ -46,6 +46,10 @@ struct SweepPoint {
   int64_t index = 0;
   std::vector<std::string> values;  // one per axis, as text (CSV, plots)
   ResolvedScenario scenario;
+  // The point's conditions: every scenario field and resolved scene-spec key ("sensor.*",
+  // "world.*", "wind.*", "scene_spec.lighting.sun_intensity", ...) whose value differs between
+  // the plan's points, flattened to dotted keys with number, bool or text values.
+  nlohmann::json conditions = nlohmann::json::object();
 };
 
 struct SweepRun {
@@ -124,7 +128,8 @@ using DetectorSetFn = std::function<std::vector<EpisodeRecord>(
 SweepRunStats RunDetectorSweep(const SweepPlan& plan, const DetectorSetFn& fn,
                                const SweepRunOptions& options);
 
-// One results line: run id, point, axis values, seed and the episode record.
+// One results line: run id, point, axis values, the point's conditions, seed and the episode
+// record.
 nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
                                const EpisodeRecord& record);
 

@@ -67,3 +67,13 @@ if(TARGET ffd_eval AND TARGET ffd_detector AND TARGET ffd_controller AND OpenCV_
   target_compile_definitions(eval_cli_detector_sweep_test PRIVATE FFDTB_BIN="$<TARGET_FILE:ffdtb>")
   add_dependencies(eval_cli_detector_sweep_test ffdtb)
 endif()
+
+# Reports and the sensitivity analysis (issue 19), on fake episodes; then the pages in headless
+# Chromium: broken images, videos the browser cannot play, console errors or empty tables fail it.
+if(TARGET ffd_report)
+  add_library(ffd_report_fixture STATIC report_fixture.cc fake_episode.cc)
+  target_link_libraries(ffd_report_fixture PUBLIC ffd_report PRIVATE ffdtb_warnings)
+  ffdtb_add_gtest(eval_report_test SOURCES report_test.cc LIBS ffd_report_fixture LABELS unit)
+  add_executable(report_fixture report_fixture_main.cc)
+  target_link_libraries(report_fixture PRIVATE ffd_report_fixture ffdtb_warnings)
+endif()

@@ -98,13 +98,20 @@ record: {ground_truth_every: 2}
   const nlohmann::json b = nlohmann::json::parse(ReadFile(baseline));
   EXPECT_DOUBLE_EQ(b["scenarios"]["tiny"]["AP"].get<double>(), 1.0) << b.dump();
 
-  r = RunTool("regress " + good + " --baseline " + baseline);
+  const std::string out = (dir / "gate").string();
+  r = RunTool("regress " + good + " --baseline " + baseline + " --out " + out);
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "gate/gate.json")) << r.output;
+  EXPECT_NE(ReadFile((dir / "gate/report.html").string()).find("verdict ok\">passed"),
+            std::string::npos);
   EXPECT_EQ(r.output.find("FAIL"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("regression gate: passed"), std::string::npos) << r.output;
 
-  r = RunTool("regress " + bad + " --baseline " + baseline);
+  r = RunTool("regress " + bad + " --baseline " + baseline + " --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(ReadFile((dir / "gate/report.html").string()).find("verdict fail\">FAILED"),
+            std::string::npos)
+      << "a failed gate keeps its report";
   EXPECT_NE(r.output.find("FAIL  tiny"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("regression gate failed"), std::string::npos) << r.output;
   fs::remove_all(dir);
@@ -130,6 +137,10 @@ record: {video: true, sample_frames: 3, ground_truth_every: 0}
   for (const char* seed : {"3", "4"}) {
     const fs::path episode = dir / "rec" / (std::string("episode_") + seed);
     ASSERT_TRUE(fs::exists(episode / "episode.mp4")) << episode;
+    EXPECT_NE(ReadFile((dir / "rec/report.html").string())
+                  .find(std::string("episode_") + seed + "/episode.mp4"),
+              std::string::npos)
+        << "the run's report links each video";
     EXPECT_GT(fs::file_size(episode / "episode.mp4"), 10000u) << "60 frames of video";
     std::vector<std::string> samples;
     for (const auto& entry : fs::directory_iterator(episode))

@@ -1,0 +1,156 @@
+// Reports and the sensitivity analysis, on fake episodes (tests/eval/fake_episode.h).
+#include "eval/report/report.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <regex>
+
+#include "eval/coco_io.h"
+#include "eval/output_paths.h"
+#include "eval/report/html.h"
+#include "eval/report/sensitivity.h"
+#include "eval/sweep.h"
+#include "tests/eval/fake_episode.h"
+#include "tests/eval/report_fixture.h"
+#include "tests/eval/sweep_test_util.h"
+
+namespace ffd::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::TempDirTest;
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Nothing the page loads comes from the network.
+void ExpectSelfContained(const std::string& html) {
+  EXPECT_EQ(std::regex_search(html, std::regex("(src|href)=\"(https?:)?//")), false);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+}
+
+class ReportTest : public TempDirTest {};
+
+TEST_F(ReportTest, SensitivityFindsThePlantedDependencyAndNotTheIgnoredAxis) {
+  WriteFileAtomic((dir_ / "base.yaml").string(),
+                  "version: 1\nname: base\ntask: {target_fruit: 4}\nepisodes: {count: 2}\n");
+  const SweepPlan plan =
+      SweepFromYaml(testing::PlantedSweepYaml(40, 10), (dir_ / "p.yaml").string(), dir_.string());
+  SweepRunOptions options;
+  options.out_dir = (dir_ / "out").string();
+  RunSweep(plan, testing::MakeFakeEpisodeFn(), options);
+
+  const report::SensitivityInput in = report::SweepSensitivityInput(options.out_dir);
+  ASSERT_EQ(in.x.size(), 400u);  // 40 points x 10 seeds, every episode's conditions recorded
+  const report::SensitivityResult r = report::AnalyseSensitivity(in);
+  EXPECT_EQ(r.attempts, 1600);
+  ASSERT_EQ(r.ranked.size(), 2u) << "noise and light scale, each fitted once";
+  const report::ConditionEffect& noise = r.ranked[0];
+  EXPECT_EQ(noise.name, "sensor.gaussian_noise");
+  EXPECT_LT(noise.hi, 0) << "success falls with noise, the whole interval below zero";
+  EXPECT_LT(noise.swing, -0.4) << "the fake loses 0.02 per DN: 0.7 at 0 DN, 0.1 at 30 DN";
+  const report::ConditionEffect& light = r.ranked[1];
+  EXPECT_EQ(light.name, "world.light_scale");
+  EXPECT_LT(light.lo, 0);
+  EXPECT_GT(light.hi, 0) << "the fake ignores light: its interval covers zero";
+  EXPECT_LT(std::abs(light.coefficient), std::abs(noise.coefficient) / 5);
+  // What light scale multiplies in the scene spec moves with it and is named by the axis.
+  ASSERT_GE(r.dropped.size(), 1u);
+  EXPECT_NE(std::find(r.dropped.begin(), r.dropped.end(),
+                      "scene_spec.lighting.sun_intensity: moves with world.light_scale"),
+            r.dropped.end());
+  for (const std::string& d : r.dropped)
+    EXPECT_NE(d.find(": moves with world.light_scale"), std::string::npos) << d;
+
+  // Partial dependence falls with noise; the observed bins agree with the model.
+  ASSERT_GE(r.dependence.size(), 1u);
+  const report::PartialDependence& pd = r.dependence[0];
+  EXPECT_EQ(pd.name, "sensor.gaussian_noise");
+  EXPECT_GT(pd.y.front(), pd.y.back() + 0.4);
+  for (size_t i = 0; i < pd.y.size(); ++i) {
+    EXPECT_LE(pd.lo[i], pd.y[i]);
+    EXPECT_GE(pd.hi[i], pd.y[i]);
+  }
+  EXPECT_GT(pd.bin_rate.front(), pd.bin_rate.back() + 0.3);
+}
+
+TEST_F(ReportTest, SensitivityIsDeterministicAndRefusesMismatchedInput) {
+  report::SensitivityInput in;
+  in.names = {"a"};
+  for (int i = 0; i < 30; ++i) {
+    in.x.push_back({static_cast<double>(i)});
+    in.successes.push_back(i < 15 ? 3 : 1);
+    in.attempts.push_back(3);
+  }
+  const report::SensitivityResult one = report::AnalyseSensitivity(in);
+  const report::SensitivityResult two = report::AnalyseSensitivity(in);
+  EXPECT_EQ(one.ranked[0].lo, two.ranked[0].lo);
+  EXPECT_LT(one.ranked[0].coefficient, 0);
+  in.attempts.pop_back();
+  EXPECT_THROW(report::AnalyseSensitivity(in), std::invalid_argument);
+}
+
+TEST_F(ReportTest, EveryKindOfFolderGetsASelfContainedPage) {
+  testing::WriteFakeOutputs(dir_.string());
+
+  const std::string run = ReadFile(dir_ / "run/report.html");
+  ExpectSelfContained(run);
+  EXPECT_NE(run.find("<h2>Summary</h2>"), std::string::npos);
+  EXPECT_NE(run.find("grasp success"), std::string::npos);
+  EXPECT_NE(run.find("] Wilson"), std::string::npos) << "rates come with their intervals";
+  EXPECT_NE(run.find("<h2>Identity</h2>"), std::string::npos);
+  EXPECT_NE(run.find("color"), std::string::npos) << "the detector is named";
+  // One row per episode in the episodes table (seeds 10..15), each with its attempts' outcomes.
+  for (int seed = 10; seed < 16; ++seed)
+    EXPECT_NE(run.find("<tr><td>" + std::to_string(seed) + "</td>"), std::string::npos) << seed;
+  EXPECT_NE(run.find("<h2>Failure gallery</h2>"), std::string::npos);
+  EXPECT_GT(Count(run, "<div class=\"gallery\">"), 0u) << "the fake fails some attempts";
+  EXPECT_NE(run.find("attempt ends: <b>"), std::string::npos) << "the chain of events";
+  EXPECT_NE(run.find("precision-recall"), std::string::npos);
+  EXPECT_NE(run.find("AP by occlusion"), std::string::npos);
+  EXPECT_NE(run.find("AP by distance"), std::string::npos);
+
+  const std::string sweep = ReadFile(dir_ / "sweep/report.html");
+  ExpectSelfContained(sweep);
+  EXPECT_EQ(Count(sweep, "src=\"data:image/png;base64,"), 6u) << "3 metrics x 2 axes";
+  EXPECT_NE(sweep.find("Which conditions predict failure"), std::string::npos);
+  EXPECT_NE(sweep.find("<code>sensor.gaussian_noise</code>"), std::string::npos);
+  EXPECT_NE(sweep.find("failure rises with it"), std::string::npos);
+  EXPECT_NE(sweep.find("success vs sensor.gaussian_noise"), std::string::npos) << "a PD plot";
+
+  const std::string gate = ReadFile(dir_ / "gate/report.html");
+  ExpectSelfContained(gate);
+  EXPECT_NE(gate.find("verdict fail\">FAILED"), std::string::npos);
+  EXPECT_GT(Count(gate, "<tr class=\"fail\">"), 0u);
+  EXPECT_NE(gate.find("Baseline beside this run"), std::string::npos);
+}
+
+TEST_F(ReportTest, AFolderOfNoKnownKindIsAnErrorNamingIt) {
+  try {
+    report::WriteReport(dir_.string());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir_.string() + ": not an output folder"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "report.html"));
+}
+
+TEST(HtmlTest, EscapesAndEncodes) {
+  EXPECT_EQ(report::Escape("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
+  EXPECT_EQ(report::DataUri("Man", "text/plain"), "data:text/plain;base64,TWFu");
+  EXPECT_EQ(report::DataUri("Ma", "a/b"), "data:a/b;base64,TWE=");
+  EXPECT_EQ(report::DataUri("M", "a/b"), "data:a/b;base64,TQ==");
+  EXPECT_EQ(report::Fixed(-1), "n/a");
+  EXPECT_THROW(report::SvgPlot({}, {{"bad", {1, 2}, {1}, {}, {}, false}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ffd::eval
