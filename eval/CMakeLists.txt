@@ -79,7 +79,7 @@ if(TARGET ffd_controller)
   target_link_libraries(ffd_vehicle_io PUBLIC ffd_controller ffd_sim PRIVATE ffdtb_warnings)
   if(TARGET ffd_scenes AND TARGET ffd_detector AND OpenCV_FOUND)
     target_sources(ffd_eval PRIVATE cli_episode.cc episode.cc episode_judge.cc episode_log.cc
-                                    episode_setup.cc episode_video.cc)
+                                    episode_setup.cc episode_video.cc h264_writer.cc)
     target_compile_definitions(ffd_eval PUBLIC FFDTB_HAVE_EPISODE)
     target_link_libraries(ffd_eval PUBLIC ffd_vehicle_io ffd_detector)
   endif()

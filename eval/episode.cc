@@ -438,6 +438,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     StageTimer timer(&st.video);
     sampler->Write(config.out_dir);
   }
+  if (video) {
+    StageTimer timer(&st.video);
+    video->Finish();
+  }
   {
     StageTimer timer(&st.log);
     for (const AttemptRecord& a : result.attempts) log.Attempt(a);

@@ -1,7 +1,6 @@
 #include "eval/episode_video.h"
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "eval/h264_writer.h"
 #include "eval/image_io.h"
 
 namespace ffd::eval {
@@ -59,7 +59,7 @@ sim::CameraSpec ChaseCamera::Follow(const Eigen::Vector3d& position, double yaw)
 }
 
 struct EpisodeVideo::Impl {
-  cv::VideoWriter writer;
+  std::unique_ptr<H264Writer> writer;
   cv::Mat canvas;
   std::string path;
 };
@@ -68,11 +68,7 @@ EpisodeVideo::EpisodeVideo(const std::string& path, int width, int height, doubl
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   const cv::Size size(2 * width * kScale, height * kScale);
-  impl_->writer.open(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, size);
-  if (!impl_->writer.isOpened()) {
-    throw std::runtime_error("cannot open video " + path +
-                             " for writing (OpenCV without an MP4 'mp4v' encoder?)");
-  }
+  impl_->writer = std::make_unique<H264Writer>(path, size.width, size.height, fps);
   impl_->canvas = cv::Mat(size, CV_8UC3, cv::Scalar(0, 0, 0));
 }
 
@@ -86,8 +82,10 @@ void EpisodeVideo::Add(const sim::Frame& chase, const sim::Frame& onboard,
   cv::resize(RgbToBgrMat(chase), left, left.size(), 0, 0, cv::INTER_LINEAR);
   DrawOnboard(onboard, detections, truth, right);
   Caption(impl_->canvas, caption);
-  impl_->writer.write(impl_->canvas);
+  impl_->writer->Write(impl_->canvas);
 }
+
+void EpisodeVideo::Finish() { impl_->writer->Close(); }
 
 void EpisodeVideo::SaveLastFrame(const std::string& path) const {
   WriteImageAtomic(path, impl_->canvas);

@@ -1,6 +1,7 @@
 // The episode's video, for a person to watch what happened: a chase camera following the vehicle
 // (left) beside the onboard view with the detector's boxes (green) and the ground-truth boxes
-// (magenta, when labelled) drawn (right), each shown at 2x, one MP4 ('mp4v') at the camera rate.
+// (magenta, when labelled) drawn (right), each shown at 2x, one H.264 MP4 at the camera rate
+// (eval/h264_writer.h: browsers play it).
 #pragma once
 
 #include <memory>
@@ -30,8 +31,8 @@ class ChaseCamera {
 
 class EpisodeVideo {
  public:
-  // Opens `path` for frames of two `width` x `height` views; throws naming the path when OpenCV
-  // cannot encode MP4 here.
+  // Opens `path` for frames of two `width` x `height` views; throws naming the path when ffmpeg
+  // cannot be started. The file is complete (and under its name) only after Finish().
   EpisodeVideo(const std::string& path, int width, int height, double fps);
   ~EpisodeVideo();
 
@@ -39,6 +40,8 @@ class EpisodeVideo {
   void Add(const sim::Frame& chase, const sim::Frame& onboard,
            const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth,
            const std::string& caption);
+  // Ends the video; throws when encoding failed.
+  void Finish();
   // Writes the last frame added as a PNG (docs, checks).
   void SaveLastFrame(const std::string& path) const;
 

@@ -1,12 +1,15 @@
-// FrameSampler: evenly spaced sample frames from an episode of unknown length.
+// FrameSampler: evenly spaced sample frames from an episode of unknown length; H264Writer: MP4s
+// browsers play.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "eval/episode_video.h"
+#include "eval/h264_writer.h"
 
 namespace ffd::eval {
 namespace {
@@ -54,6 +57,65 @@ TEST(FrameSamplerTest, ShortEpisodesWriteEveryFrame) {
 
 TEST(FrameSamplerTest, RefusesACountBelowOne) {
   EXPECT_THROW(FrameSampler(0), std::invalid_argument);
+}
+
+// ffprobe's answer for the first video stream's `entry` (codec_name, nb_read_frames, ...).
+std::string Probe(const fs::path& file, const std::string& entry) {
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=" +
+      entry + " -of default=nw=1:nk=1 '" + file.string() + "'";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return "";
+  std::string out;
+  char buf[256];
+  while (std::fgets(buf, sizeof(buf), pipe)) out += buf;
+  ::pclose(pipe);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+TEST(H264WriterTest, WritesH264ThatFfprobeReadsFrameForFrame) {
+  const fs::path dir = fs::temp_directory_path() / ("ffdtb_h264_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "clip.mp4";
+  H264Writer writer(file.string(), 64, 48, 30);
+  for (int i = 0; i < 30; ++i) writer.Write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 8, 90, 200)));
+  EXPECT_FALSE(fs::exists(file)) << "only under its name once complete";
+  writer.Close();
+  ASSERT_TRUE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(file.string() + ".part"));
+  EXPECT_EQ(Probe(file, "codec_name"), "h264");
+  EXPECT_EQ(Probe(file, "pix_fmt"), "yuv420p") << "the chroma format browsers decode";
+  EXPECT_EQ(Probe(file, "nb_read_frames"), "30");
+  fs::remove_all(dir);
+}
+
+TEST(H264WriterTest, AnAbandonedVideoLeavesNoFile) {
+  const fs::path dir = fs::temp_directory_path() / ("ffdtb_h264_ab_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "clip.mp4";
+  {
+    H264Writer writer(file.string(), 64, 48, 30);
+    writer.Write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
+  }  // an episode that threw: no Close()
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(file.string() + ".part"));
+  fs::remove_all(dir);
+}
+
+TEST(H264WriterTest, RefusesOddSizesAndAMissingEncoder) {
+  EXPECT_THROW(H264Writer("/tmp/x.mp4", 63, 48, 30), std::invalid_argument);
+  H264Options options;
+  options.ffmpeg = "ffmpeg-that-does-not-exist";
+  try {
+    H264Writer writer("/tmp/x.mp4", 64, 48, 30, options);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot start 'ffmpeg-that-does-not-exist'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
