@@ -8,7 +8,7 @@ packages=(
   libopencv-dev libeigen3-dev libbullet-dev libtorch-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  ffmpeg
+  ffmpeg chromium
 )
 
 missing=()

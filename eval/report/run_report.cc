@@ -348,7 +348,9 @@ std::string FailureGallery(const std::vector<EpisodeRecord>& episodes, const fs:
       bool pictures = false;
       if (options.failure_frames && fs::exists(video)) {
         // The composed video frame: chase camera, and the onboard view with the boxes drawn.
-        for (double dt : {-3.0, -1.0, 0.0}) {
+        // 3 s and 1.5 s before the end, and the last frame (a video ending with the attempt has
+        // no frame at its very end).
+        for (double dt : {-3.0, -1.5, -0.1}) {
           const double t = std::max(a.start_time, end + dt);
           const std::string jpeg = VideoFrameJpeg(video, t, dir);
           if (jpeg.empty()) continue;

@@ -76,4 +76,12 @@ if(TARGET ffd_report)
   ffdtb_add_gtest(eval_report_test SOURCES report_test.cc LIBS ffd_report_fixture LABELS unit)
   add_executable(report_fixture report_fixture_main.cc)
   target_link_libraries(report_fixture PRIVATE ffd_report_fixture ffdtb_warnings)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME eval_report_browser
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py
+                     $<TARGET_FILE:report_fixture> $<TARGET_FILE:ffdtb>
+                     ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+    set_tests_properties(eval_report_browser PROPERTIES LABELS "render;browser" TIMEOUT 600
+                                                        SKIP_RETURN_CODE 77)
+  endif()
 endif()
