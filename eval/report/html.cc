@@ -179,10 +179,10 @@ std::string SvgPlot(const SvgPlotFrame& f, const std::vector<SvgLine>& lines) {
       }
     if (!l.label.empty()) {
       const double ly = top + 14 + 15 * static_cast<double>(k);
-      s += "<line x1=\"" + Num(left + w - 130) + "\" x2=\"" + Num(left + w - 110) + "\" y1=\"" +
+      s += "<line x1=\"" + Num(left + w - 160) + "\" x2=\"" + Num(left + w - 140) + "\" y1=\"" +
            Num(ly - 4) + "\" y2=\"" + Num(ly - 4) + "\" stroke=\"" + colour +
            "\" stroke-width=\"2\"" + (l.dashed ? " stroke-dasharray=\"5 3\"" : "") + "/>";
-      s += "<text x=\"" + Num(left + w - 104) + "\" y=\"" + Num(ly) + "\" class=\"tick\">" +
+      s += "<text x=\"" + Num(left + w - 134) + "\" y=\"" + Num(ly) + "\" class=\"tick\">" +
            Escape(l.label) + "</text>";
     }
   }
@@ -208,7 +208,8 @@ std::string Page(const std::string& title, const std::string& body) {
          ".verdict{font-size:18px;font-weight:bold;padding:6px 10px;display:inline-block}"
          ".verdict.fail{background:#f7c9c3}.verdict.ok{background:#cdeccd}\n"
          ".muted{color:#777}.plots{display:flex;flex-wrap:wrap;gap:12px}"
-         ".scroll{overflow:auto;max-height:480px}\n"
+         ".scroll{overflow:auto;max-height:480px}.plots figure{margin:0}"
+         ".plots figure img{max-width:560px}\n"
          ".gallery{border:1px solid #ddd;padding:8px 12px;margin:12px 0}"
          ".frames{display:flex;flex-wrap:wrap;gap:8px}.frames figure{margin:0}"
          ".frames img{max-width:380px;height:auto;border:1px solid #ccc}"
