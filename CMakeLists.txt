@@ -45,6 +45,7 @@ configure_file(cmake/source_dir.h.in ${PROJECT_BINARY_DIR}/generated/ffdtb/sourc
 add_library(ffdtb_source_dir INTERFACE)
 target_include_directories(ffdtb_source_dir INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
+add_subdirectory(common)
 add_subdirectory(sim)
 foreach(module scenes detector controller eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -11,8 +11,6 @@ namespace ffd::eval::report {
 std::string Escape(const std::string& text);
 // "data:<mime>;base64,..." of `bytes`.
 std::string DataUri(const std::string& bytes, const std::string& mime);
-// The whole file; throws std::runtime_error naming the path.
-std::string ReadBytes(const std::string& path);
 // "%.3f"-style formatting; a negative value (the code base's "undefined") gives "n/a".
 std::string Fixed(double value, int digits = 3);
 // "0.933 [0.702, 0.988]"

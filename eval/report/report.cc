@@ -5,27 +5,17 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "eval/coco_io.h"
-#include "eval/output_paths.h"
+#include "common/file_io.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/scenario.h"
+#include "eval/experiment/sweep.h"
 #include "eval/report/html.h"
-#include "eval/scenario.h"
 
 namespace ffd::eval::report {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-json TallyToJson(const ScenarioTally& t) {
-  return {{"episodes", t.episodes},
-          {"attempts", t.attempts},
-          {"successes", t.successes},
-          {"picked", t.picked},
-          {"target_fruit", t.target_fruit},
-          {"ap", t.ap},
-          {"ap_s", t.ap_s},
-          {"failed_episodes", t.failed_episodes}};
-}
 
 std::string Rate(const json& tally, const char* num, const char* den) {
   if (!tally.is_object() || !tally.contains(num) || !tally.contains(den)) return "-";
@@ -34,11 +24,10 @@ std::string Rate(const json& tally, const char* num, const char* den) {
          (d > 0 ? " = " + Fixed(static_cast<double>(std::min(n, d)) / static_cast<double>(d)) : "");
 }
 
-// `key` of a tally, or of the baseline file, which names AP "AP" and "AP_S".
-std::string Value(const json& tally, const std::string& key, const std::string& baseline_key) {
-  for (const std::string& k : {key, baseline_key})
-    if (tally.is_object() && tally.contains(k) && tally[k].is_number())
-      return Fixed(tally[k].get<double>());
+// A number of a tally or a dataset's scores ("AP", "AP_S", ...), as the baseline file names it.
+std::string Value(const json& scores, const std::string& key) {
+  if (scores.is_object() && scores.contains(key) && scores[key].is_number())
+    return Fixed(scores[key].get<double>());
   return "-";
 }
 
@@ -55,11 +44,7 @@ OutputKind DetectOutputKind(const std::string& dir) {
   if (fs::exists(fs::path(dir) / "gate.json")) return OutputKind::kGate;
   if (fs::exists(fs::path(dir) / "episodes.jsonl") && fs::exists(fs::path(dir) / "resolved.json"))
     return OutputKind::kRun;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("results-", 0) == 0 && entry.path().extension() == ".jsonl")
-      return OutputKind::kSweep;
-  }
+  if (!SweepResultFiles(dir).empty()) return OutputKind::kSweep;
   throw std::runtime_error(dir +
                            ": not an output folder of ffdtb run (episodes.jsonl and "
                            "resolved.json), sweep (results-*.jsonl) or regress (gate.json)");
@@ -85,7 +70,7 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options) {
 
 json GateJson(const Suite& suite, const std::string& baseline_path, const json& baseline,
               const std::vector<std::pair<std::string, ScenarioTally>>& results,
-              const GateReport& report) {
+              const DatasetScores& datasets, const GateReport& report) {
   json rows = json::array();
   for (const GateRow& r : report.rows)
     rows.push_back({{"scenario", r.scenario},
@@ -96,8 +81,6 @@ json GateJson(const Suite& suite, const std::string& baseline_path, const json& 
                     {"drop", r.drop},
                     {"failed", r.failed},
                     {"note", r.note}});
-  json candidate = json::object();
-  for (const auto& [name, tally] : results) candidate[name] = TallyToJson(tally);
   json sources = json::object();
   for (const ResolvedScenario& s : suite.scenarios) sources[s.name] = s.source;
   return {{"suite", suite.name},
@@ -108,8 +91,10 @@ json GateJson(const Suite& suite, const std::string& baseline_path, const json& 
           {"failed", report.failed},
           {"rows", rows},
           {"scenarios", sources},
-          {"candidate", candidate},
+          {"candidate", BaselineJson(suite, results)["scenarios"]},
           {"baseline", baseline.value("scenarios", json::object())},
+          {"candidate_datasets", DatasetScoresJson(datasets)},
+          {"baseline_datasets", baseline.value("datasets", json::object())},
           {"baseline_versions", baseline.value("versions", json::object())},
           {"versions", VersionsJson()}};
 }
@@ -118,7 +103,7 @@ std::string GateReportHtml(const std::string& dir) {
   const std::string file = SafeJoin(dir, "gate.json");
   json g;
   try {
-    g = json::parse(ReadBytes(file));
+    g = json::parse(ReadFile(file));
   } catch (const json::exception& e) {
     throw std::runtime_error(file + ": not JSON: " + e.what());
   }
@@ -160,10 +145,28 @@ std::string GateReportHtml(const std::string& dir) {
     side.rows.push_back({Escape(name), "<code>" + Escape(sources.value(name, "")) + "</code>",
                          Rate(b, "successes", "attempts"), Rate(c, "successes", "attempts"),
                          Rate(b, "picked", "target_fruit"), Rate(c, "picked", "target_fruit"),
-                         Value(b, "ap", "AP"), Value(c, "ap", "AP"), Value(b, "ap_s", "AP_S"),
-                         Value(c, "ap_s", "AP_S"), std::to_string(c.value("failed_episodes", 0))});
+                         Value(b, "AP"), Value(c, "AP"), Value(b, "AP_S"), Value(c, "AP_S"),
+                         std::to_string(c.value("failed_episodes", 0))});
   }
   body += side.Html();
+  const json candidate_sets = g.value("candidate_datasets", json::object());
+  const json baseline_sets = g.value("baseline_datasets", json::object());
+  if (!candidate_sets.empty() || !baseline_sets.empty()) {
+    body += "<h2>Datasets: the detector on fixed images</h2>";
+    Table sets;
+    sets.header = {"dataset",         "images",          "AP (baseline)",   "AP (this run)",
+                   "AP50 (baseline)", "AP50 (this run)", "AP_S (baseline)", "AP_S (this run)"};
+    json names = candidate_sets;
+    names.update(baseline_sets);  // a dataset either side lacks still gets its row
+    for (const auto& [name, unused] : names.items()) {
+      const json b = baseline_sets.value(name, json()), c = candidate_sets.value(name, json());
+      const json& either = c.is_object() ? c : b;
+      sets.rows.push_back({Escape(name), std::to_string(either.value("images", int64_t{0})),
+                           Value(b, "AP"), Value(c, "AP"), Value(b, "AP50"), Value(c, "AP50"),
+                           Value(b, "AP_S"), Value(c, "AP_S")});
+    }
+    body += sets.Html();
+  }
   body += "<p class=\"muted\">This run: ffdtb " +
           Escape(g.value("versions", json::object()).value("ffdtb", "?")) + "; baseline: ffdtb " +
           Escape(g.value("baseline_versions", json::object()).value("ffdtb", "?")) + ".</p>";

@@ -15,7 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/regress.h"
+#include "eval/experiment/gate_datasets.h"
+#include "eval/experiment/regress.h"
 #include "eval/report/sensitivity.h"
 
 namespace ffd::eval::report {
@@ -43,10 +44,11 @@ std::string GateReportHtml(const std::string& dir);
 // sweeps have no attempts: throws std::runtime_error saying so.
 SensitivityInput SweepSensitivityInput(const std::string& dir);
 
-// gate.json: the suite, the verdict and every check, and both sides' tallies per scenario.
+// gate.json: the suite, the verdict and every check, and both sides' tallies per scenario (as
+// the baseline file writes them) and scores per dataset.
 nlohmann::json GateJson(const Suite& suite, const std::string& baseline_path,
                         const nlohmann::json& baseline,
                         const std::vector<std::pair<std::string, ScenarioTally>>& results,
-                        const GateReport& report);
+                        const DatasetScores& datasets, const GateReport& report);
 
 }  // namespace ffd::eval::report

@@ -14,15 +14,16 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "eval/coco_evaluator.h"
-#include "eval/coco_summary.h"
-#include "eval/episode_summary.h"
-#include "eval/machine_info.h"
-#include "eval/output_paths.h"
-#include "eval/pr_curves.h"
+#include "common/file_io.h"
+#include "common/machine_info.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_summary.h"
+#include "eval/metrics/pr_curves.h"
 #include "eval/report/html.h"
 #include "eval/report/report.h"
-#include "eval/results_log.h"
 
 extern char** environ;
 
@@ -34,7 +35,7 @@ using nlohmann::json;
 
 json ReadJson(const fs::path& path) {
   try {
-    return json::parse(ReadBytes(path.string()));
+    return json::parse(ReadFile(path.string()));
   } catch (const json::exception& e) {
     throw std::runtime_error(path.string() + ": not JSON: " + e.what());
   }
@@ -44,7 +45,7 @@ json ReadJson(const fs::path& path) {
 std::vector<json> ReadJsonLines(const fs::path& path) {
   std::vector<json> out;
   if (!fs::exists(path)) return out;
-  std::istringstream in(ReadBytes(path.string()));
+  std::istringstream in(ReadFile(path.string()));
   for (std::string line; std::getline(in, line);) {
     if (line.empty()) continue;
     try {
@@ -89,7 +90,7 @@ std::string VideoFrameJpeg(const fs::path& video, double t, const fs::path& scra
   const bool ok = RunQuietly({"ffmpeg", "-nostdin", "-y", "-ss", ss, "-i", video.string(),
                               "-frames:v", "1", "-vf", "scale=640:-2", "-q:v", "5", out.string()});
   std::string bytes;
-  if (ok && fs::exists(out)) bytes = ReadBytes(out.string());
+  if (ok && fs::exists(out)) bytes = ReadFile(out.string());
   std::error_code ignored;
   fs::remove(out, ignored);
   return bytes;

@@ -8,7 +8,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "eval/stats.h"
+#include "common/quantile.h"
+#include "eval/metrics/stats.h"
 
 namespace ffd::eval::report {
 namespace {
@@ -52,14 +53,6 @@ double MeanPrediction(const Eigen::MatrixXd& x, const Eigen::VectorXd& attempts,
     n += attempts(i);
   }
   return sum / n;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]);
 }
 
 }  // namespace
@@ -150,8 +143,8 @@ SensitivityResult AnalyseSensitivity(const SensitivityInput& in, const Sensitivi
     effects[k].coefficient = beta(j);
     std::vector<double> draws;
     for (const auto& bb : boot) draws.push_back(bb(j));
-    effects[k].lo = draws.empty() ? beta(j) : Percentile(draws, 0.025);
-    effects[k].hi = draws.empty() ? beta(j) : Percentile(draws, 0.975);
+    effects[k].lo = draws.empty() ? beta(j) : Quantile(draws, 0.025);
+    effects[k].hi = draws.empty() ? beta(j) : Quantile(draws, 0.975);
     const double z_lo = (effects[k].min - effects[k].mean) / effects[k].sd;
     const double z_hi = (effects[k].max - effects[k].mean) / effects[k].sd;
     effects[k].swing = MeanPrediction(x, a, beta, j, z_hi) - MeanPrediction(x, a, beta, j, z_lo);
@@ -178,8 +171,8 @@ SensitivityResult AnalyseSensitivity(const SensitivityInput& in, const Sensitivi
       pd.y.push_back(MeanPrediction(x, a, beta, j, z));
       std::vector<double> draws;
       for (const auto& bb : boot) draws.push_back(MeanPrediction(x, a, bb, j, z));
-      pd.lo.push_back(draws.empty() ? pd.y.back() : Percentile(draws, 0.025));
-      pd.hi.push_back(draws.empty() ? pd.y.back() : Percentile(draws, 0.975));
+      pd.lo.push_back(draws.empty() ? pd.y.back() : Quantile(draws, 0.025));
+      pd.hi.push_back(draws.empty() ? pd.y.back() : Quantile(draws, 0.975));
     }
     // Observed rates in (up to) 5 quantile bins of the condition.
     std::vector<size_t> by_value(static_cast<size_t>(m));

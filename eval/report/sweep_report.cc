@@ -7,28 +7,19 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "eval/episode_summary.h"
-#include "eval/output_paths.h"
+#include "common/file_io.h"
+#include "eval/experiment/episode_summary.h"
+#include "eval/experiment/output_paths.h"
+#include "eval/experiment/results_log.h"
+#include "eval/experiment/sweep.h"
 #include "eval/report/html.h"
 #include "eval/report/report.h"
-#include "eval/results_log.h"
 
 namespace ffd::eval::report {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::vector<std::string> ResultFiles(const fs::path& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("results-", 0) == 0 && entry.path().extension() == ".jsonl")
-      files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 // CSV rows; fields may be quoted with "" escapes (as the merge writes them).
 std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
@@ -123,7 +114,7 @@ std::string SensitivitySection(const SensitivityResult& r) {
 }  // namespace
 
 SensitivityInput SweepSensitivityInput(const std::string& dir) {
-  const std::map<std::string, json> entries = ReadResults(ResultFiles(dir));
+  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir));
   std::vector<json> conditions;
   std::set<std::string> axes;  // fitted first: a condition moving with an axis is named by it
   SensitivityInput in;
@@ -198,7 +189,7 @@ SensitivityInput SweepSensitivityInput(const std::string& dir) {
 std::string SweepReportHtml(const std::string& dir_text) {
   const fs::path dir(dir_text);
   int64_t duplicates = 0;
-  const std::map<std::string, json> entries = ReadResults(ResultFiles(dir), &duplicates);
+  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir_text), &duplicates);
   const std::string name = dir.filename().string();
   std::string body = "<h1>Sweep: " + Escape(name) + "</h1><p class=\"muted\">" +
                      Escape(fs::absolute(dir).lexically_normal().string()) + "</p>";
@@ -240,7 +231,7 @@ std::string SweepReportHtml(const std::string& dir_text) {
   const fs::path csv = dir / "sweep.csv";
   body += "<h2>Points (sweep.csv)</h2>";
   if (fs::exists(csv)) {
-    const auto rows = ParseCsv(ReadBytes(csv.string()));
+    const auto rows = ParseCsv(ReadFile(csv.string()));
     Table t;
     if (!rows.empty()) {
       for (const std::string& h : rows[0]) t.header.push_back(Escape(h));
@@ -265,7 +256,7 @@ std::string SweepReportHtml(const std::string& dir_text) {
   body += "<div class=\"plots\">";
   for (const fs::path& p : plots)
     body += "<figure><img alt=\"" + Escape(p.stem().string()) + "\" src=\"" +
-            DataUri(ReadBytes(p.string()), "image/png") + "\"><figcaption>" +
+            DataUri(ReadFile(p.string()), "image/png") + "\"><figcaption>" +
             Escape(p.filename().string()) + "</figcaption></figure>";
   body += "</div>";
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/file_io.h"
 #include "detector/model.h"
 #include "detector/onnx_detector.h"
 #include "detector/onnx_export.h"
@@ -125,7 +126,7 @@ Reference LibTorchReference(const std::string& weights, const std::vector<uint8_
           DecodeBoxes(out.boxes, c.Layout())[0]};
 }
 
-std::string ReadBytes(const std::string& path) {
+std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream os;
   os << in.rdbuf();
@@ -246,7 +247,7 @@ TEST(OnnxExportTest, MissingAndCorruptWeightsNameTheFile) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
   }
   const std::string weights = WriteRandomModel(SmallConfig(32, "sigmoid"), "c.safetensors", 2);
-  const std::string bytes = ReadBytes(weights);
+  const std::string bytes = ReadFile(weights);
   std::ofstream(weights, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   try {
     ExportFfdOnnx(weights);
@@ -260,11 +261,11 @@ TEST(OnnxExportTest, WritesAtomically) {
   const std::string weights = WriteRandomModel(SmallConfig(32, "sigmoid"), "w.safetensors", 3);
   const std::string out = TempPath("atomic.onnx");
   WriteFfdOnnx(weights, out);
-  EXPECT_EQ(ReadBytes(out), ExportFfdOnnx(weights));
+  EXPECT_EQ(ReadFile(out), ExportFfdOnnx(weights));
   for (const auto& entry : std::filesystem::directory_iterator(TempPath(""))) {
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   }
-  EXPECT_THROW(WriteFileAtomically(TempPath("no_such_dir/x.onnx"), "x"), std::runtime_error);
+  EXPECT_THROW(WriteFileAtomic(TempPath("no_such_dir/x.onnx"), "x"), std::runtime_error);
 }
 
 TEST(OnnxDetectorTest, FfdExportGivesFfdBoxes) {
@@ -316,7 +317,7 @@ TEST(OnnxDetectorTest, MissingTruncatedAndMisSizedFilesGiveClearErrors) {
       << error;
 
   const std::string good = TempPath("good.onnx");
-  WriteFileAtomically(good, bytes);
+  WriteFileAtomic(good, bytes);
   EXPECT_EQ(ErrorOf({"onnx", good, 0.5f, "input_width=320;input_height=256"}),
             "detector 'onnx': '" + good +
                 "' expects input 192x128 (W x H), config says input_width = 320, input_height = "

@@ -1,3 +1,0 @@
-#include "eval/cli.h"
-
-int main(int argc, char** argv) { return ffd::eval::RunCli(argc, argv); }

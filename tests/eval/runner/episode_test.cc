@@ -1,0 +1,171 @@
+// Whole episodes: a small orchard (one tree), the oracle detector, the controller flying the
+// vehicle in MuJoCo by its rotor thrusts only, the camera at 30 Hz through OSMesa. Each case runs
+// in its own process (the renderer's GL context is per process).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <vector>
+
+#include "eval/runner/episode.h"
+
+namespace ffd::eval {
+namespace {
+
+// A seed whose small orchard the oracle picks from (not tuned on: the first one tried).
+constexpr std::uint64_t kPickSeed = 1;
+
+EpisodeConfig SmallOrchardEpisode(std::uint64_t seed) {
+  EpisodeConfig c;
+  c.scene = "orchard";
+  c.scene_overrides = {"orchard.rows=1", "orchard.trees_per_row=1", "orchard.background_trees=0",
+                       "fruit.max_pickable=20"};
+  c.seed = seed;
+  c.detector.name = "oracle";
+  c.targets = 1;
+  c.time_limit = 60;
+  return c;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("ffdtb_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+
+int CountLines(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.out_dir = TempDir("pick");
+  const EpisodeResult r = RunEpisode(c);
+  for (const AttemptRecord& a : r.attempts) {
+    std::cout << "attempt " << a.index << ": " << a.outcome << ", fruit " << a.fruit
+              << ", stem released " << a.stem_released << ", picked " << a.picked << ", in bin "
+              << a.in_bin << "\n";
+  }
+  std::cout << r.sim_time << " s simulated in " << r.wall_time << " s\n";
+  EXPECT_TRUE(r.attachment_violations.empty());
+  EXPECT_FALSE(r.health.Diverged());
+  EXPECT_EQ(r.end, EpisodeEnd::kTargetsDone);
+  ASSERT_EQ(r.attempts.size(), 1u);
+  const AttemptRecord& a = r.attempts[0];
+  EXPECT_EQ(a.outcome, controller::Outcome::kSuccess);
+  EXPECT_TRUE(a.fruit_pickable);
+  // Identity, not accuracy: within half the judge's 10 cm association radius of the fruit as
+  // generated (fruit move on their stems; the frozen target of 51 fresh-seed oracle successes was
+  // 17-18 mm from it in the median, up to 52 mm).
+  EXPECT_LT(a.target_error, 0.05) << "the tracked fruit is the one judged";
+  EXPECT_TRUE(a.stem_released);
+  EXPECT_TRUE(a.picked) << "detached and held between both pads for 2 s";
+  EXPECT_TRUE(a.success) << "at rest inside the bin";
+  // 30 Hz exactly: one frame per 1/30 s of simulated time.
+  EXPECT_NEAR(r.frames, r.sim_time * 30, 1.0);
+  EXPECT_EQ(CountLines(c.out_dir + "/frames.jsonl"), r.frames);
+  EXPECT_EQ(CountLines(c.out_dir + "/attempts.jsonl"), 1);
+  EXPECT_TRUE(std::filesystem::exists(c.out_dir + "/episode.json"));
+  std::filesystem::remove_all(c.out_dir);
+}
+
+TEST(EpisodeTest, SameConfigAndSeedGiveTheSameEpisode) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 12;  // into the approach: detections, tracking, planning and flight
+  const EpisodeResult a = RunEpisode(c), b = RunEpisode(c);
+  EXPECT_EQ(a.physics_steps, b.physics_steps);
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.final_position, b.final_position) << "bit-identical physics";
+  ASSERT_EQ(a.attempts.size(), b.attempts.size());
+  for (size_t i = 0; i < a.attempts.size(); ++i) {
+    EXPECT_EQ(a.attempts[i].outcome, b.attempts[i].outcome);
+    EXPECT_EQ(a.attempts[i].target, b.attempts[i].target);
+    EXPECT_EQ(a.attempts[i].end_time, b.attempts[i].end_time);
+  }
+  // A different seed is a different scene and different odometry errors.
+  c.seed = kPickSeed + 1;
+  EXPECT_NE(RunEpisode(c).final_position, a.final_position);
+}
+
+// The onboard frames (RGB and depth) the detector got, from the frame callback.
+struct SeenFrames {
+  std::vector<std::vector<std::uint8_t>> rgb;
+  std::vector<std::vector<float>> depth;
+  std::vector<Eigen::Vector3d> camera;  // m, world, the camera's position
+};
+SeenFrames RunAndWatch(const EpisodeConfig& c) {
+  SeenFrames seen;
+  EpisodeCallbacks callbacks;
+  callbacks.frame = [&](const sim::Frame& f) {
+    seen.rgb.push_back(f.rgb);
+    seen.depth.push_back(f.depth);
+    seen.camera.push_back(f.T_world_camera.translation());
+  };
+  RunEpisode(c, &callbacks);
+  return seen;
+}
+
+TEST(EpisodeTest, SensorEffectsChangeTheDetectorInputDeterministically) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 0.1;  // 3 frames
+  const SeenFrames clean = RunAndWatch(c);
+  c.sensor.gaussian_noise = 8;
+  c.sensor.jpeg_quality = 40;
+  const SeenFrames noisy = RunAndWatch(c), again = RunAndWatch(c);
+  ASSERT_EQ(clean.rgb.size(), 3u);
+  ASSERT_EQ(noisy.rgb.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NE(noisy.rgb[i], clean.rgb[i]) << "frame " << i;
+    EXPECT_EQ(noisy.rgb[i], again.rgb[i]) << "frame " << i << ": same seed, same bytes";
+    EXPECT_EQ(noisy.depth[i], clean.depth[i]) << "frame " << i << ": depth is not perturbed";
+  }
+  EXPECT_NE(noisy.rgb[0], noisy.rgb[1]) << "each frame draws its own noise";
+  double sum = 0;  // Gaussian noise of 8 DN plus JPEG at 40: a few DN per byte on average
+  for (size_t k = 0; k < clean.rgb[0].size(); ++k)
+    sum += std::abs(int{noisy.rgb[0][k]} - int{clean.rgb[0][k]});
+  EXPECT_GT(sum / clean.rgb[0].size(), 2.0);
+}
+
+TEST(EpisodeTest, VehicleStartOffsetMovesTheFirstFrame) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 0.01;
+  const SeenFrames at_spawn = RunAndWatch(c);
+  c.start_offset = {0.2, -0.1, 0.3};
+  const SeenFrames offset = RunAndWatch(c);
+  ASSERT_FALSE(at_spawn.camera.empty());
+  ASSERT_FALSE(offset.camera.empty());
+  EXPECT_LT((offset.camera[0] - at_spawn.camera[0] - c.start_offset).norm(), 1e-6);  // float poses
+}
+
+TEST(EpisodeTest, WindPushesTheHoverDownwindAndIsSeeded) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 2;
+  const SeenFrames calm = RunAndWatch(c);
+  c.wind.mean_speed = 8;  // 1/2 rho CdA w^2 = 2.4 N towards +y
+  c.wind.direction_deg = 90;
+  c.wind.turbulence = 1;
+  const SeenFrames windy = RunAndWatch(c), again = RunAndWatch(c);
+  ASSERT_EQ(windy.camera.size(), calm.camera.size());
+  // Before the position loop pushes back, the vehicle is blown downwind: the largest deviation
+  // from the calm flight in the first half second is along +y.
+  Eigen::Vector3d largest = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < windy.camera.size(); ++i) {
+    const Eigen::Vector3d d = windy.camera[i] - calm.camera[i];
+    if (i % 10 == 0) std::cout << "t " << i / 30.0 << " s: drift " << d.transpose() << " m\n";
+    if (i <= 15 && d.norm() > largest.norm()) largest = d;
+  }
+  EXPECT_GT(largest.y(), 0.005) << "pushed downwind";
+  EXPECT_GT(largest.y(), 2 * std::abs(largest.x())) << "mostly along the wind";
+  EXPECT_EQ(windy.camera, again.camera) << "same seed, same gusts";
+}
+
+}  // namespace
+}  // namespace ffd::eval
