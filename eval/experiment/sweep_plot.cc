@@ -77,11 +77,21 @@ std::string RenderMetricPlot(const PlotSeries& s, const std::vector<PlotLine>& l
     Text(img, Fmt(y), {kLeft - 40, py(y) + 5});
   }
   cv::rectangle(img, {kLeft, kTop}, {kLeft + plot_w, kTop + plot_h}, {80, 80, 80}, 1);
-  const size_t step = std::max<size_t>(1, xs.size() / 10);  // at most ~10 tick labels
-  for (size_t i = 0; i < xs.size(); i += step) {
-    cv::line(img, {px(xs[i]), kTop + plot_h}, {px(xs[i]), kTop + plot_h + 5}, {80, 80, 80}, 1);
-    std::string label = s.x_text[i].size() > 10 ? s.x_text[i].substr(0, 10) : s.x_text[i];
-    Text(img, label, {px(xs[i]) - 4 * static_cast<int>(label.size()), kTop + plot_h + 22});
+  auto x_tick = [&](double x, const std::string& text) {
+    cv::line(img, {px(x), kTop + plot_h}, {px(x), kTop + plot_h + 5}, {80, 80, 80}, 1);
+    const std::string label = text.size() > 10 ? text.substr(0, 10) : text;
+    Text(img, label, {px(x) - 4 * static_cast<int>(label.size()), kTop + plot_h + 22});
+  };
+  if (numeric && xs.size() > 6) {
+    // Many numbers (a random sweep's draws crowd together): six evenly spaced ticks, so labels
+    // never overlap.
+    for (int i = 0; i <= 5; ++i) {
+      const double x = x_lo + pad + (x_hi - x_lo - 2 * pad) * i / 5.0;
+      x_tick(x, Fmt(x));
+    }
+  } else {
+    const size_t step = std::max<size_t>(1, xs.size() / 10);  // at most ~10 tick labels
+    for (size_t i = 0; i < xs.size(); i += step) x_tick(xs[i], s.x_text[i]);
   }
   Text(img, s.x_label, {kLeft, kHeight - 18}, 0.5);
   Text(img, s.y_label, {8, kTop - 14}, 0.5);
