@@ -191,10 +191,13 @@ std::vector<Event> AttemptEvents(const EpisodeRecord& r, size_t index, const jso
   }
   std::string verdict = "attempt ends: <b>" + Escape(a.outcome) + "</b>";
   if (detail.is_object()) {
-    verdict += " (stem released " +
-               std::string(detail.value("stem_released", false) ? "yes" : "no") + ", picked " +
-               (detail.value("picked", false) ? "yes" : "no") + ", in bin " +
-               (detail.value("in_bin", false) ? "yes" : "no");
+    auto yes_no = [&](const char* key) { return detail.value(key, false) ? "yes" : "no"; };
+    verdict += std::string(" (stem released ") + yes_no("stem_released");
+    // Logs since issue 17 say whether a hold began in the attempt and whether the fruit was
+    // brushed off its stem before any hold.
+    if (detail.contains("held")) verdict += std::string(", held ") + yes_no("held");
+    if (detail.value("knocked_off", false)) verdict += ", knocked off before any hold";
+    verdict += std::string(", picked ") + yes_no("picked") + ", in bin " + yes_no("in_bin");
     if (detail.contains("target_error"))
       verdict += ", target error " + Fixed(detail.value("target_error", 0.0)) + " m";
     verdict += ")";
