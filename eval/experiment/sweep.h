@@ -47,6 +47,10 @@ struct SweepPoint {
   int64_t index = 0;
   std::vector<std::string> values;  // one per axis, as text (CSV, plots)
   ResolvedScenario scenario;
+  // The point's conditions: every scenario field and resolved scene-spec key ("sensor.*",
+  // "world.*", "wind.*", "scene_spec.lighting.sun_intensity", ...) whose value differs between
+  // the plan's points, flattened to dotted keys with number, bool or text values.
+  nlohmann::json conditions = nlohmann::json::object();
 };
 
 struct SweepRun {
@@ -98,6 +102,9 @@ Shard ParseShard(const std::string& text);
 std::vector<SweepRun> ShardRuns(const SweepPlan& plan, const Shard& shard);
 // results-<i>-of-<n>.jsonl
 std::string ShardResultsName(const Shard& shard);
+// Every shard's results file in `out_dir` (results-*.jsonl), sorted; throws std::runtime_error
+// naming the folder when it cannot be listed.
+std::vector<std::string> SweepResultFiles(const std::string& out_dir);
 
 struct SweepRunOptions {
   std::string out_dir;  // the sweep's output folder
@@ -131,7 +138,8 @@ using DetectorSetFn = std::function<std::vector<EpisodeRecord>(
 SweepRunStats RunDetectorSweep(const SweepPlan& plan, const DetectorSetFn& fn,
                                const SweepRunOptions& options);
 
-// One results line: run id, point, axis values, seed and the episode record.
+// One results line: run id, point, axis values, the point's conditions, seed and the episode
+// record.
 nlohmann::json SweepResultLine(const SweepPlan& plan, const SweepRun& run,
                                const EpisodeRecord& record);
 

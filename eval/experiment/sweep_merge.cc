@@ -40,12 +40,9 @@ std::vector<std::string> AxisValues(const SweepPlan& plan, size_t axis) {
   return values;
 }
 
-// Every results line of the plan's runs in out_dir, each checked to belong to this definition;
-// counts in *result. Missing runs are an error unless allow_partial.
-std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const SweepPlan& plan,
-                                                                        const std::string& out_dir,
-                                                                        bool allow_partial,
-                                                                        SweepMergeResult* result) {
+}  // namespace
+
+std::vector<std::string> SweepResultFiles(const std::string& out_dir) {
   std::vector<std::string> files;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(out_dir, error)) {
@@ -55,6 +52,18 @@ std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const Sw
   }
   if (error) throw std::runtime_error(out_dir + ": cannot list: " + error.message());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+namespace {
+
+// Every results line of the plan's runs in out_dir, each checked to belong to this definition;
+// counts in *result. Missing runs are an error unless allow_partial.
+std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const SweepPlan& plan,
+                                                                        const std::string& out_dir,
+                                                                        bool allow_partial,
+                                                                        SweepMergeResult* result) {
+  const std::vector<std::string> files = SweepResultFiles(out_dir);
   std::map<std::string, const SweepRun*> by_id;
   for (const SweepRun& run : plan.runs) by_id[run.id] = &run;
   const std::vector<RunIdentity> identities = PlanIdentities(plan);

@@ -15,6 +15,7 @@ if(TARGET ffd_scenes AND TARGET ffd_detector AND TARGET ffd_eval_effects)
     episode_log.cc
     episode_setup.cc
     episode_video.cc
+    h264_writer.cc
     label_boxes.cc
   )
   target_include_directories(ffd_eval_runner PUBLIC ${PROJECT_SOURCE_DIR})

@@ -48,8 +48,10 @@ if(TARGET ffd_eval_runner)
 endif()
 
 if(TARGET ffd_eval_experiment)
-  target_sources(ffd_eval_tool PRIVATE cli_check.cc cli_regress.cc cli_run.cc cli_sweep.cc)
-  target_link_libraries(ffd_eval_tool PUBLIC ffd_eval_experiment)
+  # run, sweep and regress end by writing report.html (eval/report), whose commands are here too.
+  target_sources(ffd_eval_tool PRIVATE cli_check.cc cli_regress.cc cli_report.cc cli_run.cc
+                                       cli_sweep.cc)
+  target_link_libraries(ffd_eval_tool PUBLIC ffd_eval_experiment ffd_eval_report)
   if(TARGET ffd_eval_runner)
     # Scenarios' episodes through the runner, and detector-only sweeps rendered for real.
     target_sources(ffd_eval_tool PRIVATE episode_adapter.cc detector_sweep.cc)

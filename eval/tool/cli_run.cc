@@ -7,6 +7,7 @@
 #include "eval/experiment/output_paths.h"
 #include "eval/experiment/run_outputs.h"
 #include "eval/experiment/scenario.h"
+#include "eval/report/report.h"
 #include "eval/tool/cli.h"
 #include "eval/tool/cli_progress.h"
 #include "eval/tool/episode_adapter.h"
@@ -19,6 +20,7 @@ struct RunArgs {
   std::string scenario = "assets/scenarios/farm_pick.yaml";
   std::string out = "out/runs";
   int jobs = 1;
+  bool no_report = false;
 };
 
 void RunRun(const RunArgs& args) {
@@ -57,6 +59,8 @@ void RunRun(const RunArgs& args) {
                 record.video && record.sample_frames > 0 ? ", " : "",
                 record.sample_frames > 0 ? "sample_*.png" : "");
   }
+  if (!args.no_report)
+    std::printf("wrote          %s\n", report::WriteReport(options.out_dir).c_str());
   std::fputs(FormatSummaryTable(Aggregate(episodes)).c_str(), stdout);
   std::fflush(stdout);
   if (StopRequested())
@@ -87,6 +91,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("-j,--jobs", args->jobs, "Parallel episodes (one simulation state each)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  cmd->add_flag("--no-report", args->no_report, "Do not write OUT/<name>/report.html");
   cmd->callback([args] { RunRun(*args); });
 }
 

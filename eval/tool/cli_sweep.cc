@@ -7,6 +7,7 @@
 #include "eval/experiment/output_paths.h"
 #include "eval/experiment/slurm.h"
 #include "eval/experiment/sweep.h"
+#include "eval/report/report.h"
 #include "eval/tool/cli.h"
 #include "eval/tool/cli_progress.h"
 #include "eval/tool/detector_sweep.h"
@@ -22,7 +23,7 @@ struct SweepArgs {
   std::string shard = "0/1";
   int jobs = 1;
   bool merge_only = false, no_merge = false, partial = false, no_plots = false;
-  bool emit_slurm = false;
+  bool emit_slurm = false, no_report = false;
   int slurm_shards = 4;
   std::string slurm_time = "02:00:00", slurm_partition;
 };
@@ -99,6 +100,7 @@ void RunSweepCommand(const SweepArgs& args) {
               static_cast<long long>(merged.found), static_cast<long long>(merged.expected),
               static_cast<long long>(merged.duplicates), static_cast<long long>(merged.stale));
   for (const std::string& path : merged.files) std::printf("wrote          %s\n", path.c_str());
+  if (!args.no_report) std::printf("wrote          %s\n", report::WriteReport(out).c_str());
   check_failed();
 }
 
@@ -118,6 +120,7 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_flag("--no-merge", args->no_merge, "Only run (a shard); merge later");
   cmd->add_flag("--partial", args->partial, "Merge even when some runs have no results");
   cmd->add_flag("--no-plots", args->no_plots, "Write sweep.csv only");
+  cmd->add_flag("--no-report", args->no_report, "Do not write report.html after the merge");
   cmd->add_flag("--emit-slurm", args->emit_slurm,
                 "Write Slurm scripts (job array over shards + dependent merge) into --out");
   cmd->add_option("--slurm-shards", args->slurm_shards, "Array tasks for --emit-slurm")
