@@ -188,8 +188,9 @@ SensitivityInput SweepSensitivityInput(const std::string& dir) {
 
 std::string SweepReportHtml(const std::string& dir_text) {
   const fs::path dir(dir_text);
-  int64_t duplicates = 0;
-  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir_text), &duplicates);
+  ReadResultsStats read;
+  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir_text), nullptr, &read);
+  const int64_t duplicates = read.duplicates;
   const std::string name = dir.filename().string();
   std::string body = "<h1>Sweep: " + Escape(name) + "</h1><p class=\"muted\">" +
                      Escape(fs::absolute(dir).lexically_normal().string()) + "</p>";
