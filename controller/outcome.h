@@ -9,17 +9,17 @@
 namespace ffd::controller {
 
 // X(enumerator, name)
-#define FFD_CONTROLLER_OUTCOMES(X)                                                         \
-  X(kSuccess, "success")               /* fruit carried and released over the bin */       \
-  X(kNoDetection, "no_detection")      /* the search ended without a confirmed fruit */    \
-  X(kLostTrack, "lost_track")          /* the target went unseen too long on approach */   \
-  X(kUnreachable, "unreachable")       /* no collision-free corridor or no IK solution */  \
-  X(kMissedGrasp, "missed_grasp")      /* the fingers closed without touching the fruit */ \
-  X(kSlipped, "slipped")               /* touch lost while pulling or carrying */          \
-  X(kStemNotBroken, "stem_not_broken") /* pull aborted above the force or time limit */    \
-  X(kCollision, "collision")           /* an impact felt by the IMU */                     \
-  X(kCrash, "crash")                   /* attitude or altitude out of the flyable range */ \
-  X(kTimeout, "timeout")               /* the attempt took longer than allowed */          \
+#define FFD_CONTROLLER_OUTCOMES(X)                                                            \
+  X(kSuccess, "success")               /* fruit carried and released over the bin */          \
+  X(kNoDetection, "no_detection")      /* the search ended without a confirmed fruit */       \
+  X(kLostTrack, "lost_track")          /* the target went unseen too long on approach */      \
+  X(kUnreachable, "unreachable")       /* no collision-free corridor or no IK solution */     \
+  X(kMissedGrasp, "missed_grasp")      /* the fingers closed without touching the fruit */    \
+  X(kSlipped, "slipped")               /* touch lost while pulling or carrying */             \
+  X(kStemNotBroken, "stem_not_broken") /* pull aborted above the force or time limit */       \
+  X(kCollision, "collision")           /* an impact felt by the IMU */                        \
+  X(kCrash, "crash")                   /* attitude or altitude out of the flyable range */    \
+  X(kTimeout, "timeout")               /* the attempt took longer than allowed */             \
   X(kKnockedOff, "knocked_off")        /* the stem broke before the fingers held the fruit */ \
   X(kSimFault, "sim_fault")            /* the simulation faulted while the attempt was open */
 

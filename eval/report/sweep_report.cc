@@ -189,7 +189,8 @@ SensitivityInput SweepSensitivityInput(const std::string& dir) {
 std::string SweepReportHtml(const std::string& dir_text) {
   const fs::path dir(dir_text);
   ReadResultsStats read;
-  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir_text), nullptr, &read);
+  const std::map<std::string, json> entries =
+      ReadResults(SweepResultFiles(dir_text), nullptr, &read);
   const int64_t duplicates = read.duplicates;
   const std::string name = dir.filename().string();
   std::string body = "<h1>Sweep: " + Escape(name) + "</h1><p class=\"muted\">" +
