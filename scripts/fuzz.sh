@@ -12,7 +12,8 @@ seconds="${1:-25}"
 source scripts/common.sh
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-CC=clang CXX=clang++ ffdtb_build build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFDTB_SANITIZE=ON \
+# Only the fuzz targets: the fuzz build leaves detector/ out, so ffdtb (which needs it) is not built.
+FFDTB_BUILD_TARGETS=fuzz_all CC=clang CXX=clang++ ffdtb_build build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFDTB_SANITIZE=ON \
   -DFFDTB_FUZZ=ON -DFFDTB_BUILD_TESTS=OFF
 
 corpus=build-fuzz/corpus
