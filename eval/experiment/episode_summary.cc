@@ -21,10 +21,12 @@ json ApJson(const ApValues& v) {
 
 }  // namespace
 
-ApValues PooledAp(const std::vector<const EpisodeRecord*>& episodes, SizePreset preset) {
+EvalResult PooledEvaluation(const std::vector<const EpisodeRecord*>& episodes, SizePreset preset,
+                            int64_t* frames) {
   EvalParams params;
   params.area_buckets = AreaBuckets(preset);
   Evaluator evaluator(params);
+  int64_t pooled = 0;
   for (size_t e = 0; e < episodes.size(); ++e) {
     for (const FrameRecord& f : episodes[e]->frames) {
       const int64_t id = ImageId(static_cast<int64_t>(e), f.frame);
@@ -33,9 +35,15 @@ ApValues PooledAp(const std::vector<const EpisodeRecord*>& episodes, SizePreset 
       for (auto& g : gt) g.image_id = id;
       for (auto& d : dt) d.image_id = id;
       evaluator.AddFrame(id, gt, dt);
+      ++pooled;
     }
   }
-  const EvalResult result = evaluator.Evaluate();
+  if (frames) *frames = pooled;
+  return evaluator.Evaluate();
+}
+
+ApValues PooledAp(const std::vector<const EpisodeRecord*>& episodes, SizePreset preset) {
+  const EvalResult result = PooledEvaluation(episodes, preset);
   ApValues v;
   for (const SummaryLine& line : Summarize(result)) {
     if (line.key == "AP") v.ap = line.value;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "eval/experiment/episode_record.h"
+#include "eval/metrics/coco_evaluator.h"
 #include "eval/metrics/coco_params.h"
 #include "eval/metrics/stats.h"
 
@@ -36,7 +37,11 @@ struct EpisodeAggregate {
   std::map<std::string, double> real_time_factor;  // sim_time / stage seconds ("total": all)
 };
 
-// Pools every frame of `episodes` (image ids ImageId(index, frame)) and evaluates AP.
+// Pools every frame of `episodes` (image ids ImageId(index, frame)) and evaluates them; the
+// number of frames pooled in *frames when given.
+EvalResult PooledEvaluation(const std::vector<const EpisodeRecord*>& episodes, SizePreset preset,
+                            int64_t* frames = nullptr);
+// PooledEvaluation's AP summary.
 ApValues PooledAp(const std::vector<const EpisodeRecord*>& episodes, SizePreset preset);
 
 EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes);

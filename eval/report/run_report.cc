@@ -395,23 +395,12 @@ std::string FailureGallery(const std::vector<EpisodeRecord>& episodes, const fs:
 }
 
 std::string DetectionSection(const std::vector<EpisodeRecord>& episodes) {
-  EvalParams params;
-  params.area_buckets = AreaBuckets(SizePreset::kPaper);
-  Evaluator evaluator(params);
+  std::vector<const EpisodeRecord*> pointers;
+  for (const EpisodeRecord& e : episodes) pointers.push_back(&e);
   int64_t frames = 0;
-  for (size_t e = 0; e < episodes.size(); ++e)
-    for (const FrameRecord& f : episodes[e].frames) {
-      const int64_t id = ImageId(static_cast<int64_t>(e), f.frame);
-      std::vector<GroundTruthBox> gt = f.gt;
-      std::vector<Detection> dt = f.detections;
-      for (auto& g : gt) g.image_id = id;
-      for (auto& d : dt) d.image_id = id;
-      evaluator.AddFrame(id, gt, dt);
-      ++frames;
-    }
+  const EvalResult result = PooledEvaluation(pointers, SizePreset::kPaper, &frames);
   std::string out = "<h2>Detection in the loop</h2>";
   if (frames == 0) return out + "<p>No labelled frames (record.ground_truth_every: 0).</p>";
-  const EvalResult result = evaluator.Evaluate();
   out += "<p>" + std::to_string(frames) +
          " labelled frames, pooled; paper size ranges; detections after the score threshold "
          "(what the controller got), so curves end at that threshold's recall.</p>";
