@@ -251,6 +251,7 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   DetectionLatency<DetectedFrame> delivery(config.detection_latency,
                                            scenes::DeriveSeed(config.seed, "detection_latency"));
   DetectedFrame delivered;  // what the controller got last (obs.camera points into it)
+  std::optional<Eigen::Matrix3d> believed_K;  // the calibration's intrinsics
 
   sim::RendererOptions render_options;
   render_options.backend = config.backend;
@@ -344,10 +345,13 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
         if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
         detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
         frame_detections = ToController(detections);
-        // Same seed, same draws: the believed mount above and these believed intrinsics agree.
-        const Eigen::Matrix3d K = DrawCameraBelief(config.calibration, frame.intrinsics.K(),
-                                                   params.T_body_camera, config.seed)
-                                      .K;
+        // Drawn once, at the first frame (when the true K is known). Same seed, same draws: the
+        // believed mount above and these believed intrinsics are one calibration.
+        if (!believed_K)
+          believed_K = DrawCameraBelief(config.calibration, frame.intrinsics.K(),
+                                        params.T_body_camera, config.seed)
+                           .K;
+        const Eigen::Matrix3d& K = *believed_K;
         DetectedFrame taken;
         taken.depth = frame.depth;
         taken.K = K;
