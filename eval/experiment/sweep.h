@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -158,5 +159,16 @@ struct SweepMergeResult {
 // runs, median latency; its plots draw one line per detector.
 SweepMergeResult MergeSweep(const SweepPlan& plan, const std::string& out_dir, bool allow_partial,
                             bool plots);
+
+// The results lines a merge accepted, with its counts: MergeSweep writes them to
+// out_dir/merged_results.json (atomically, when it writes sweep.csv), so the report shows the
+// runs the CSV counts and never reads a stale line itself.
+inline constexpr const char* kMergedResultsFile = "merged_results.json";
+struct MergedSweepResults {
+  std::map<std::string, nlohmann::json> entries;  // by run id
+  SweepMergeResult counts;                        // expected, found, duplicates, stale
+};
+// Throws std::runtime_error naming the file when it is missing (never merged) or malformed.
+MergedSweepResults ReadMergedSweepResults(const std::string& out_dir);
 
 }  // namespace ffd::eval

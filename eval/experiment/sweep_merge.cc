@@ -55,6 +55,29 @@ std::vector<std::string> SweepResultFiles(const std::string& out_dir) {
   return files;
 }
 
+MergedSweepResults ReadMergedSweepResults(const std::string& out_dir) {
+  const std::string path = SafeJoin(out_dir, kMergedResultsFile);
+  if (!fs::exists(path))
+    throw std::runtime_error(out_dir + ": no " + kMergedResultsFile +
+                             " (the sweep was never merged); run `ffdtb sweep SWEEP --out " +
+                             out_dir + " --merge-only` first");
+  MergedSweepResults merged;
+  const std::string where = path + ": ";
+  try {
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(path));
+    merged.counts.expected = j.at("expected").get<int64_t>();
+    merged.counts.found = j.at("found").get<int64_t>();
+    merged.counts.duplicates = j.at("duplicates").get<int64_t>();
+    merged.counts.stale = j.at("stale").get<int64_t>();
+    for (const nlohmann::json& entry : j.at("results"))
+      merged.entries[entry.at("id").get<std::string>()] = entry;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(where + "not a merge's results (" + e.what() +
+                             "); merge again with --merge-only");
+  }
+  return merged;
+}
+
 namespace {
 
 // Every results line of the plan's runs in out_dir, each checked to belong to this definition;
@@ -93,6 +116,17 @@ std::vector<std::pair<const SweepRun*, nlohmann::json>> ReadPlanResults(const Sw
   for (const auto& [id, entry] : entries) out.emplace_back(by_id.at(id), entry);
   result->expected = static_cast<int64_t>(plan.runs.size());
   result->found = static_cast<int64_t>(entries.size());
+  if (result->found == result->expected || allow_partial) {
+    // What this merge accepted, for the report: it reads no results file itself, so it shows
+    // exactly the runs sweep.csv counts (no stale line of an edited sweep, no duplicate).
+    nlohmann::json merged = {{"sweep", plan.name},     {"expected", result->expected},
+                             {"found", result->found}, {"duplicates", result->duplicates},
+                             {"stale", result->stale}, {"results", nlohmann::json::array()}};
+    for (const auto& [id, entry] : entries) merged["results"].push_back(entry);
+    const std::string path = SafeJoin(out_dir, kMergedResultsFile);
+    WriteFileAtomic(path, merged.dump() + "\n");
+    result->files.push_back(path);
+  }
   if (result->found < result->expected && !allow_partial)
     throw std::runtime_error(
         out_dir + ": " + std::to_string(result->found) + " of " + std::to_string(result->expected) +

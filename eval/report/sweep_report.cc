@@ -10,7 +10,6 @@
 #include "common/file_io.h"
 #include "eval/experiment/episode_summary.h"
 #include "eval/experiment/output_paths.h"
-#include "eval/experiment/results_log.h"
 #include "eval/experiment/sweep.h"
 #include "eval/report/html.h"
 #include "eval/report/report.h"
@@ -114,7 +113,7 @@ std::string SensitivitySection(const SensitivityResult& r) {
 }  // namespace
 
 SensitivityInput SweepSensitivityInput(const std::string& dir) {
-  const std::map<std::string, json> entries = ReadResults(SweepResultFiles(dir));
+  const std::map<std::string, json> entries = ReadMergedSweepResults(dir).entries;
   std::vector<json> conditions;
   std::set<std::string> axes;  // fitted first: a condition moving with an axis is named by it
   SensitivityInput in;
@@ -188,10 +187,9 @@ SensitivityInput SweepSensitivityInput(const std::string& dir) {
 
 std::string SweepReportHtml(const std::string& dir_text) {
   const fs::path dir(dir_text);
-  ReadResultsStats read;
-  const std::map<std::string, json> entries =
-      ReadResults(SweepResultFiles(dir_text), nullptr, &read);
-  const int64_t duplicates = read.duplicates;
+  const MergedSweepResults merged = ReadMergedSweepResults(dir_text);
+  const std::map<std::string, json>& entries = merged.entries;
+  const int64_t duplicates = merged.counts.duplicates, stale = merged.counts.stale;
   const std::string name = dir.filename().string();
   std::string body = "<h1>Sweep: " + Escape(name) + "</h1><p class=\"muted\">" +
                      Escape(fs::absolute(dir).lexically_normal().string()) + "</p>";
@@ -216,8 +214,10 @@ std::string SweepReportHtml(const std::string& dir_text) {
       {"kind", detector_only ? "detector-only (AP per detector, no controller)" : "episodes"});
   s.rows.push_back(
       {"runs with results",
-       std::to_string(entries.size()) +
-           (duplicates ? " (" + std::to_string(duplicates) + " duplicates ignored)" : "")});
+       std::to_string(entries.size()) + " of " + std::to_string(merged.counts.expected) +
+           (duplicates ? ", " + std::to_string(duplicates) + " duplicates ignored" : "") +
+           (stale ? ", " + std::to_string(stale) + " stale lines of an edited sweep left out"
+                  : "")});
   s.rows.push_back({"points", std::to_string(points.size())});
   s.rows.push_back({"axes", "<code>" + Escape(axis_list) + "</code>"});
   if (!episodes.empty()) {

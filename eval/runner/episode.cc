@@ -301,6 +301,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   controller::MissionPhase last_phase = controller::MissionPhase::kIdle;
   StageTimes& st = result.stages;
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
+  struct {
+    double time;
+    Eigen::Vector3d position;                                   // m, the vehicle body origin
+  } healthy{state.time(), ReadTruth(vehicle, state).position};  // the last healthy step's
 
   while (true) {
     const double t = step * dt;
@@ -422,11 +426,14 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       for (int i = 0; i < 3; ++i) applied[i] = force[i];
       sim::Step(model, &state);
     }
+    if (callbacks && callbacks->step)
+      callbacks->step({state.time(), controller.mission().attempt_open(), &state});
     ++step;
     if (state.health().Diverged()) {
       end = EpisodeEnd::kDiverged;
       break;
     }
+    healthy = {state.time(), ReadTruth(vehicle, state).position};
     {
       StageTimer timer(&st.judge);
       judge.AfterStep(state);
@@ -489,7 +496,7 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     open.track_id = mission.target_id();
     open.target = mission.target();
     open.start_time = mission.attempt_start();
-    open.end_time = state.time();
+    open.end_time = faulted ? healthy.time : state.time();
     open.outcome = faulted ? controller::Outcome::kSimFault : controller::Outcome::kTimeout;
     judge.AddAttempt(open);
   }
@@ -500,8 +507,10 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
   }
   result.end = end;
   result.health = state.health();
-  result.final_position = ReadTruth(vehicle, state).position;
-  result.sim_time = state.time();
+  // After a fault MuJoCo has reset the state: the episode ends where it was last healthy.
+  if (!faulted) healthy = {state.time(), ReadTruth(vehicle, state).position};
+  result.sim_time = healthy.time;
+  result.final_position = healthy.position;
   result.physics_steps = step;
   result.wall_time = Since(loop_start);
   result.frames_dropped = static_cast<int>(delivery.dropped());

@@ -195,10 +195,21 @@ struct EpisodeProgress {
   int attempts = 0, successes_so_far = 0;  // successes: the mission's own verdicts
   std::string phase;                       // mission phase name
 };
+// One physics step just taken, for EpisodeCallbacks::step.
+struct EpisodeStep {
+  double time = 0;            // s, simulated, after the step
+  bool attempt_open = false;  // the mission has a grasp attempt under way
+  sim::WorldState* state = nullptr;
+};
+
 struct EpisodeCallbacks {
   std::function<void(const EpisodeProgress&)> progress;  // about once per simulated second
   std::function<void(const AttemptRecord&)> attempt;     // as each attempt ends (not yet judged)
   std::function<void(const sim::Frame&)> frame;  // each onboard frame as the detector gets it
+  // After each physics step, before the health check and the judge: it may change the state, to
+  // push the vehicle or plant a fault (episode_test plants a NaN velocity mid-attempt). MuJoCo
+  // sees a change at the next step, as it would see its own divergence.
+  std::function<void(const EpisodeStep&)> step;
 };
 
 // Switches every realistic-sensing part of `config` to ideal: depth, detection latency, IMU,

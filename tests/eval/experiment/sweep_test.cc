@@ -275,7 +275,8 @@ TEST_F(SweepTest, PlotsArePngsPerMetricAndAxis) {
   options.out_dir = Out("plots");
   RunSweep(plan, testing::MakeFakeEpisodeFn(), options);
   const SweepMergeResult merged = MergeSweep(plan, options.out_dir, false, true);
-  EXPECT_EQ(merged.files.size(), 1u + 3 * 2);  // csv + (success, AP, AP_S) x 2 axes
+  // merged_results.json, the csv and (success, AP, AP_S) x 2 axes
+  EXPECT_EQ(merged.files.size(), 2u + 3 * 2);
   const std::string png = ReadFile(Out("plots") + "/plots/success__sensor.gaussian_noise.png");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");

@@ -45,6 +45,7 @@ TEST_F(ReportTest, SensitivityFindsThePlantedDependencyAndNotTheIgnoredAxis) {
   SweepRunOptions options;
   options.out_dir = (dir_ / "out").string();
   RunSweep(plan, testing::MakeFakeEpisodeFn(), options);
+  MergeSweep(plan, options.out_dir, false, false);
 
   const report::SensitivityInput in = report::SweepSensitivityInput(options.out_dir);
   ASSERT_EQ(in.x.size(), 400u);  // 40 points x 10 seeds, every episode's conditions recorded
@@ -132,6 +133,41 @@ TEST_F(ReportTest, EveryKindOfFolderGetsASelfContainedPage) {
   EXPECT_NE(gate.find("<td>real_val</td><td>12</td><td>0.420</td><td>0.310</td>"),
             std::string::npos)
       << "the datasets' scores, baseline beside this run";
+}
+
+// An edited sweep run again in its folder leaves the old definition's lines in results-*.jsonl:
+// the report shows the runs the merge accepted (merged_results.json), never the stale ones.
+TEST_F(ReportTest, AnEditedSweepsReportShowsOnlyTheMergedRuns) {
+  const fs::path base = dir_ / "base.yaml";
+  WriteFileAtomic(base.string(), "version: 1\nname: base\ntask: {target_fruit: 4}\n");
+  const EpisodeFn fake = testing::MakeFakeEpisodeFn();
+  SweepRunOptions options;
+  options.out_dir = (dir_ / "sweep").string();
+  const auto run_and_merge = [&](int seeds) {
+    const SweepPlan plan = SweepFromYaml(testing::PlantedSweepYaml(4, seeds),
+                                         (dir_ / "planted.yaml").string(), dir_.string());
+    RunSweep(plan, fake, options);
+    MergeSweep(plan, options.out_dir, false, false);
+    report::WriteReport(options.out_dir);
+    return ReadFile(dir_ / "sweep/report.html");
+  };
+  EXPECT_NE(run_and_merge(2).find("<td>runs with results</td><td>8 of 8</td>"), std::string::npos);
+  // Edited: another base scenario (every fingerprint changes) and half the seeds.
+  WriteFileAtomic(base.string(), "version: 1\nname: base\ntask: {target_fruit: 3}\n");
+  const std::string edited = run_and_merge(1);
+  EXPECT_NE(edited.find("<td>runs with results</td><td>4 of 4, "), std::string::npos) << edited;
+  EXPECT_NE(edited.find("stale lines of an edited sweep left out"), std::string::npos);
+
+  // A folder never merged: the report says how to merge it, and writes nothing.
+  fs::remove(dir_ / "sweep" / kMergedResultsFile);
+  fs::remove(dir_ / "sweep/report.html");
+  try {
+    report::WriteReport(options.out_dir);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--merge-only"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "sweep/report.html"));
 }
 
 TEST_F(ReportTest, AFolderOfNoKnownKindIsAnErrorNamingIt) {

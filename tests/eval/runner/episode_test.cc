@@ -92,6 +92,38 @@ TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   std::filesystem::remove_all(c.out_dir);
 }
 
+// A fault planted mid-attempt (a NaN velocity, as a diverging solver leaves) ends the episode;
+// the open attempt is a sim_fault, never judged on the state MuJoCo reset.
+TEST(EpisodeTest, AFaultMidAttemptEndsTheEpisodeWithASimFault) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.out_dir = TempDir("fault");
+  double opened = -1, planted = -1;
+  EpisodeCallbacks callbacks;
+  callbacks.step = [&](const EpisodeStep& s) {
+    if (s.attempt_open && opened < 0) opened = s.time;
+    if (opened >= 0 && planted < 0 && s.time >= opened + 1.0) {
+      planted = s.time;
+      s.state->mj_data()->qvel[0] = std::nan("");
+    }
+  };
+  const EpisodeResult r = RunEpisode(c, &callbacks);
+  std::cout << "attempt opened at " << opened << " s, fault planted at " << planted
+            << " s, episode ended at " << r.sim_time << " s\n";
+  ASSERT_GE(planted, 0) << "an attempt was under way for a second";
+  EXPECT_EQ(r.end, EpisodeEnd::kDiverged);
+  EXPECT_GT(r.health.bad_state_steps, 0);
+  // It ends where it was last healthy (the fault shows one step after the plant), not at the
+  // time of the state MuJoCo reset.
+  EXPECT_NEAR(r.sim_time, planted, 0.005) << "the episode ends at the fault";
+  ASSERT_EQ(r.attempts.size(), 1u);
+  EXPECT_EQ(r.attempts[0].outcome, controller::Outcome::kSimFault);
+  EXPECT_NEAR(r.attempts[0].end_time, r.sim_time, 1e-9);
+  EXPECT_FALSE(r.attempts[0].success);
+  EXPECT_FALSE(r.attempts[0].picked);
+  EXPECT_EQ(r.outcome_counts.at("sim_fault"), 1);
+  std::filesystem::remove_all(c.out_dir);
+}
+
 TEST(EpisodeTest, SameConfigAndSeedGiveTheSameEpisode) {
   EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
   c.time_limit = 12;  // into the approach: detections, tracking, planning and flight
