@@ -10,7 +10,8 @@ cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFDTB_WERROR=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   shift
   build_dir=build-asan
-  cmake_args=(-DCMAKE_BUILD_TYPE=Debug -DFFDTB_SANITIZE=ON)
+  # -O2: the render and slow labels run whole episodes, too slow unoptimised under ASan.
+  cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFDTB_SANITIZE=ON)
   # MuJoCo and Mesa are not built with ASan; their one-time allocations are not ours to fix.
   export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -75,6 +75,7 @@ RunIdentity IdentityOf(const ResolvedScenario& scenario) {
   j["scene"].erase("spec");  // a path; the resolved spec is in "resolved"
   j["record"].erase("video");
   j["record"].erase("sample_frames");
+  j["record"].erase("diagnostics");
   j["resolved"].erase("seeds");
   j["resolved"].erase("scene_seeds");
   return {Digest(j.dump()), DetectorDigest(scenario.scenario.detector), FFDTB_VERSION};

@@ -201,6 +201,9 @@ void Visit(RecordSection& s, FieldVisitor& v) {
   v.Integer("sample_frames", s.sample_frames, 0, 100,
             "ffdtb run: episode_<seed>/sample_<frame>.png, onboard frames with boxes evenly "
             "spaced over the episode");
+  v.Boolean("diagnostics", s.diagnostics,
+            "ffdtb run: episode_<seed>/frames.jsonl and attempts.jsonl, each box's fate in the "
+            "controller (ffdtb why)");
   v.Integer("ground_truth_every", s.ground_truth_every, 0, 1000,
             "in-loop AP: label every Nth camera frame (a segmentation render each); 0 = off");
 }

@@ -92,6 +92,9 @@ struct EpisodesSection {
 struct RecordSection {
   bool video = false;         // onboard video (MP4)
   int64_t sample_frames = 0;  // frames with boxes written as PNG, evenly spaced
+  // episode_<seed>/frames.jsonl and attempts.jsonl: what the controller made of every box, for
+  // `ffdtb why` (about 1.5 kB a camera frame, 4 MB a 90 s episode)
+  bool diagnostics = false;
   // In-loop AP: camera frames 0, N, 2N, ... are labelled (a segmentation render each, about a
   // quarter more render time per labelled frame) and scored; 0: no in-loop AP.
   int64_t ground_truth_every = 3;

@@ -6,6 +6,7 @@ if(NOT TARGET ffd_eval_experiment)
   return()
 endif()
 add_library(ffd_eval_report STATIC
+  failure_chain.cc
   html.cc
   report.cc
   run_report.cc

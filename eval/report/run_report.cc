@@ -18,10 +18,10 @@
 #include "common/machine_info.h"
 #include "eval/experiment/episode_summary.h"
 #include "eval/experiment/output_paths.h"
-#include "eval/experiment/results_log.h"
 #include "eval/metrics/coco_evaluator.h"
 #include "eval/metrics/coco_summary.h"
 #include "eval/metrics/pr_curves.h"
+#include "eval/report/failure_chain.h"
 #include "eval/report/html.h"
 #include "eval/report/report.h"
 
@@ -39,21 +39,6 @@ json ReadJson(const fs::path& path) {
   } catch (const json::exception& e) {
     throw std::runtime_error(path.string() + ": not JSON: " + e.what());
   }
-}
-
-// Lines of a JSON Lines file; a torn last line (a killed writer) is left out.
-std::vector<json> ReadJsonLines(const fs::path& path) {
-  std::vector<json> out;
-  if (!fs::exists(path)) return out;
-  std::istringstream in(ReadFile(path.string()));
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty()) continue;
-    try {
-      out.push_back(json::parse(line));
-    } catch (const json::exception&) {
-    }
-  }
-  return out;
 }
 
 std::string Seconds(double t) {
@@ -115,97 +100,6 @@ std::string BoxesSvg(const FrameRecord& f, int64_t width, int64_t height) {
     if (!g.ignore) rect(g.bbox, "#ff40ff", 1);
   for (const Detection& d : f.detections) rect(d.bbox, "#40ff40", 2);
   return s + "</svg>";
-}
-
-struct Event {
-  double time = 0;
-  std::string text;  // HTML
-};
-
-// Everything the logs say about one attempt, in time order.
-std::vector<Event> AttemptEvents(const EpisodeRecord& r, size_t index, const json& detail,
-                                 const fs::path& episode_dir) {
-  const AttemptSummary& a = r.attempts[index];
-  const double start = a.start_time, end = a.start_time + a.duration;
-  std::vector<Event> events;
-  std::string target = "attempt " + std::to_string(index) + " starts";
-  if (detail.is_object()) {
-    target += ": track #" + std::to_string(detail.value("track_id", -1));
-    if (detail.contains("target"))
-      target += ", target at " + Escape(detail["target"].dump()) + " m";
-    if (detail.contains("fruit"))
-      target += " (nearest fruit " + Escape(detail["fruit"].dump()) + ")";
-  }
-  events.push_back({start, target});
-  // Phase changes: snapshot names (t0012.34_grasp.png) and frames.jsonl when logged.
-  const fs::path snapshots = episode_dir / "snapshots";
-  std::error_code error;
-  if (fs::is_directory(snapshots, error))
-    for (const auto& entry : fs::directory_iterator(snapshots, error)) {
-      const std::string name = entry.path().stem().string();
-      double t = 0;
-      char phase[64] = {0};
-      if (std::sscanf(name.c_str(), "t%lf_%63s", &t, phase) == 2 && t >= start - 1e-3 &&
-          t <= end + 1e-3)
-        events.push_back({t, "mission enters <b>" + Escape(phase) + "</b> (snapshot <a href=\"" +
-                                 Escape((fs::path(episode_dir.filename()) / "snapshots" /
-                                         entry.path().filename())
-                                            .string()) +
-                                 "\">" + Escape(entry.path().filename().string()) + "</a>)"});
-    }
-  std::string last_phase;
-  for (const json& f : ReadJsonLines(episode_dir / "frames.jsonl")) {
-    const double t = f.value("time", 0.0);
-    const std::string phase = f.value("phase", "");
-    if (phase != last_phase && t >= start && t <= end)
-      events.push_back({t, "phase " + Escape(phase) + " (frames.jsonl)"});
-    last_phase = phase;
-  }
-  // Detection drop-outs in the labelled frames of the attempt.
-  int64_t blind = 0, labelled = 0;
-  double blind_from = -1, blind_to = -1;
-  const FrameRecord* last = nullptr;
-  for (const FrameRecord& f : r.frames) {
-    if (f.time < start || f.time > end) continue;
-    int64_t visible = 0;
-    for (const GroundTruthBox& g : f.gt) visible += !g.ignore;
-    ++labelled;
-    last = &f;
-    if (visible > 0 && f.detections.empty()) {
-      if (blind_from < 0) blind_from = f.time;
-      blind_to = f.time;
-      ++blind;
-    }
-  }
-  if (blind > 0)
-    events.push_back({blind_from, "detector found no fruit in " + std::to_string(blind) + " of " +
-                                      std::to_string(labelled) +
-                                      " labelled frames with fruit in view (" +
-                                      Seconds(blind_from) + " to " + Seconds(blind_to) + ")"});
-  if (last) {
-    int64_t visible = 0;
-    for (const GroundTruthBox& g : last->gt) visible += !g.ignore;
-    events.push_back({last->time, "last labelled frame " + std::to_string(last->frame) + ": " +
-                                      std::to_string(last->detections.size()) + " boxes, " +
-                                      std::to_string(visible) + " fruit in view"});
-  }
-  std::string verdict = "attempt ends: <b>" + Escape(a.outcome) + "</b>";
-  if (detail.is_object()) {
-    auto yes_no = [&](const char* key) { return detail.value(key, false) ? "yes" : "no"; };
-    verdict += std::string(" (stem released ") + yes_no("stem_released");
-    // Logs since issue 17 say whether a hold began in the attempt and whether the fruit was
-    // brushed off its stem before any hold.
-    if (detail.contains("held")) verdict += std::string(", held ") + yes_no("held");
-    if (detail.value("knocked_off", false)) verdict += ", knocked off before any hold";
-    verdict += std::string(", picked ") + yes_no("picked") + ", in bin " + yes_no("in_bin");
-    if (detail.contains("target_error"))
-      verdict += ", target error " + Fixed(detail.value("target_error", 0.0)) + " m";
-    verdict += ")";
-  }
-  events.push_back({end, verdict});
-  std::stable_sort(events.begin(), events.end(),
-                   [](const Event& l, const Event& r2) { return l.time < r2.time; });
-  return events;
 }
 
 std::string IdentitySection(const json& resolved, const json& summary,
@@ -334,7 +228,7 @@ std::string FailureGallery(const std::vector<EpisodeRecord>& episodes, const fs:
   for (const EpisodeRecord& r : episodes) {
     const std::string sub = "episode_" + std::to_string(r.seed);
     const fs::path ep = dir / sub;
-    const std::vector<json> details = ReadJsonLines(ep / "attempts.jsonl");
+    const std::vector<json> details = ReadJsonLines((ep / "attempts.jsonl").string());
     for (size_t i = 0; i < r.attempts.size(); ++i) {
       const AttemptSummary& a = r.attempts[i];
       if (a.success) continue;
@@ -345,8 +239,12 @@ std::string FailureGallery(const std::vector<EpisodeRecord>& episodes, const fs:
       out += "<div class=\"gallery\"><h3>seed " + std::to_string(r.seed) + ", attempt " +
              std::to_string(i) + ": " + Badge(a) + " at " + Seconds(end) + "</h3>";
       out += "<ol class=\"events\">";
-      for (const Event& e : AttemptEvents(r, i, i < details.size() ? details[i] : json(), ep))
-        out += "<li>" + Seconds(e.time) + ": " + e.text + "</li>";
+      for (const ChainEvent& e :
+           AttemptChain(r, i, i < details.size() ? details[i] : json(), ep.string()))
+        out +=
+            "<li>" + Seconds(e.time) + ": " + Escape(e.text) +
+            (e.snapshot.empty() ? "" : " (<a href=\"" + Escape(e.snapshot) + "\">snapshot</a>)") +
+            "</li>";
       out += "</ol><div class=\"frames\">";
       const fs::path video = ep / "episode.mp4";
       bool pictures = false;
@@ -448,11 +346,7 @@ std::string RunReportHtml(const std::string& dir_text, const ReportOptions& opti
   const json resolved = ReadJson(dir / "resolved.json");
   const json summary =
       fs::exists(dir / "summary.json") ? ReadJson(dir / "summary.json") : json::object();
-  std::vector<EpisodeRecord> episodes;
-  for (const auto& [id, line] : ReadResults({(dir / "episodes.jsonl").string()}))
-    episodes.push_back(EpisodeRecordFromJson(line, (dir / "episodes.jsonl").string() + " " + id));
-  std::sort(episodes.begin(), episodes.end(),
-            [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.seed < b.seed; });
+  const std::vector<EpisodeRecord> episodes = RunEpisodes(dir_text);
   const std::string name = resolved.value("name", dir.filename().string());
   std::string body = "<h1>Run: " + Escape(name) + "</h1><p class=\"muted\">" +
                      Escape(fs::absolute(dir).lexically_normal().string()) + "</p>";

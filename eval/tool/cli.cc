@@ -46,6 +46,7 @@ std::vector<CommandEntry> Commands() {
 #ifdef FFDTB_HAVE_REPORT
     {"report", AddReportCommand},
     {"sensitivity", AddSensitivityCommand},
+    {"why", AddWhyCommand},
 #endif
   };
   std::sort(commands.begin(), commands.end(),

@@ -64,9 +64,11 @@ void AddCheckCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 void AddRegressCommand(CLI::App& app);
-// Reports (eval/report/, issue 19): report.html of an output folder, and a sweep's sensitivity.
+// Reports (eval/report/, issue 19): report.html of an output folder, a sweep's sensitivity, and
+// the failure chains of a run (issue 17).
 void AddReportCommand(CLI::App& app);
 void AddSensitivityCommand(CLI::App& app);
+void AddWhyCommand(CLI::App& app);
 
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);

@@ -1,10 +1,12 @@
 // ffdtb report: report.html of a run, sweep or gate folder; ffdtb sensitivity: which of a sweep's
-// conditions predict grasp failure.
+// conditions predict grasp failure; ffdtb why: the chain of events behind each failed attempt.
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "common/file_io.h"
 #include "eval/experiment/output_paths.h"
+#include "eval/report/failure_chain.h"
 #include "eval/report/report.h"
 #include "eval/tool/cli.h"
 
@@ -74,6 +76,17 @@ void AddReportCommand(CLI::App& app) {
     options.failure_frames = !args->no_frames;
     std::printf("wrote          %s\n", report::WriteReport(args->dir, options).c_str());
   });
+}
+
+void AddWhyCommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto seed = std::make_shared<std::optional<uint64_t>>();
+  CLI::App* cmd = app.add_subcommand(
+      "why", "Print the chain of events behind each failed attempt of a run (docs/scenarios.md)");
+  cmd->add_option("dir", *dir, "Output folder of ffdtb run")->required();
+  cmd->add_option("--seed", *seed, "Only this episode's attempts");
+  cmd->callback(
+      [dir, seed] { std::fputs(report::FailureChainsText(*dir, *seed).c_str(), stdout); });
 }
 
 void AddSensitivityCommand(CLI::App& app) {

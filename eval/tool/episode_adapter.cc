@@ -48,11 +48,14 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.time_limit = s.task.time_limit;
   c.ground_truth_every = static_cast<int>(s.record.ground_truth_every);
   // What a person watches goes to a folder per episode; the run's own files come from the records.
-  if (!recordings_dir.empty() && (s.record.video || s.record.sample_frames > 0)) {
+  if (!recordings_dir.empty() &&
+      (s.record.video || s.record.sample_frames > 0 || s.record.diagnostics)) {
     c.video = s.record.video;
     c.sample_frames = static_cast<int>(s.record.sample_frames);
     c.out_dir = EpisodeRecordingDir(recordings_dir, seed);
-    c.log_frames = false;  // the run's detections.json and ground_truth.json hold them
+    // The run's detections.json and ground_truth.json hold the boxes; frames.jsonl adds what
+    // the controller made of each, when asked for.
+    c.log_frames = s.record.diagnostics;
   }
   return c;
 }

@@ -10,6 +10,7 @@
 #include "common/file_io.h"
 #include "eval/experiment/output_paths.h"
 #include "eval/experiment/sweep.h"
+#include "eval/report/failure_chain.h"
 #include "eval/report/html.h"
 #include "eval/report/sensitivity.h"
 #include "tests/eval/experiment/fake_episode.h"
@@ -112,7 +113,7 @@ TEST_F(ReportTest, EveryKindOfFolderGetsASelfContainedPage) {
     EXPECT_NE(run.find("<tr><td>" + std::to_string(seed) + "</td>"), std::string::npos) << seed;
   EXPECT_NE(run.find("<h2>Failure gallery</h2>"), std::string::npos);
   EXPECT_GT(Count(run, "<div class=\"gallery\">"), 0u) << "the fake fails some attempts";
-  EXPECT_NE(run.find("attempt ends: <b>"), std::string::npos) << "the chain of events";
+  EXPECT_NE(run.find("attempt ends: "), std::string::npos) << "the chain of events";
   EXPECT_NE(run.find("precision-recall"), std::string::npos);
   EXPECT_NE(run.find("AP by occlusion"), std::string::npos);
   EXPECT_NE(run.find("AP by distance"), std::string::npos);
@@ -168,6 +169,58 @@ TEST_F(ReportTest, AnEditedSweepsReportShowsOnlyTheMergedRuns) {
     EXPECT_NE(std::string(e.what()).find("--merge-only"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "sweep/report.html"));
+}
+
+// The chain behind a failed attempt reads the controller's box diagnostics (frames.jsonl): how
+// often the target's track was fed, its longest gap, and which tests refused boxes.
+TEST_F(ReportTest, AFailureChainSaysWhatBecameOfTheTargetsBoxes) {
+  const fs::path ep = dir_ / "episode_7";
+  fs::create_directories(ep);
+  const auto frame = [](double t, const std::string& boxes) {
+    return "{\"frame\":0,\"time\":" + std::to_string(t) +
+           ",\"delivered\":" + std::to_string(t + 0.014) + ",\"phase\":\"approach\",\"boxes\":[" +
+           boxes + "]}\n";
+  };
+  const std::string fed = "{\"status\":\"accepted\",\"track\":4}";
+  const std::string other = "{\"status\":\"accepted\",\"track\":9}";
+  const std::string spread = "{\"status\":\"depth_spread\",\"track\":-1}";
+  WriteFileAtomic((ep / "frames.jsonl").string(),
+                  frame(1.0, fed) + frame(1.1, spread + "," + other) + frame(1.2, spread) +
+                      frame(1.3, spread) + frame(1.4, fed) + frame(9.0, fed));  // 9 s: after
+  EpisodeRecord r;
+  r.seed = 7;
+  r.attempts.push_back({"lost_track", false, false, 0.9, 0.7});
+  const nlohmann::json detail = {{"track_id", 4}, {"stem_released", false}, {"held", false}};
+  std::string text;
+  for (const report::ChainEvent& e : report::AttemptChain(r, 0, detail, ep.string()))
+    text += e.text + "\n";
+  EXPECT_NE(text.find("attempt 0 starts: track #4"), std::string::npos) << text;
+  EXPECT_NE(text.find("the target's track #4 was fed by 2 of 5 delivered frames"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("no box fed the target for 3 delivered frames in a row"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("boxes refused during the attempt: depth_spread 3 (of 6 boxes)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("attempt ends: lost_track (stem released no, held no"), std::string::npos);
+}
+
+// `ffdtb why` on a run: every failed attempt with its chain, then the tally by outcome.
+TEST_F(ReportTest, FailureChainsTextListsEveryFailedAttempt) {
+  testing::WriteFakeOutputs(dir_.string());
+  const std::vector<EpisodeRecord> episodes = report::RunEpisodes((dir_ / "run").string());
+  int64_t failed = 0, attempts = 0;
+  for (const EpisodeRecord& r : episodes)
+    for (const AttemptSummary& a : r.attempts) failed += !a.success, ++attempts;
+  ASSERT_GT(failed, 0);
+  const std::string text = report::FailureChainsText((dir_ / "run").string());
+  EXPECT_EQ(Count(text, "attempt ends: "), static_cast<size_t>(failed));
+  EXPECT_NE(
+      text.find(std::to_string(failed) + " of " + std::to_string(attempts) + " attempts failed: "),
+      std::string::npos)
+      << text;
+  EXPECT_THROW(report::FailureChainsText((dir_ / "run").string(), 999), std::invalid_argument);
 }
 
 TEST_F(ReportTest, AFolderOfNoKnownKindIsAnErrorNamingIt) {
