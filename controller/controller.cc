@@ -27,8 +27,9 @@ Command Controller::Update(const Observation& obs) {
   // Perception: each new frame's detections to world points, then one tracker update per frame.
   if (obs.camera.valid() && obs.camera.time > last_frame_time_) {
     last_frame_time_ = obs.camera.time;
-    std::vector<TargetMeasurement> measurements;
-    std::vector<int> box_of_measurement;
+    const RigidState pose = OdometryAt(obs.camera.time);
+    TrackerFrame frame;
+    std::vector<int> box_of_measurement, box_of_bearing;
     last_boxes_.assign(obs.detections.size(), {});
     for (size_t k = 0; k < obs.detections.size(); ++k) {
       const Detection& d = obs.detections[k];
@@ -36,15 +37,33 @@ Command Controller::Update(const Observation& obs) {
         last_boxes_[k].status = "below_score";
         continue;
       }
-      const LocalisedTarget t =
-          LocaliseDetection(d, obs.camera, OdometryAt(obs.camera.time), config_.localisation);
+      const LocalisedTarget t = LocaliseDetection(d, obs.camera, pose, config_.localisation);
       last_boxes_[k].status = t.ok() ? "accepted" : LocalisationStatusName(t.status);
-      if (!t.ok()) continue;
-      measurements.push_back({t.p_world, t.depth, t.score});
-      box_of_measurement.push_back(static_cast<int>(k));
+      if (t.ok()) {
+        frame.measurements.push_back({t.p_world, t.depth, t.score});
+        box_of_measurement.push_back(static_cast<int>(k));
+      } else if (config_.bearing_updates && (t.status == LocalisationStatus::kNoDepth ||
+                                             t.status == LocalisationStatus::kMixedDepth ||
+                                             t.status == LocalisationStatus::kSizeMismatch)) {
+        // The box is still where the fruit is: its ray keeps the track seen (target_tracker.h).
+        BearingMeasurement b;
+        BoxRay(d, obs.camera, pose, &b.origin, &b.direction);
+        b.score = d.score;
+        frame.bearings.push_back(b);
+        box_of_bearing.push_back(static_cast<int>(k));
+      }
     }
-    const std::vector<int> fed = tracker_.Update(obs.camera.time, measurements);
-    for (size_t m = 0; m < fed.size(); ++m) last_boxes_[box_of_measurement[m]].track_id = fed[m];
+    if (config_.visibility_aware_misses)
+      frame.visible = [&](const Eigen::Vector3d& p) {
+        return ShouldSee(p, obs.camera, pose, config_.localisation);
+      };
+    const TrackerFed fed = tracker_.UpdateFrame(obs.camera.time, frame);
+    for (size_t m = 0; m < fed.measurements.size(); ++m)
+      last_boxes_[box_of_measurement[m]].track_id = fed.measurements[m];
+    for (size_t b = 0; b < fed.bearings.size(); ++b) {
+      last_boxes_[box_of_bearing[b]].track_id = fed.bearings[b];
+      last_boxes_[box_of_bearing[b]].bearing = fed.bearings[b] >= 0;
+    }
   }
 
   // Mission: set points for flight, arm and gripper.

@@ -28,6 +28,10 @@ struct ControllerConfig {
   TrackerParams tracker;
   MissionParams mission;
   double min_detection_score = 0.3;  // detections below this are not localised
+  // Boxes refused for their depth still update the tracks as bearings (target_tracker.h).
+  bool bearing_updates = true;
+  // A track is missed only in frames where its fruit should have been seen (ShouldSee).
+  bool visibility_aware_misses = true;
 };
 
 class Controller {

@@ -11,7 +11,8 @@ struct Detection {
 // What the controller made of one detection, for the frame logs.
 struct BoxDiagnostic {
   const char* status = "";  // "accepted", "below_score", or the LocalisationStatus that refused it
-  int track_id = -1;        // the track it fed; -1 when refused
+  int track_id = -1;        // the track it fed; -1 when none
+  bool bearing = false;     // refused for its depth, it fed track_id as a bearing only
 };
 
 }  // namespace ffd::controller

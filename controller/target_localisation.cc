@@ -50,6 +50,15 @@ double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, dou
   return *mid;
 }
 
+namespace {
+Eigen::Isometry3d WorldFromCamera(const CameraView& camera, const RigidState& odometry) {
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  T_world_body.linear() = odometry.orientation.toRotationMatrix();
+  T_world_body.translation() = odometry.position;
+  return T_world_body * camera.T_body_camera;
+}
+}  // namespace
+
 LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& camera,
                                   const RigidState& odometry, const LocalisationParams& params) {
   LocalisedTarget out;
@@ -98,12 +107,39 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
   // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.
   const Eigen::Vector3d ray = camera.K.inverse() * Eigen::Vector3d(cu, cv, 1);
   out.p_camera = out.depth * ray + params.centre_behind_surface * ray.normalized();
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  T_world_body.linear() = odometry.orientation.toRotationMatrix();
-  T_world_body.translation() = odometry.position;
-  out.p_world = T_world_body * camera.T_body_camera * out.p_camera;
+  out.p_world = WorldFromCamera(camera, odometry) * out.p_camera;
   out.status = LocalisationStatus::kOk;
   return out;
+}
+
+bool ShouldSee(const Eigen::Vector3d& p_world, const CameraView& camera, const RigidState& odometry,
+               const LocalisationParams& params) {
+  if (!camera.valid()) return false;
+  const Eigen::Vector3d p = WorldFromCamera(camera, odometry).inverse() * p_world;
+  const double surface = p.z() - params.centre_behind_surface;
+  if (surface < params.min_depth || surface > params.max_depth) return false;
+  const double u = camera.K(0, 0) * p.x() / p.z() + camera.K(0, 2);
+  const double v = camera.K(1, 1) * p.y() / p.z() + camera.K(1, 2);
+  const double radius = camera.K(0, 0) * params.centre_behind_surface / p.z();
+  if (u < radius || v < radius || u > camera.width - radius || v > camera.height - radius)
+    return false;
+  // The 3x3 pixels at the centre: a valid median well in front of the fruit's surface hides it.
+  const int cu = static_cast<int>(u), cv = static_cast<int>(v);
+  std::vector<float> depths =
+      ValidDepths(camera, cu - 1, cv - 1, cu + 2, cv + 2, params.min_depth, params.max_depth);
+  if (depths.empty()) return true;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  return depths[depths.size() / 2] >= surface - params.occlusion_margin;
+}
+
+void BoxRay(const Detection& detection, const CameraView& camera, const RigidState& odometry,
+            Eigen::Vector3d* origin, Eigen::Vector3d* direction) {
+  const Eigen::Isometry3d T_world_camera = WorldFromCamera(camera, odometry);
+  const Eigen::Vector3d ray =
+      camera.K.inverse() *
+      Eigen::Vector3d(0.5 * (detection.x0 + detection.x1), 0.5 * (detection.y0 + detection.y1), 1);
+  *origin = T_world_camera.translation();
+  *direction = (T_world_camera.linear() * ray).normalized();
 }
 
 }  // namespace ffd::controller

@@ -30,6 +30,9 @@ struct LocalisationParams {
   // surface there spans a few millimetres, so more is a leaf or branch across part of it, and the
   // median mixed the two (orchard fruit seen through leaves were placed 5-15 cm off).
   double max_depth_spread = 0.03;
+  // m, a fruit is hidden (ShouldSee) when the depth at its projection is this much nearer than
+  // its visible surface: a leaf or branch in front.
+  double occlusion_margin = 0.05;
 };
 
 enum class LocalisationStatus {
@@ -55,6 +58,17 @@ struct LocalisedTarget {
 // box's central region plus `centre_behind_surface` along the ray.
 LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& camera,
                                   const RigidState& odometry, const LocalisationParams& params);
+
+// The ray from the camera centre through the box centre, in the world: the bearing of a box whose
+// depth was refused (no_depth, mixed_depth, size_mismatch). `direction` is a unit vector.
+void BoxRay(const Detection& detection, const CameraView& camera, const RigidState& odometry,
+            Eigen::Vector3d* origin, Eigen::Vector3d* direction);
+
+// Whether a fruit centred at `p_world` should have been detected in this frame: in front of the
+// camera within [min_depth, max_depth], its whole disc inside the image, and not behind something
+// nearer in the depth image (a hole there says nothing, so it counts as seen).
+bool ShouldSee(const Eigen::Vector3d& p_world, const CameraView& camera, const RigidState& odometry,
+               const LocalisationParams& params);
 
 // Median of the valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0,
 // v1), clipped to the image; 0 when fewer than `min_valid` are valid. `count` gets the number of

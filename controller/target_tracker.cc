@@ -8,9 +8,11 @@
 
 namespace ffd::controller {
 
-std::vector<int> TargetTracker::Update(double t,
-                                       const std::vector<TargetMeasurement>& measurements) {
-  std::vector<int> fed(measurements.size(), -1);
+TrackerFed TargetTracker::UpdateFrame(double t, const TrackerFrame& frame) {
+  const std::vector<TargetMeasurement>& measurements = frame.measurements;
+  TrackerFed out;
+  std::vector<int>& fed = out.measurements;
+  fed.assign(measurements.size(), -1);
   const double dt = last_t_ < 0 ? 0.0 : std::max(0.0, t - last_t_);
   last_t_ = t;
   const double q = params_.process_noise * params_.process_noise * dt;
@@ -52,8 +54,10 @@ std::vector<int> TargetTracker::Update(double t,
     track.last_seen = t;
     if (track.hits >= params_.confirm_hits) track.confirmed = true;
   }
+  UpdateWithBearings(t, frame.bearings, &track_used, &out.bearings);
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    if (!track_used[i]) tracks_[i].misses += 1;
+    if (!track_used[i] && (!frame.visible || frame.visible(tracks_[i].position)))
+      tracks_[i].misses += 1;
   }
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& track) {
@@ -75,7 +79,55 @@ std::vector<int> TargetTracker::Update(double t,
     fed[j] = track.id;
     tracks_.push_back(track);
   }
-  return fed;
+  return out;
+}
+
+void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasurement>& bearings,
+                                       std::vector<bool>* track_used,
+                                       std::vector<int>* bearing_fed) {
+  bearing_fed->assign(bearings.size(), -1);
+  // Each ray against each track no 3-D measurement fed: the residual is the track's offset
+  // across the ray, with the measurement's noise across it (at the track's range) and none
+  // along it, so the update moves the track onto the ray and leaves its range.
+  std::vector<std::tuple<double, int, int>> pairs;  // d2, track index, bearing index
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    if ((*track_used)[i]) continue;
+    for (int j = 0; j < static_cast<int>(bearings.size()); ++j) {
+      const BearingMeasurement& b = bearings[j];
+      const double range = (tracks_[i].position - b.origin).dot(b.direction);
+      if (range <= 0) continue;
+      const Eigen::Vector3d across = b.origin + range * b.direction - tracks_[i].position;
+      if (across.norm() > params_.gate_distance) continue;
+      const double s =
+          params_.measurement_noise + params_.noise_per_metre * std::max(0.0, range - 1);
+      const Eigen::Matrix3d across_projector =
+          Eigen::Matrix3d::Identity() - b.direction * b.direction.transpose();
+      const Eigen::Matrix3d P = across_projector * tracks_[i].covariance * across_projector;
+      const double d2 = across.squaredNorm() / (s * s + P.trace() / 2);
+      if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, i, j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> bearing_used(bearings.size(), false);
+  for (const auto& [d2, i, j] : pairs) {
+    if ((*track_used)[i] || bearing_used[j]) continue;
+    (*track_used)[i] = bearing_used[j] = true;
+    Track& track = tracks_[i];
+    const BearingMeasurement& b = bearings[j];
+    const double range = (track.position - b.origin).dot(b.direction);
+    const double s = params_.measurement_noise + params_.noise_per_metre * std::max(0.0, range - 1);
+    // The point of the ray at the track's range, with a covariance flat along the ray (1 km):
+    // the identity measurement model of the 3-D updates, information across the ray alone.
+    const Eigen::Matrix3d along = b.direction * b.direction.transpose();
+    const Eigen::Matrix3d R = s * s * (Eigen::Matrix3d::Identity() - along) + 1e6 * along;
+    const Eigen::Matrix3d K = track.covariance * (track.covariance + R).inverse();
+    track.position += K * (b.origin + range * b.direction - track.position);
+    track.covariance = (Eigen::Matrix3d::Identity() - K) * track.covariance;
+    track.misses = 0;
+    track.last_seen = t;
+    track.score += (b.score - track.score) / std::min(std::max(track.hits, 1), 10);
+    (*bearing_fed)[j] = track.id;
+  }
 }
 
 const Track* TargetTracker::Find(int id) const {

@@ -1,11 +1,17 @@
 // A multi-target tracker for fruit positions in the world: gated global-nearest-neighbour
 // association (greedy on Mahalanobis distance, closest pairs first), a constant-position Kalman
 // filter per track, confirmation after repeated hits and deletion after repeated misses, so a
-// fruit keeps its identity through frames where the detector misses it.
+// fruit keeps its identity through frames where the detector misses it. Boxes whose depth could
+// not be trusted still give a bearing: a ray from the camera, which updates the track across the
+// ray only and counts as seeing it (a real depth camera has holes and mixed depths on most fruit
+// at 1.5 m; without bearings the target's track starved and was lost, `ffdtb why`). A track is
+// missed only in frames where its fruit should have been seen: in the image and not behind
+// something nearer (the yaw turns and the foliage no longer delete tracks of fruit out of view).
 #pragma once
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 namespace ffd::controller {
@@ -27,6 +33,28 @@ struct TargetMeasurement {
   double score = 0;
 };
 
+// A box without a usable depth: the ray from the camera centre through the box centre.
+struct BearingMeasurement {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // m, world, the camera centre
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // unit, world
+  double score = 0;
+};
+
+// One camera frame for the tracker.
+struct TrackerFrame {
+  std::vector<TargetMeasurement> measurements;
+  std::vector<BearingMeasurement> bearings;  // update the tracks no measurement fed; start none
+  // Whether a fruit at this world position should have been detected in this frame; unset:
+  // always. A track it says was out of sight is not missed.
+  std::function<bool(const Eigen::Vector3d&)> visible;
+};
+
+// For each measurement and each bearing of a TrackerFrame, the id of the track it fed (-1: none;
+// every measurement feeds one, starting it if need be).
+struct TrackerFed {
+  std::vector<int> measurements, bearings;
+};
+
 struct Track {
   int id = -1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();               // m, world
@@ -42,10 +70,13 @@ class TargetTracker {
  public:
   explicit TargetTracker(const TrackerParams& params = {}) : params_(params) {}
 
-  // One camera frame's measurements at time t (s). Call it for every frame the detector ran on,
-  // with an empty list when it found nothing: that is what counts a miss. Returns, for each
-  // measurement, the id of the track it fed (an existing one or the one it started).
-  std::vector<int> Update(double t, const std::vector<TargetMeasurement>& measurements);
+  // One camera frame at time t (s). Call it for every frame the detector ran on, with no boxes
+  // when it found nothing: that is what counts a miss.
+  TrackerFed UpdateFrame(double t, const TrackerFrame& frame);
+  // The same with measurements alone; returns the track each fed.
+  std::vector<int> Update(double t, const std::vector<TargetMeasurement>& measurements) {
+    return UpdateFrame(t, TrackerFrame{measurements, {}, nullptr}).measurements;
+  }
 
   const std::vector<Track>& tracks() const { return tracks_; }
   const Track* Find(int id) const;  // nullptr once deleted
@@ -55,6 +86,9 @@ class TargetTracker {
   void Remove(int id);
 
  private:
+  void UpdateWithBearings(double t, const std::vector<BearingMeasurement>& bearings,
+                          std::vector<bool>* track_used, std::vector<int>* bearing_fed);
+
   TrackerParams params_;
   std::vector<Track> tracks_;
   int next_id_ = 0;

@@ -181,6 +181,11 @@ void Visit(ControllerSection& s, FieldVisitor& v) {
   v.Number("pull_timeout", s.pull_timeout, 0.5, 60, "s", "pull time limit");
   v.Number("attempt_timeout", s.attempt_timeout, 5, 600, "s", "one attempt's time limit");
   v.Number("min_track_score", s.min_track_score, 0, 1, "", "tracks below are not picked");
+  v.Boolean("bearing_updates", s.bearing_updates,
+            "boxes refused for their depth still update the tracks as bearings (rays)");
+  v.Boolean("visibility_misses", s.visibility_misses,
+            "a track is missed only in frames where its fruit should be seen (in view, not "
+            "hidden by something nearer)");
 }
 
 void Visit(TaskSection& s, FieldVisitor& v) {

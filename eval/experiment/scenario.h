@@ -76,6 +76,8 @@ struct ControllerSection {
   double pull_timeout = 5.0;      // s
   double attempt_timeout = 60.0;  // s
   double min_track_score = 0.5;   // tracks below this mean score are not picked
+  bool bearing_updates = true;    // boxes refused for their depth feed tracks as bearings
+  bool visibility_misses = true;  // a track is missed only in frames where it should be seen
 };
 
 struct TaskSection {

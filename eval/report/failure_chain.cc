@@ -28,7 +28,7 @@ std::string Seconds(double t) {
 // refused boxes.
 void BoxEvents(const std::vector<json>& frames, double start, double end, int64_t target,
                std::vector<ChainEvent>* events) {
-  int64_t delivered = 0, fed = 0, boxes = 0;
+  int64_t delivered = 0, fed = 0, fed_by_bearing = 0, boxes = 0;
   std::map<std::string, int64_t> refused;
   double first_refusal = -1;
   struct Gap {
@@ -40,19 +40,23 @@ void BoxEvents(const std::vector<json>& frames, double start, double end, int64_
     const double t = f.value("delivered", f.value("time", 0.0));
     if (t < start || t > end) continue;
     ++delivered;
-    bool feeds = false;
+    bool feeds = false, by_bearing = false;
     for (const json& b : f["boxes"]) {
       ++boxes;
       const std::string status = b.value("status", "");
+      const bool to_target = target >= 0 && b.value("track", int64_t{-1}) == target;
       if (status == "accepted") {
-        feeds = feeds || (target >= 0 && b.value("track", int64_t{-1}) == target);
+        feeds = feeds || to_target;
       } else {
+        // Refused for its depth, it may still have fed the track as a bearing.
+        by_bearing = by_bearing || (to_target && b.value("bearing", false));
         if (first_refusal < 0) first_refusal = t;
         ++refused[status];
       }
     }
-    if (feeds) {
+    if (feeds || by_bearing) {
       ++fed;
+      fed_by_bearing += !feeds;
       gap = Gap{};
     } else {
       if (gap.frames == 0) gap.from = t;
@@ -65,8 +69,11 @@ void BoxEvents(const std::vector<json>& frames, double start, double end, int64_
     events->push_back({t, text, ""});
   };
   if (target >= 0) {
-    add(start, "the target's track #" + std::to_string(target) + " was fed by " +
-                   std::to_string(fed) + " of " + std::to_string(delivered) + " delivered frames");
+    add(start,
+        "the target's track #" + std::to_string(target) + " was fed by " + std::to_string(fed) +
+            " of " + std::to_string(delivered) + " delivered frames" +
+            (fed_by_bearing > 0 ? " (" + std::to_string(fed_by_bearing) + " by a bearing only)"
+                                : ""));
     if (longest.frames >= 3)
       add(longest.from, "no box fed the target for " + std::to_string(longest.frames) +
                             " delivered frames in a row (" + Seconds(longest.from) + " to " +

@@ -36,13 +36,15 @@ namespace ffd::eval {
 // Controller settings an episode may change; unset fields keep the values eval derives from the
 // scene (scan, bin, fruit size) or the controller's defaults. The scenario layer maps keys here.
 struct ControllerOverrides {
-  std::optional<double> min_detection_score;  // detections below this are not localised
-  std::optional<double> min_track_score;      // tracks below this mean score are not picked
-  std::optional<double> servo_speed;          // m/s, visual-servo approach speed
-  std::optional<double> max_pull_force;       // N, sustained pull above this aborts
-  std::optional<double> pull_timeout;         // s, pulling without the stem breaking
-  std::optional<double> attempt_timeout;      // s, select to drop
-  std::optional<double> drop_height;          // m, grasp centre above the bin's rim at release
+  std::optional<double> min_detection_score;    // detections below this are not localised
+  std::optional<double> min_track_score;        // tracks below this mean score are not picked
+  std::optional<bool> bearing_updates;          // boxes refused for their depth feed tracks as rays
+  std::optional<bool> visibility_aware_misses;  // a track is missed only when it should be seen
+  std::optional<double> servo_speed;            // m/s, visual-servo approach speed
+  std::optional<double> max_pull_force;         // N, sustained pull above this aborts
+  std::optional<double> pull_timeout;           // s, pulling without the stem breaking
+  std::optional<double> attempt_timeout;        // s, select to drop
+  std::optional<double> drop_height;            // m, grasp centre above the bin's rim at release
 };
 
 struct EpisodeConfig {

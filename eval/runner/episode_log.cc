@@ -111,8 +111,10 @@ void EpisodeLog::Frame(int index, double time, double delivered,
       {"phase", phase}, {"latency_ms", Rounded(latency_ms)}, {"detections", dets}};
   if (boxes) {
     nlohmann::json b = nlohmann::json::array();
-    for (const controller::BoxDiagnostic& d : *boxes)
+    for (const controller::BoxDiagnostic& d : *boxes) {
       b.push_back({{"status", d.status}, {"track", d.track_id}});
+      if (d.bearing) b.back()["bearing"] = true;
+    }
     line["boxes"] = b;
   }
   if (truth) {

@@ -139,6 +139,8 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
   const ControllerOverrides& o = config.controller;
   if (o.min_detection_score) c.min_detection_score = *o.min_detection_score;
   if (o.min_track_score) c.mission.min_score = *o.min_track_score;
+  if (o.bearing_updates) c.bearing_updates = *o.bearing_updates;
+  if (o.visibility_aware_misses) c.visibility_aware_misses = *o.visibility_aware_misses;
   if (o.servo_speed) c.mission.servo_speed = *o.servo_speed;
   if (o.max_pull_force) c.mission.max_pull_force = *o.max_pull_force;
   if (o.pull_timeout) c.mission.pull_timeout = *o.pull_timeout;

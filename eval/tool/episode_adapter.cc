@@ -36,6 +36,8 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.controller.pull_timeout = s.controller.pull_timeout;
   c.controller.attempt_timeout = s.controller.attempt_timeout;
   c.controller.min_track_score = s.controller.min_track_score;
+  c.controller.bearing_updates = s.controller.bearing_updates;
+  c.controller.visibility_aware_misses = s.controller.visibility_misses;
   c.sensor = s.sensor;
   c.depth = s.sensing.depth;
   c.detection_latency = s.sensing.latency;

@@ -77,6 +77,31 @@ TEST(TargetLocalisationTest, IgnoresTheBackgroundAroundTheFruit) {
   EXPECT_LT((t.p_world - fruit).norm(), 0.02);
 }
 
+// A fruit should be seen when it is in the image, in range and not behind something nearer;
+// the box's ray passes through it (a bearing for the tracker).
+TEST(TargetLocalisationTest, ShouldSeeAFruitInViewButNotOneHiddenOrOutOfView) {
+  const Eigen::Vector3d fruit(1.0 + 1.2 * std::cos(0.7), 2.0 + 1.2 * std::sin(0.7), 1.2);
+  SphereScene scene(fruit, 0.035, 4.0);
+  LocalisationParams params;
+  params.centre_behind_surface = 0.035;
+  EXPECT_TRUE(ShouldSee(fruit, scene.camera, scene.odometry, params));
+  // Behind the vehicle, and far to one side: out of view.
+  const Eigen::Vector3d behind = 2 * scene.odometry.position - fruit;
+  EXPECT_FALSE(ShouldSee(behind, scene.camera, scene.odometry, params));
+  const Eigen::Vector3d aside =
+      scene.odometry.position + 1.2 * Eigen::Vector3d(std::cos(0.7 + 1.2), std::sin(0.7 + 1.2), 0);
+  EXPECT_FALSE(ShouldSee(aside, scene.camera, scene.odometry, params));
+  // A fruit 40 cm behind this one, on the same ray: hidden by it.
+  Eigen::Vector3d origin, direction;
+  BoxRay(scene.box, scene.camera, scene.odometry, &origin, &direction);
+  EXPECT_LT((fruit - origin).cross(direction).norm(), 0.005) << "the ray passes through the fruit";
+  const Eigen::Vector3d hidden = fruit + 0.4 * direction;
+  EXPECT_FALSE(ShouldSee(hidden, scene.camera, scene.odometry, params));
+  // With a hole in the depth image there, nothing says it is hidden: seen.
+  std::fill(scene.depth.begin(), scene.depth.end(), 0.0f);
+  EXPECT_TRUE(ShouldSee(hidden, scene.camera, scene.odometry, params));
+}
+
 TEST(TargetLocalisationTest, ReportsBoxesWithoutDepthOrOutsideTheImage) {
   const SphereScene scene({0, 0, -10}, 0.03, 0.0);  // behind the camera: nothing in view
   Detection inside{100, 100, 120, 120, 0.8}, outside{400, 300, 420, 320, 0.8};

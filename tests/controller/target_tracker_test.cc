@@ -78,5 +78,53 @@ TEST(TargetTrackerTest, FilterAveragesNoiseDown) {
   EXPECT_LT((tracker.tracks()[0].position - fruit).norm(), 0.006);
 }
 
+// A box without a usable depth still sees its track: the ray moves the track across it (not along
+// it), resets its misses, and never starts a track of its own.
+TEST(TargetTrackerTest, BearingsKeepATrackSeenAndPullItOntoTheRay) {
+  TrackerParams params;
+  params.max_misses_confirmed = 3;
+  TargetTracker tracker(params);
+  for (int i = 0; i < 4; ++i) tracker.Update(i * 0.033, {{{1.5, 0.03, 1}, 1.5, 0.9}});
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  const int id = tracker.tracks()[0].id;
+  // The camera at the origin sees the fruit at (1.5, 0, 1): 3 cm across the ray from the track.
+  BearingMeasurement ray;
+  ray.direction = Eigen::Vector3d(1.5, 0, 1).normalized();
+  ray.score = 0.8;
+  const BearingMeasurement elsewhere{{0, 0, 0}, Eigen::Vector3d(1, 1, 0).normalized(), 0.9};
+  std::vector<int> fed;
+  for (int i = 4; i < 20; ++i) {
+    fed = tracker.UpdateFrame(i * 0.033, {{}, {ray, elsewhere}, nullptr}).bearings;
+    ASSERT_EQ(fed.size(), 2u);
+    EXPECT_EQ(fed[0], id);
+    EXPECT_EQ(fed[1], -1) << "a ray far from every track feeds none";
+  }
+  ASSERT_EQ(tracker.tracks().size(), 1u) << "16 frames of bearings alone: seen, not missed";
+  const Track& track = tracker.tracks()[0];
+  EXPECT_EQ(track.misses, 0);
+  EXPECT_EQ(track.hits, 4) << "hits count 3-D measurements only";
+  const double range = track.position.dot(ray.direction);
+  const double across = (track.position - range * ray.direction).norm();
+  EXPECT_LT(across, 0.01) << "pulled onto the ray";
+  EXPECT_NEAR(range, Eigen::Vector3d(1.5, 0.03, 1).dot(ray.direction), 0.005) << "range kept";
+}
+
+// Frames in which the fruit could not have been seen (out of view, hidden) are no misses.
+TEST(TargetTrackerTest, AFruitOutOfSightIsNotMissed) {
+  TrackerParams params;
+  params.max_misses_confirmed = 3;
+  TargetTracker tracker(params);
+  for (int i = 0; i < 4; ++i) tracker.Update(i * 0.033, {{{1, 0, 1}, 1, 0.9}});
+  TrackerFrame out_of_sight;
+  out_of_sight.visible = [](const Eigen::Vector3d&) { return false; };
+  for (int i = 4; i < 40; ++i) tracker.UpdateFrame(i * 0.033, out_of_sight);
+  ASSERT_EQ(tracker.tracks().size(), 1u) << "36 frames out of sight";
+  EXPECT_EQ(tracker.tracks()[0].misses, 0);
+  TrackerFrame in_sight;
+  in_sight.visible = [](const Eigen::Vector3d&) { return true; };
+  for (int i = 40; i < 44; ++i) tracker.UpdateFrame(i * 0.033, in_sight);
+  EXPECT_TRUE(tracker.tracks().empty()) << "four frames in sight without it";
+}
+
 }  // namespace
 }  // namespace ffd::controller
