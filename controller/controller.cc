@@ -49,6 +49,8 @@ Command Controller::Update(const Observation& obs) {
         BearingMeasurement b;
         BoxRay(d, obs.camera, pose, &b.origin, &b.direction);
         b.score = d.score;
+        b.range = SizeRange(d, obs.camera, config_.localisation);
+        b.range_tolerance = config_.localisation.size_tolerance;
         frame.bearings.push_back(b);
         box_of_bearing.push_back(static_cast<int>(k));
       }

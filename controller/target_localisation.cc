@@ -112,6 +112,20 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
   return out;
 }
 
+double SizeRange(const Detection& detection, const CameraView& camera,
+                 const LocalisationParams& params) {
+  const double size =
+      std::max(std::abs(detection.x1 - detection.x0), std::abs(detection.y1 - detection.y0));
+  if (size <= 0) return 0;
+  // LocaliseDetection's expected size inverted: size = 2 r fx / (surface depth + r), and the
+  // centre lies at depth (surface + r) on the ray.
+  const double z = 2 * params.centre_behind_surface * camera.K(0, 0) / size;
+  const Eigen::Vector3d ray =
+      camera.K.inverse() *
+      Eigen::Vector3d(0.5 * (detection.x0 + detection.x1), 0.5 * (detection.y0 + detection.y1), 1);
+  return z * ray.norm();
+}
+
 bool ShouldSee(const Eigen::Vector3d& p_world, const CameraView& camera, const RigidState& odometry,
                const LocalisationParams& params) {
   if (!camera.valid()) return false;

@@ -64,6 +64,11 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
 void BoxRay(const Detection& detection, const CameraView& camera, const RigidState& odometry,
             Eigen::Vector3d* origin, Eigen::Vector3d* direction);
 
+// The range along the box's ray (m) of a fruit of radius centre_behind_surface whose longer box
+// side is the box's: the depth a box's size alone gives.
+double SizeRange(const Detection& detection, const CameraView& camera,
+                 const LocalisationParams& params);
+
 // Whether a fruit centred at `p_world` should have been detected in this frame: in front of the
 // camera within [min_depth, max_depth], its whole disc inside the image, and not behind something
 // nearer in the depth image (a hole there says nothing, so it counts as seen).

@@ -96,6 +96,7 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
       const BearingMeasurement& b = bearings[j];
       const double range = (tracks_[i].position - b.origin).dot(b.direction);
       if (range <= 0) continue;
+      if (b.range > 0 && std::abs(range - b.range) > b.range_tolerance * b.range) continue;
       const Eigen::Vector3d across = b.origin + range * b.direction - tracks_[i].position;
       if (across.norm() > params_.gate_distance) continue;
       const double s =

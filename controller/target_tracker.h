@@ -38,6 +38,10 @@ struct BearingMeasurement {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // m, world, the camera centre
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // unit, world
   double score = 0;
+  // m along the ray, the fruit centre's range from the box's size (0: unknown), and the relative
+  // difference from a track's range beyond which the box is of another fruit or the track's range
+  // is wrong (a bearing must not keep a track at a wrong depth alive).
+  double range = 0, range_tolerance = 0.4;
 };
 
 // One camera frame for the tracker.

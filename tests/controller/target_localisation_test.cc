@@ -95,6 +95,8 @@ TEST(TargetLocalisationTest, ShouldSeeAFruitInViewButNotOneHiddenOrOutOfView) {
   Eigen::Vector3d origin, direction;
   BoxRay(scene.box, scene.camera, scene.odometry, &origin, &direction);
   EXPECT_LT((fruit - origin).cross(direction).norm(), 0.005) << "the ray passes through the fruit";
+  EXPECT_NEAR(SizeRange(scene.box, scene.camera, params), (fruit - origin).norm(), 0.1)
+      << "the box's size alone puts the fruit within 10 cm at 1.2 m";
   const Eigen::Vector3d hidden = fruit + 0.4 * direction;
   EXPECT_FALSE(ShouldSee(hidden, scene.camera, scene.odometry, params));
   // With a hole in the depth image there, nothing says it is hidden: seen.

@@ -107,6 +107,12 @@ TEST(TargetTrackerTest, BearingsKeepATrackSeenAndPullItOntoTheRay) {
   const double across = (track.position - range * ray.direction).norm();
   EXPECT_LT(across, 0.01) << "pulled onto the ray";
   EXPECT_NEAR(range, Eigen::Vector3d(1.5, 0.03, 1).dot(ray.direction), 0.005) << "range kept";
+  // A box whose size puts its fruit at 3.5 m is not of the track 1.8 m away.
+  BearingMeasurement far = ray;
+  far.range = 3.5;
+  EXPECT_EQ(tracker.UpdateFrame(0.7, {{}, {far}, nullptr}).bearings[0], -1);
+  far.range = 2.0;
+  EXPECT_EQ(tracker.UpdateFrame(0.733, {{}, {far}, nullptr}).bearings[0], id) << "within 40 %";
 }
 
 // Frames in which the fruit could not have been seen (out of view, hidden) are no misses.
