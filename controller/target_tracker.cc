@@ -98,7 +98,7 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
       if (range <= 0) continue;
       if (b.range > 0 && std::abs(range - b.range) > b.range_tolerance * b.range) continue;
       const Eigen::Vector3d across = b.origin + range * b.direction - tracks_[i].position;
-      if (across.norm() > params_.gate_distance) continue;
+      if (across.norm() > params_.bearing_gate) continue;
       const double s =
           params_.measurement_noise + params_.noise_per_metre * std::max(0.0, range - 1);
       const Eigen::Matrix3d across_projector =

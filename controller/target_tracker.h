@@ -21,6 +21,10 @@ struct TrackerParams {
   double measurement_noise = 0.02;  // m, per axis, at 1 m depth
   double noise_per_metre = 0.01;    // m per m of depth, added to measurement_noise
   double gate_distance = 0.15;      // m, never associate farther than this
+  // m, never associate a bearing whose ray passes farther from a track than this: about a fruit's
+  // radius, so the ray of a neighbouring fruit (10 cm apart in the farm's trays) cannot pull a
+  // track between the two.
+  double bearing_gate = 0.04;
   double gate_chi2 = 16.27;         // Mahalanobis^2 gate (3 dof, 99.9 %)
   int confirm_hits = 3;             // hits before a track is confirmed
   int max_misses_tentative = 1;     // frames missed before an unconfirmed track is dropped

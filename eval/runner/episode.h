@@ -128,7 +128,8 @@ struct AttemptRecord {
   bool picked = false;          // detached and held between both pads for >= 2 s
   bool held = false;            // a hold between both pads began during this attempt
   // Truth: its stem broke during the attempt before any hold began (brushed off the stem); the
-  // outcome is then knocked_off, whatever the mission made of it (often lost_track).
+  // outcome is then knocked_off, whatever the mission made of it (often lost_track), unless the
+  // fruit was held after all and ended in the bin (a success).
   bool knocked_off = false;
   bool in_bin = false;  // at rest inside the bin's volume at the end of the episode
   Eigen::Vector3d fruit_end = Eigen::Vector3d::Zero();  // m, world, that fruit at the end

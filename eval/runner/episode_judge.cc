@@ -150,7 +150,6 @@ std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state, boo
     const double released_at = ft.weld >= 0 ? state.welds()[ft.weld].release_time : -1;
     r.knocked_off = r.stem_released && released_at >= r.start_time && released_at <= r.end_time &&
                     (!r.held || released_at < first_hold);
-    if (r.knocked_off) r.outcome = controller::Outcome::kKnockedOff;
     const mjData* d = state.mj_data();
     const bool in_bin = healthy ? InBin(state, r.fruit) : ft.in_bin;
     r.fruit_end = ft.body < 0 ? info_.fruit[r.fruit].position
@@ -158,6 +157,9 @@ std::vector<AttemptRecord> EpisodeJudge::Judge(const sim::WorldState& state, boo
                               : ft.position;
     r.in_bin = last_on_fruit[r.fruit] == r.index && in_bin;
     r.success = r.held && r.stem_released && r.in_bin;
+    // A fruit off its stem before the hold that still ends in the bin (the closing fingers broke
+    // the stem a moment before both pads held: seen twice in 16 farm attempts) is a success.
+    if (r.knocked_off && !r.success) r.outcome = controller::Outcome::kKnockedOff;
   }
   return out;
 }
