@@ -25,10 +25,10 @@ struct TrackerParams {
   // radius, so the ray of a neighbouring fruit (10 cm apart in the farm's trays) cannot pull a
   // track between the two.
   double bearing_gate = 0.04;
-  double gate_chi2 = 16.27;         // Mahalanobis^2 gate (3 dof, 99.9 %)
-  int confirm_hits = 3;             // hits before a track is confirmed
-  int max_misses_tentative = 1;     // frames missed before an unconfirmed track is dropped
-  int max_misses_confirmed = 10;    // frames missed before a confirmed track is dropped
+  double gate_chi2 = 16.27;       // Mahalanobis^2 gate (3 dof, 99.9 %)
+  int confirm_hits = 3;           // hits before a track is confirmed
+  int max_misses_tentative = 1;   // frames missed before an unconfirmed track is dropped
+  int max_misses_confirmed = 10;  // frames missed before a confirmed track is dropped
 };
 
 struct TargetMeasurement {
