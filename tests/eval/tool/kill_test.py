@@ -112,9 +112,14 @@ def main():
     int_out = os.path.join(work, "interrupted")
     proc = subprocess.Popen([ffdtb, "run", scenario, "--out", int_out, "-j", "2"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    time.sleep(1.0)
+    # Only once the run has written something: its stop handlers are installed by then (a SIGINT
+    # before them ends the process as the default action does, nothing written; under ASan the
+    # start alone took more than the 1 s this test once waited).
+    first = proc.stdout.read(1)
+    time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate()
+    out = first + out
     if proc.returncode == 130:
         check("run the same command again to resume" in out, "no resume hint: " + out[-1000:])
         done = summary(os.path.join(int_out, "kill"))["episodes"]
