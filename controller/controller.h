@@ -28,10 +28,12 @@ struct ControllerConfig {
   TrackerParams tracker;
   MissionParams mission;
   double min_detection_score = 0.3;  // detections below this are not localised
-  // Boxes refused for their depth still update the tracks as bearings (target_tracker.h).
-  bool bearing_updates = true;
-  // A track is missed only in frames where its fruit should have been seen (ShouldSee).
-  bool visibility_aware_misses = true;
+  // Boxes refused for their depth still update the tracks as bearings (target_tracker.h), and a
+  // track is missed only in frames where its fruit should have been seen (ShouldSee). Off: on 48
+  // fresh-seed farm attempts they did not pay (44 of 48 with them, 47 of 48 without;
+  // docs/sensing.md).
+  bool bearing_updates = false;
+  bool visibility_aware_misses = false;
 };
 
 class Controller {
