@@ -51,6 +51,12 @@ double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, dou
 }
 
 namespace {
+// The ray through the box centre in the camera frame, with z = 1.
+Eigen::Vector3d CentreRay(const Detection& detection, const CameraView& camera) {
+  return camera.K.inverse() * Eigen::Vector3d(0.5 * (detection.x0 + detection.x1),
+                                              0.5 * (detection.y0 + detection.y1), 1);
+}
+
 Eigen::Isometry3d WorldFromCamera(const CameraView& camera, const RigidState& odometry) {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.linear() = odometry.orientation.toRotationMatrix();
@@ -105,7 +111,7 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     return out;
   }
   // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.
-  const Eigen::Vector3d ray = camera.K.inverse() * Eigen::Vector3d(cu, cv, 1);
+  const Eigen::Vector3d ray = CentreRay(detection, camera);
   out.p_camera = out.depth * ray + params.centre_behind_surface * ray.normalized();
   out.p_world = WorldFromCamera(camera, odometry) * out.p_camera;
   out.status = LocalisationStatus::kOk;
@@ -120,9 +126,7 @@ double SizeRange(const Detection& detection, const CameraView& camera,
   // LocaliseDetection's expected size inverted: size = 2 r fx / (surface depth + r), and the
   // centre lies at depth (surface + r) on the ray.
   const double z = 2 * params.centre_behind_surface * camera.K(0, 0) / size;
-  const Eigen::Vector3d ray =
-      camera.K.inverse() *
-      Eigen::Vector3d(0.5 * (detection.x0 + detection.x1), 0.5 * (detection.y0 + detection.y1), 1);
+  const Eigen::Vector3d ray = CentreRay(detection, camera);
   return z * ray.norm();
 }
 
@@ -149,9 +153,7 @@ bool ShouldSee(const Eigen::Vector3d& p_world, const CameraView& camera, const R
 void BoxRay(const Detection& detection, const CameraView& camera, const RigidState& odometry,
             Eigen::Vector3d* origin, Eigen::Vector3d* direction) {
   const Eigen::Isometry3d T_world_camera = WorldFromCamera(camera, odometry);
-  const Eigen::Vector3d ray =
-      camera.K.inverse() *
-      Eigen::Vector3d(0.5 * (detection.x0 + detection.x1), 0.5 * (detection.y0 + detection.y1), 1);
+  const Eigen::Vector3d ray = CentreRay(detection, camera);
   *origin = T_world_camera.translation();
   *direction = (T_world_camera.linear() * ray).normalized();
 }

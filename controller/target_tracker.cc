@@ -89,7 +89,8 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
   // Each ray against each track no 3-D measurement fed: the residual is the track's offset
   // across the ray, with the measurement's noise across it (at the track's range) and none
   // along it, so the update moves the track onto the ray and leaves its range.
-  std::vector<std::tuple<double, int, int>> pairs;  // d2, track index, bearing index
+  // d2, track index, bearing index, the track's range along the ray, the noise across it there
+  std::vector<std::tuple<double, int, int, double, double>> pairs;
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     if ((*track_used)[i]) continue;
     for (int j = 0; j < static_cast<int>(bearings.size()); ++j) {
@@ -105,18 +106,16 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
           Eigen::Matrix3d::Identity() - b.direction * b.direction.transpose();
       const Eigen::Matrix3d P = across_projector * tracks_[i].covariance * across_projector;
       const double d2 = across.squaredNorm() / (s * s + P.trace() / 2);
-      if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, i, j);
+      if (d2 <= params_.gate_chi2) pairs.emplace_back(d2, i, j, range, s);
     }
   }
   std::sort(pairs.begin(), pairs.end());
   std::vector<bool> bearing_used(bearings.size(), false);
-  for (const auto& [d2, i, j] : pairs) {
+  for (const auto& [d2, i, j, range, s] : pairs) {
     if ((*track_used)[i] || bearing_used[j]) continue;
     (*track_used)[i] = bearing_used[j] = true;
     Track& track = tracks_[i];
     const BearingMeasurement& b = bearings[j];
-    const double range = (track.position - b.origin).dot(b.direction);
-    const double s = params_.measurement_noise + params_.noise_per_metre * std::max(0.0, range - 1);
     // The point of the ray at the track's range, with a covariance flat along the ray (1 km):
     // the identity measurement model of the 3-D updates, information across the ray alone.
     const Eigen::Matrix3d along = b.direction * b.direction.transpose();

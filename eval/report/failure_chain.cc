@@ -17,12 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string Seconds(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.2f s", t);
-  return buf;
-}
-
 // What the controller made of the boxes delivered during the attempt (frames.jsonl's "boxes",
 // logged since issue 17): how often the target's track was fed, its longest gap, and which tests
 // refused boxes.

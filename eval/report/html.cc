@@ -80,6 +80,12 @@ std::string Fixed(double value, int digits) {
   return buf;
 }
 
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f s", t);
+  return buf;
+}
+
 std::string WithInterval(double value, double lo, double hi, int digits) {
   if (value < 0) return "n/a";
   return Fixed(value, digits) + " [" + Fixed(lo, digits) + ", " + Fixed(hi, digits) + "]";

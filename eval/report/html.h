@@ -13,6 +13,8 @@ std::string Escape(const std::string& text);
 std::string DataUri(const std::string& bytes, const std::string& mime);
 // "%.3f"-style formatting; a negative value (the code base's "undefined") gives "n/a".
 std::string Fixed(double value, int digits = 3);
+// A time in seconds, "12.34 s".
+std::string Seconds(double t);
 // "0.933 [0.702, 0.988]"
 std::string WithInterval(double value, double lo, double hi, int digits = 3);
 

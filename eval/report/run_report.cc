@@ -41,12 +41,6 @@ json ReadJson(const fs::path& path) {
   }
 }
 
-std::string Seconds(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.2f s", t);
-  return buf;
-}
-
 // Runs argv[0] (looked up on PATH) with stdout and stderr discarded; true on exit status 0.
 bool RunQuietly(const std::vector<std::string>& args) {
   std::vector<char*> argv;

@@ -312,7 +312,9 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
     {
       StageTimer timer(&st.control);
       obs.time = t;
-      obs.odometry = odometry.Apply(t, ReadTruth(vehicle, state));
+      const controller::RigidState truth_now = ReadTruth(vehicle, state);
+      healthy = {state.time(), truth_now.position};  // the loop breaks on a fault before here
+      obs.odometry = odometry.Apply(t, truth_now);
       obs.imu = MeasureImu(&imu, t, ReadImu(vehicle, state), dt);
       obs.arm_angles = ReadArm(vehicle, state);
       obs.gripper = ReadGripper(vehicle, state);
@@ -433,7 +435,6 @@ EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* ca
       end = EpisodeEnd::kDiverged;
       break;
     }
-    healthy = {state.time(), ReadTruth(vehicle, state).position};
     {
       StageTimer timer(&st.judge);
       judge.AfterStep(state);
