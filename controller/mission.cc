@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "controller/flight_controller.h"
 
@@ -224,8 +225,8 @@ bool Mission::SelectTarget(const MissionInput& in) {
     target_id_ = track->id;
     target_ = track->position;
     plan_ = plan;
-    unseen_since_ = -1;
-    at_stop_since_ = -1;
+    unseen_since_.reset();
+    at_stop_since_.reset();
     retries_ = 0;
     retry_pending_ = false;
     attempt_open_ = true;
@@ -249,291 +250,300 @@ MissionOutput Mission::Output(const MissionInput& in) const {
   return out;
 }
 
-MissionOutput Mission::Step(const MissionInput& in) {
-  const double dt = last_time_ < 0 ? 0 : std::max(0.0, in.time - last_time_);
-  last_time_ = in.time;
-  const Eigen::Matrix3d R = in.state.orientation.toRotationMatrix();
+void Mission::UpdateSince(bool condition, double t, std::optional<double>* since) {
+  if (!condition) {
+    since->reset();
+  } else if (!*since) {
+    *since = t;
+  }
+}
 
+MissionOutput Mission::Step(const MissionInput& in) {
+  const double dt = last_time_ ? std::max(0.0, in.time - *last_time_) : 0;
+  last_time_ = in.time;
   if (phase_ == MissionPhase::kIdle) {
     home_ = in.state.position;
-    FlyTo(home_ + Eigen::Vector3d(0, 0, params_.takeoff_height), YawOf(R), in);
+    FlyTo(home_ + Eigen::Vector3d(0, 0, params_.takeoff_height),
+          YawOf(in.state.orientation.toRotationMatrix()), in);
     Enter(MissionPhase::kTakeOff, in.time);
     return Output(in);
   }
-  if (phase_ == MissionPhase::kDone) return Output(in);
-
-  // Checks that end an attempt whatever the phase.
-  const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
-  if (tilt > params_.crash_tilt || in.state.position.z() < home_.z() - params_.min_altitude) {
-    if (!attempt_open_)
-      attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kCrash});
-    EndAttempt(Outcome::kCrash, in.time);
-    Enter(MissionPhase::kDone, in.time);
-    return Output(in);
-  }
-  if (attempt_open_ && in.imu.accel.norm() > params_.collision_accel) {
-    Abort(Outcome::kCollision, in);
-    return Output(in);
-  }
-  if (attempt_open_ && in.time - attempt_start_ > params_.attempt_timeout) {
-    Abort(Outcome::kTimeout, in);
-    return Output(in);
-  }
-  const bool touching = Touching(in.gripper, params_.touch_threshold);
-  if (!holding_ || touching || released_) {
-    untouched_since_ = -1;
-  } else if (untouched_since_ < 0) {
-    untouched_since_ = in.time;
-  }
-  if (untouched_since_ >= 0 && in.time - untouched_since_ > params_.slip_debounce) {
-    Abort(Outcome::kSlipped, in);
-    return Output(in);
-  }
-  const Eigen::Vector3d heading = YawRotation(plan_.yaw).col(0);
-
+  if (phase_ == MissionPhase::kDone || Aborted(in)) return Output(in);
   switch (phase_) {
     case MissionPhase::kTakeOff:
-      if (SegmentArrived(in)) {
-        next_waypoint_ = 0;
-        if (params_.scan.empty()) {
-          attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
-          Enter(MissionPhase::kDone, in.time);
-        } else {
-          ResumeSearch(in);
-        }
-      }
+      TakeOff(in);
       break;
-
     case MissionPhase::kSelect:
       // One tick: choose among the confirmed fruit, or back to the scan where it left off.
       if (!SelectTarget(in)) Enter(MissionPhase::kSearch, in.time);
       break;
-
     case MissionPhase::kSearch:
-      if (in.tracker) {
-        for (const Track* track : in.tracker->Confirmed()) {
-          if (Pickable(*track, in.time)) {
-            Enter(MissionPhase::kSelect, in.time);
-            break;
-          }
-        }
-        if (phase_ == MissionPhase::kSelect) break;
-      }
-      if (SegmentArrived(in)) {
-        ++next_waypoint_;
-        if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
-          FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
-        } else {
-          if (attempts_.empty() && !skipped_.empty()) {
-            // Fruit were found, and none could be reached.
-            attempts_.push_back(skipped_.front());
-          } else if (attempts_.empty()) {
-            attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
-          }
-          Enter(MissionPhase::kDone, in.time);
-        }
-      }
+      Search(in);
       break;
-
-    case MissionPhase::kApproach: {
-      // In transit to the corridor the fruit may leave the view (the vehicle turns to the
-      // approach heading); from the corridor on it must be seen again within the timeout.
-      const Track* track = FindTarget(in);
-      const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
-      const bool in_transit = !servoing_ && !SegmentArrived(in);
-      // In the corridor's last stretch the open fingers hide part of the fruit and its boxes are
-      // refused (flat, or depths mixed with the fingers'): the target is then kept as last seen.
-      const bool hidden_by_gripper =
-          servoing_ && (StopFor(target_) - servo_.position).norm() < params_.gripper_hides_within;
-      if (seen) {
-        target_ = track->position;  // re-detected every frame: the servo follows it
-        unseen_since_ = -1;
-      } else if (!in_transit && !hidden_by_gripper) {
-        if (unseen_since_ < 0) unseen_since_ = in.time;
-        if (in.time - unseen_since_ > params_.lost_track_timeout) {
-          Abort(Outcome::kLostTrack, in);
-          break;
-        }
-      }
-      if (!servoing_ && SegmentArrived(in)) {
-        servo_ = segment_.Sample(in.time);
-        servoing_ = true;
-      }
-      if (servoing_) {
-        const Eigen::Vector3d to_stop = StopFor(target_) - servo_.position;
-        const double step = params_.servo_speed * dt;
-        servo_.velocity.setZero();
-        if (to_stop.norm() > step) {
-          servo_.velocity = params_.servo_speed * to_stop.normalized();
-          servo_.position += step * to_stop.normalized();
-        } else {
-          servo_.position += to_stop;
-          // At the stop: dwell there while the close-range detections refine the target.
-          if ((in.state.position - servo_.position).norm() < params_.stop_tolerance) {
-            if (at_stop_since_ < 0) at_stop_since_ = in.time;
-          } else {
-            at_stop_since_ = -1;
-          }
-          if (at_stop_since_ >= 0 && in.time - at_stop_since_ >= params_.stop_dwell) {
-            at_stop_since_ = -1;
-            Enter(MissionPhase::kReach, in.time);
-          }
-        }
-      }
+    case MissionPhase::kApproach:
+      Approach(in, dt);
       break;
-    }
-
-    case MissionPhase::kReach: {
-      // The arm slides from pre-grasp onto the fruit as seen now (PBVS for the arm).
-      const double u = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
-      const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk: no servo kick
-      Eigen::Vector3d fruit_body;
-      if (!ServoArmOntoFruit(in, s, &fruit_body)) {
-        Abort(Outcome::kUnreachable, in);
-        break;
-      }
-      // Settled: the arm at its targets and the grasp centre (by the encoders) on the fruit.
-      const ArmPose reached = arm_.Forward(in.arm);
-      const double tilt_now = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
-      bool settled = s >= 1 && tilt_now < params_.level_tolerance &&
-                     std::hypot(reached.x - fruit_body.x(), reached.z - fruit_body.z()) <
-                         params_.grasp_tolerance &&
-                     std::abs(fruit_body.y()) < params_.grasp_tolerance;
-      for (int i = 0; i < kNumArmJoints; ++i) {
-        settled = settled && std::abs(in.arm[i] - arm_targets_[i]) < params_.arm_tolerance;
-      }
-      if (settled) {
-        Enter(MissionPhase::kGrasp, in.time);
-      } else if (in.time - phase_start_ > params_.reach_time + params_.settle_timeout) {
-        Abort(Outcome::kTimeout, in);
-      }
+    case MissionPhase::kReach:
+      Reach(in);
       break;
-    }
-
     case MissionPhase::kGrasp:
-      // Close at a bounded speed; on touch, squeeze (the actuator's force limit sets the grip).
-      gripper_ =
-          std::min(vehicle_.gripper_closed_travel,
-                   std::max(gripper_, in.gripper.finger_travel) + params_.gripper_close_speed * dt);
-      if (touching) {
-        gripper_ = vehicle_.gripper_closed_travel;
-        if (touch_since_ < 0) touch_since_ = in.time;
-      } else {
-        touch_since_ = -1;
-        // Until the pads touch, the arm keeps following the fruit through the vehicle's motion.
-        if (in.gripper.touch_left <= params_.touch_threshold &&
-            in.gripper.touch_right <= params_.touch_threshold) {
-          ServoArmOntoFruit(in, 1.0, nullptr);
-        }
-      }
-      if (touch_since_ >= 0 && in.time - touch_since_ >= params_.squeeze_time) {
-        touch_since_ = -1;
-        holding_ = true;
-        released_ = false;
-        pull_start_ = in.state.position;
-        pull_start_grasp_ = GraspCentreWorld(in);
-        pull_over_since_ = -1;
-        Enter(MissionPhase::kPull, in.time);
-      } else if ((touch_since_ < 0 &&
-                  in.gripper.finger_travel > 0.95 * vehicle_.gripper_closed_travel) ||
-                 in.time - phase_start_ > params_.grasp_timeout) {
-        Abort(Outcome::kMissedGrasp, in);
-      }
+      Grasp(in, dt);
       break;
-
-    case MissionPhase::kPull: {
-      // The stem has broken once the grasp centre (odometry and encoders), still touching the
-      // fruit, has come away from where it closed.
-      const double backed = (pull_start_grasp_ - GraspCentreWorld(in)).dot(heading);
-      if (backed >= params_.stem_break_travel) {
-        // Free of the stem: retreat from where the vehicle is, not from the pulled set point
-        // (which lies well behind it), so the vehicle does not lurch with the fruit.
-        servo_.position = in.state.position;
-        servo_.velocity = in.state.velocity;
-        servo_.acceleration.setZero();
-        retreat_with_fruit_ = true;
-        Enter(MissionPhase::kRetreat, in.time);
-        FlyTo(plan_.start, plan_.yaw, in);
-        break;
-      }
-      if (in.pull_force > params_.max_pull_force) {
-        if (pull_over_since_ < 0) pull_over_since_ = in.time;
-      } else {
-        pull_over_since_ = -1;
-      }
-      if ((pull_over_since_ >= 0 && in.time - pull_over_since_ > params_.pull_force_time) ||
-          in.time - phase_start_ > params_.pull_timeout) {
-        Abort(Outcome::kStemNotBroken, in);
-        break;
-      }
-      // Back off along the approach at the pull speed: the growing position error is the pull.
-      const double limit = params_.stem_break_travel + params_.pull_setpoint_beyond;
-      if ((pull_start_ - servo_.position).dot(heading) < limit) {
-        servo_.position -= params_.pull_speed * dt * heading;
-        servo_.velocity = -params_.pull_speed * heading;
-      } else {
-        servo_.velocity.setZero();
-      }
-      // Pull force feedforward, ramped: the stem holds the vehicle back, so the position error
-      // alone would pull only as hard as the position gain allows.
-      const double pull =
-          std::min(params_.max_pull_force, params_.pull_force_rate * (in.time - phase_start_));
-      servo_.acceleration = -pull / (vehicle_.mass + params_.fruit_mass) * heading;
-      servoing_ = true;
+    case MissionPhase::kPull:
+      Pull(in, dt);
       break;
-    }
-
     case MissionPhase::kRetreat:
-      if (SegmentArrived(in)) {
-        if (retry_pending_) {
-          // Again from the corridor's start: the servo takes over from here and follows the
-          // fruit as it is re-detected.
-          retry_pending_ = false;
-          unseen_since_ = -1;
-          at_stop_since_ = -1;
-          Enter(MissionPhase::kApproach, in.time);
-        } else if (retreat_with_fruit_) {
-          // Grasp centre (the fruit) over the bin's opening, by way of a via point when the
-          // straight flight there would sweep through known structure.
-          const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
-          drop_goal_ = above - YawRotation(plan_.yaw) *
-                                   Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
-          via_pending_ = ChooseDropVia(in.state.position, &drop_via_);
-          Enter(MissionPhase::kDrop, in.time);
-          FlyTo(via_pending_ ? drop_via_ : drop_goal_, plan_.yaw, in);
-        } else {
-          ResumeSearch(in);
-        }
-      }
+      Retreat(in);
       break;
-
     case MissionPhase::kDrop:
-      if (via_pending_) {
-        if (SegmentArrived(in)) {
-          via_pending_ = false;
-          FlyTo(drop_goal_, plan_.yaw, in);
-        }
-        break;
-      }
-      if (!released_ && SegmentArrived(in)) {
-        released_ = true;
-        gripper_ = 0;
-        phase_start_ = in.time;
-      }
-      if (released_ && in.time - phase_start_ > params_.release_time) {
-        holding_ = false;
-        released_ = false;
-        retreat_with_fruit_ = false;
-        EndAttempt(Outcome::kSuccess, in.time);
-        ResumeSearch(in);
-      }
+      Drop(in);
       break;
-
     case MissionPhase::kIdle:
     case MissionPhase::kDone:
       break;
   }
   return Output(in);
+}
+
+bool Mission::Aborted(const MissionInput& in) {
+  const double tilt =
+      std::acos(std::clamp(in.state.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
+  if (tilt > params_.crash_tilt || in.state.position.z() < home_.z() - params_.min_altitude) {
+    if (!attempt_open_)
+      attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kCrash});
+    EndAttempt(Outcome::kCrash, in.time);
+    Enter(MissionPhase::kDone, in.time);
+    return true;
+  }
+  if (attempt_open_ && in.imu.accel.norm() > params_.collision_accel) {
+    Abort(Outcome::kCollision, in);
+    return true;
+  }
+  if (attempt_open_ && in.time - attempt_start_ > params_.attempt_timeout) {
+    Abort(Outcome::kTimeout, in);
+    return true;
+  }
+  const bool touching = Touching(in.gripper, params_.touch_threshold);
+  UpdateSince(holding_ && !touching && !released_, in.time, &untouched_since_);
+  if (untouched_since_ && in.time - *untouched_since_ > params_.slip_debounce) {
+    Abort(Outcome::kSlipped, in);
+    return true;
+  }
+  return false;
+}
+
+void Mission::TakeOff(const MissionInput& in) {
+  if (!SegmentArrived(in)) return;
+  next_waypoint_ = 0;
+  if (params_.scan.empty()) {
+    attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
+    Enter(MissionPhase::kDone, in.time);
+  } else {
+    ResumeSearch(in);
+  }
+}
+
+void Mission::Search(const MissionInput& in) {
+  if (in.tracker) {
+    for (const Track* track : in.tracker->Confirmed()) {
+      if (Pickable(*track, in.time)) {
+        Enter(MissionPhase::kSelect, in.time);
+        return;
+      }
+    }
+  }
+  if (!SegmentArrived(in)) return;
+  ++next_waypoint_;
+  if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
+    FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
+    return;
+  }
+  if (attempts_.empty() && !skipped_.empty()) {
+    attempts_.push_back(skipped_.front());  // fruit were found, and none could be reached
+  } else if (attempts_.empty()) {
+    attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
+  }
+  Enter(MissionPhase::kDone, in.time);
+}
+
+void Mission::Approach(const MissionInput& in, double dt) {
+  // In transit to the corridor the fruit may leave the view (the vehicle turns to the approach
+  // heading); from the corridor on it must be seen again within the timeout.
+  const Track* track = FindTarget(in);
+  const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
+  const bool in_transit = !servoing_ && !SegmentArrived(in);
+  // In the corridor's last stretch the open fingers hide part of the fruit and its boxes are
+  // refused (flat, or depths mixed with the fingers'): the target is then kept as last seen.
+  const bool hidden_by_gripper =
+      servoing_ && (StopFor(target_) - servo_.position).norm() < params_.gripper_hides_within;
+  if (seen) {
+    target_ = track->position;  // re-detected every frame: the servo follows it
+    unseen_since_.reset();
+  } else if (!in_transit && !hidden_by_gripper) {
+    if (!unseen_since_) unseen_since_ = in.time;
+    if (in.time - *unseen_since_ > params_.lost_track_timeout) {
+      Abort(Outcome::kLostTrack, in);
+      return;
+    }
+  }
+  if (!servoing_ && SegmentArrived(in)) {
+    servo_ = segment_.Sample(in.time);
+    servoing_ = true;
+  }
+  if (!servoing_) return;
+  const Eigen::Vector3d to_stop = StopFor(target_) - servo_.position;
+  const double step = params_.servo_speed * dt;
+  servo_.velocity.setZero();
+  if (to_stop.norm() > step) {
+    servo_.velocity = params_.servo_speed * to_stop.normalized();
+    servo_.position += step * to_stop.normalized();
+    return;
+  }
+  servo_.position += to_stop;
+  // At the stop: dwell there while the close-range detections refine the target.
+  UpdateSince((in.state.position - servo_.position).norm() < params_.stop_tolerance, in.time,
+              &at_stop_since_);
+  if (at_stop_since_ && in.time - *at_stop_since_ >= params_.stop_dwell) {
+    at_stop_since_.reset();
+    Enter(MissionPhase::kReach, in.time);
+  }
+}
+
+void Mission::Reach(const MissionInput& in) {
+  // The arm slides from pre-grasp onto the fruit as seen now (PBVS for the arm).
+  const double u = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
+  const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk: no servo kick
+  Eigen::Vector3d fruit_body;
+  if (!ServoArmOntoFruit(in, s, &fruit_body)) {
+    Abort(Outcome::kUnreachable, in);
+    return;
+  }
+  // Settled: the arm at its targets and the grasp centre (by the encoders) on the fruit.
+  const ArmPose reached = arm_.Forward(in.arm);
+  const double tilt =
+      std::acos(std::clamp(in.state.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
+  bool settled = s >= 1 && tilt < params_.level_tolerance &&
+                 std::hypot(reached.x - fruit_body.x(), reached.z - fruit_body.z()) <
+                     params_.grasp_tolerance &&
+                 std::abs(fruit_body.y()) < params_.grasp_tolerance;
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    settled = settled && std::abs(in.arm[i] - arm_targets_[i]) < params_.arm_tolerance;
+  }
+  if (settled) {
+    Enter(MissionPhase::kGrasp, in.time);
+  } else if (in.time - phase_start_ > params_.reach_time + params_.settle_timeout) {
+    Abort(Outcome::kTimeout, in);
+  }
+}
+
+void Mission::Grasp(const MissionInput& in, double dt) {
+  // Close at a bounded speed; on touch, squeeze (the actuator's force limit sets the grip).
+  gripper_ = std::min(vehicle_.gripper_closed_travel, std::max(gripper_, in.gripper.finger_travel) +
+                                                          params_.gripper_close_speed * dt);
+  const bool touching = Touching(in.gripper, params_.touch_threshold);
+  UpdateSince(touching, in.time, &touch_since_);
+  if (touching) {
+    gripper_ = vehicle_.gripper_closed_travel;
+  } else if (in.gripper.touch_left <= params_.touch_threshold &&
+             in.gripper.touch_right <= params_.touch_threshold) {
+    // Until the pads touch, the arm keeps following the fruit through the vehicle's motion.
+    ServoArmOntoFruit(in, 1.0, nullptr);
+  }
+  if (touch_since_ && in.time - *touch_since_ >= params_.squeeze_time) {
+    touch_since_.reset();
+    holding_ = true;
+    released_ = false;
+    pull_start_ = in.state.position;
+    pull_start_grasp_ = GraspCentreWorld(in);
+    pull_over_since_.reset();
+    Enter(MissionPhase::kPull, in.time);
+  } else if ((!touch_since_ && in.gripper.finger_travel > 0.95 * vehicle_.gripper_closed_travel) ||
+             in.time - phase_start_ > params_.grasp_timeout) {
+    Abort(Outcome::kMissedGrasp, in);
+  }
+}
+
+void Mission::Pull(const MissionInput& in, double dt) {
+  const Eigen::Vector3d heading = YawRotation(plan_.yaw).col(0);
+  // The stem has broken once the grasp centre (odometry and encoders), still touching the fruit,
+  // has come away from where it closed.
+  const double backed = (pull_start_grasp_ - GraspCentreWorld(in)).dot(heading);
+  if (backed >= params_.stem_break_travel) {
+    // Free of the stem: retreat from where the vehicle is, not from the pulled set point (which
+    // lies well behind it), so the vehicle does not lurch with the fruit.
+    servo_.position = in.state.position;
+    servo_.velocity = in.state.velocity;
+    servo_.acceleration.setZero();
+    retreat_with_fruit_ = true;
+    Enter(MissionPhase::kRetreat, in.time);
+    FlyTo(plan_.start, plan_.yaw, in);
+    return;
+  }
+  UpdateSince(in.pull_force > params_.max_pull_force, in.time, &pull_over_since_);
+  if ((pull_over_since_ && in.time - *pull_over_since_ > params_.pull_force_time) ||
+      in.time - phase_start_ > params_.pull_timeout) {
+    Abort(Outcome::kStemNotBroken, in);
+    return;
+  }
+  // Back off along the approach at the pull speed: the growing position error is the pull.
+  const double limit = params_.stem_break_travel + params_.pull_setpoint_beyond;
+  if ((pull_start_ - servo_.position).dot(heading) < limit) {
+    servo_.position -= params_.pull_speed * dt * heading;
+    servo_.velocity = -params_.pull_speed * heading;
+  } else {
+    servo_.velocity.setZero();
+  }
+  // Pull force feedforward, ramped: the stem holds the vehicle back, so the position error alone
+  // would pull only as hard as the position gain allows.
+  const double pull =
+      std::min(params_.max_pull_force, params_.pull_force_rate * (in.time - phase_start_));
+  servo_.acceleration = -pull / (vehicle_.mass + params_.fruit_mass) * heading;
+  servoing_ = true;
+}
+
+void Mission::Retreat(const MissionInput& in) {
+  if (!SegmentArrived(in)) return;
+  if (retry_pending_) {
+    // Again from the corridor's start: the servo takes over from here and follows the fruit as
+    // it is re-detected.
+    retry_pending_ = false;
+    unseen_since_.reset();
+    at_stop_since_.reset();
+    Enter(MissionPhase::kApproach, in.time);
+  } else if (retreat_with_fruit_) {
+    // Grasp centre (the fruit) over the bin's opening, by way of a via point when the straight
+    // flight there would sweep through known structure.
+    const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
+    drop_goal_ = above - YawRotation(plan_.yaw) *
+                             Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+    via_pending_ = ChooseDropVia(in.state.position, &drop_via_);
+    Enter(MissionPhase::kDrop, in.time);
+    FlyTo(via_pending_ ? drop_via_ : drop_goal_, plan_.yaw, in);
+  } else {
+    ResumeSearch(in);
+  }
+}
+
+void Mission::Drop(const MissionInput& in) {
+  if (via_pending_) {
+    if (SegmentArrived(in)) {
+      via_pending_ = false;
+      FlyTo(drop_goal_, plan_.yaw, in);
+    }
+    return;
+  }
+  if (!released_ && SegmentArrived(in)) {
+    released_ = true;
+    gripper_ = 0;
+    phase_start_ = in.time;
+  }
+  if (released_ && in.time - phase_start_ > params_.release_time) {
+    holding_ = false;
+    released_ = false;
+    retreat_with_fruit_ = false;
+    EndAttempt(Outcome::kSuccess, in.time);
+    ResumeSearch(in);
+  }
 }
 
 }  // namespace ffd::controller

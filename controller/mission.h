@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -175,6 +176,20 @@ class Mission {
   // IK fails.
   bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
   MissionOutput Output(const MissionInput& in) const;
+  // The checks that end an attempt whatever the phase (crash, collision, timeout, slip); true
+  // when one did.
+  bool Aborted(const MissionInput& in);
+  // One method per phase, called by Step after the checks above.
+  void TakeOff(const MissionInput& in);
+  void Search(const MissionInput& in);
+  void Approach(const MissionInput& in, double dt);
+  void Reach(const MissionInput& in);
+  void Grasp(const MissionInput& in, double dt);
+  void Pull(const MissionInput& in, double dt);
+  void Retreat(const MissionInput& in);
+  void Drop(const MissionInput& in);
+  // `*since` is the time `condition` has held since: set at its first tick, cleared when it fails.
+  static void UpdateSince(bool condition, double t, std::optional<double>* since);
   // Whether the vehicle, arm out holding a fruit at plan_.yaw, flies from -> to clear of the known
   // structure (always, without a collision world).
   bool TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
@@ -188,7 +203,7 @@ class Mission {
 
   MissionPhase phase_ = MissionPhase::kIdle;
   double phase_start_ = 0;
-  double last_time_ = -1;
+  std::optional<double> last_time_;
   MinimumJerkSegment segment_;
   FlatSetpoint servo_;  // PBVS set point (approach, pull)
   bool servoing_ = false;
@@ -197,15 +212,15 @@ class Mission {
 
   int target_id_ = -1;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
-  double unseen_since_ = -1;  // s, target not seen since (at or in the corridor)
+  std::optional<double> unseen_since_;  // s, target not seen since (at or in the corridor)
   ApproachPlan plan_;
   std::set<int> tried_;
   std::vector<Attempt> attempts_;
   std::vector<Attempt> skipped_;
   std::vector<Attempt> retried_;
-  int retries_ = 0;             // of the attempt under way
-  bool retry_pending_ = false;  // backing off to approach again
-  double at_stop_since_ = -1;   // s, set point at the stop since (approach)
+  int retries_ = 0;                      // of the attempt under way
+  bool retry_pending_ = false;           // backing off to approach again
+  std::optional<double> at_stop_since_;  // s, set point at the stop since (approach)
   bool attempt_open_ = false;
   double attempt_start_ = 0;
 
@@ -215,9 +230,9 @@ class Mission {
   bool holding_ = false;
   Eigen::Vector3d pull_start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d pull_start_grasp_ = Eigen::Vector3d::Zero();
-  double pull_over_since_ = -1;
-  double touch_since_ = -1;      // s, both pads touching since (grasp)
-  double untouched_since_ = -1;  // s, touch lost since (holding)
+  std::optional<double> pull_over_since_;  // s, pulling over the force limit since
+  std::optional<double> touch_since_;      // s, both pads touching since (grasp)
+  std::optional<double> untouched_since_;  // s, touch lost since (holding)
   bool retreat_with_fruit_ = false;
   Eigen::Vector3d drop_goal_ = Eigen::Vector3d::Zero(), drop_via_ = Eigen::Vector3d::Zero();
   bool via_pending_ = false;  // flying to drop_via_ first

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace ffd::sim {
@@ -102,6 +103,9 @@ int WorldModel::IdOrThrow(int type, const std::string& name, const char* what) c
 int WorldModel::BodyId(const std::string& name) const {
   return IdOrThrow(mjOBJ_BODY, name, "body");
 }
+bool WorldModel::HasBody(const std::string& name) const {
+  return mj_name2id(mj(), mjOBJ_BODY, name.c_str()) >= 0;
+}
 int WorldModel::GeomId(const std::string& name) const {
   return IdOrThrow(mjOBJ_GEOM, name, "geom");
 }
@@ -124,6 +128,46 @@ int WorldModel::JointId(const std::string& name) const {
 double WorldModel::SubtreeMass(int body_id) const {
   if (body_id < 0 || body_id >= model_->nbody) throw ModelError(source_ + ": body id out of range");
   return model_->body_subtreemass[body_id];
+}
+
+std::vector<std::string> FindAttachments(const WorldModel& model,
+                                         const std::vector<ContactOnlyBody>& bodies,
+                                         const std::string& what) {
+  const mjModel* m = model.mj();
+  std::vector<std::string> out;
+  auto name = [&](int type, int id) {
+    const char* n = mj_id2name(m, type, id);
+    return std::string(n ? n : "#" + std::to_string(id));
+  };
+  if (m->nmocap > 0) out.push_back("model has " + std::to_string(m->nmocap) + " mocap bodies");
+  std::map<int, const ContactOnlyBody*> of_body;
+  for (const ContactOnlyBody& c : bodies) {
+    const int b = mj_name2id(m, mjOBJ_BODY, c.body.c_str());
+    if (b < 0) continue;
+    of_body[b] = &c;
+    if (m->body_parentid[b] != 0) {
+      out.push_back(what + " body '" + c.body + "' is a child of '" +
+                    name(mjOBJ_BODY, m->body_parentid[b]) + "', not of the world");
+    }
+    if (m->body_mocapid[b] >= 0) out.push_back(what + " body '" + c.body + "' is a mocap body");
+  }
+  for (int e = 0; e < m->neq; ++e) {
+    const bool binds_bodies = m->eq_type[e] == mjEQ_WELD || m->eq_type[e] == mjEQ_CONNECT;
+    if (!binds_bodies) continue;
+    for (const int obj : {m->eq_obj1id[e], m->eq_obj2id[e]}) {
+      const auto it = of_body.find(obj);
+      if (it == of_body.end()) continue;
+      const ContactOnlyBody& c = *it->second;
+      const int other = obj == m->eq_obj1id[e] ? m->eq_obj2id[e] : m->eq_obj1id[e];
+      const std::string eq = name(mjOBJ_EQUALITY, e);
+      if (eq != c.allowed_weld || other != 0 || m->eq_type[e] != mjEQ_WELD) {
+        out.push_back("equality '" + eq + "' binds " + what + " '" + c.body + "' to '" +
+                      name(mjOBJ_BODY, other) + "' (only its " + what +
+                      "'s own weld to the world may)");
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace ffd::sim

@@ -50,6 +50,7 @@ class WorldModel {
 
   // Id lookups that throw ModelError naming the missing object.
   int BodyId(const std::string& name) const;
+  bool HasBody(const std::string& name) const;
   int GeomId(const std::string& name) const;
   int CameraId(const std::string& name) const;
   int ActuatorId(const std::string& name) const;
@@ -68,5 +69,18 @@ class WorldModel {
   std::string source_;
   std::vector<BreakableWeld> breakable_welds_;
 };
+
+// A body that only contact may hold (a fruit): a free child of the world, bound by no equality
+// constraint but its own weld to the world, if it has one.
+struct ContactOnlyBody {
+  std::string body;
+  std::string allowed_weld;  // empty: none
+};
+// Ways the model could hold such bodies by anything but contact: other equality constraints on
+// them, bodies that are not children of the world, mocap bodies. One line per violation, naming
+// the objects (`what` names the kind of body, e.g. "fruit"); empty when the model is honest.
+std::vector<std::string> FindAttachments(const WorldModel& model,
+                                         const std::vector<ContactOnlyBody>& bodies,
+                                         const std::string& what);
 
 }  // namespace ffd::sim

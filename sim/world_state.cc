@@ -130,4 +130,20 @@ void Step(const WorldModel& model, WorldState* state) {
   state->AfterStep();
 }
 
+void Forward(WorldState* state) { mj_forward(state->mj_model(), state->mj_data()); }
+
+void SetBodyForce(WorldState* state, int body, const Eigen::Vector3d& force) {
+  mjtNum* applied = state->mj_data()->xfrc_applied + 6 * body;
+  for (int i = 0; i < 3; ++i) applied[i] = force[i];
+}
+
+Twist CameraVelocity(const WorldState& state, int camera) {
+  mjtNum v[6];  // rotation then translation
+  mj_objectVelocity(state.mj_model(), state.mj_data(), mjOBJ_CAMERA, camera, v, 0);
+  Twist twist;
+  twist.angular = Eigen::Vector3d(v[0], v[1], v[2]);
+  twist.linear = Eigen::Vector3d(v[3], v[4], v[5]);
+  return twist;
+}
+
 }  // namespace ffd::sim

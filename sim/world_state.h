@@ -4,6 +4,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Core>
+
 #include <memory>
 #include <vector>
 
@@ -69,5 +71,21 @@ class WorldState {
 void Step(const WorldModel& model, WorldState* state, const std::vector<double>& ctrl);
 // Advances one physics step with the commands already in mj_data()->ctrl.
 void Step(const WorldModel& model, WorldState* state);
+
+// Recomputes positions, velocities and sensor readings from qpos and qvel without advancing time
+// (mj_forward): after a pose was set by hand, before the first observation.
+void Forward(WorldState* state);
+
+// Sets the external force on `body` (N, world frame, at its centre of mass), kept until set again;
+// the external torque is left as it is.
+void SetBodyForce(WorldState* state, int body, const Eigen::Vector3d& force);
+
+// A rigid velocity: angular (rad/s) and linear (m/s), both in world orientation.
+struct Twist {
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();
+};
+// The velocity of model camera `camera` (its id) at the camera's position.
+Twist CameraVelocity(const WorldState& state, int camera);
 
 }  // namespace ffd::sim

@@ -115,11 +115,10 @@ FrameRecord EvaluatedFrame(int index, double time, const scenes::GroundTruth& tr
 // The onboard camera's velocity (OpenCV camera axes) at `frame`, for motion blur.
 CameraMotion OnboardCameraMotion(const sim::Vehicle& vehicle, const sim::WorldState& state,
                                  const sim::Frame& frame, double frame_interval) {
-  mjtNum v[6];  // rotation then translation, world orientation, at the camera
-  mj_objectVelocity(state.mj_model(), state.mj_data(), mjOBJ_CAMERA, vehicle.onboard_camera, v, 0);
+  const sim::Twist v = sim::CameraVelocity(state, vehicle.onboard_camera);
   const Eigen::Matrix3d R_camera_world = frame.T_world_camera.linear().transpose();
-  const Eigen::Vector3d w = R_camera_world * Eigen::Vector3d(v[0], v[1], v[2]);
-  const Eigen::Vector3d u = R_camera_world * Eigen::Vector3d(v[3], v[4], v[5]);
+  const Eigen::Vector3d w = R_camera_world * v.angular;
+  const Eigen::Vector3d u = R_camera_world * v.linear;
   CameraMotion m;
   m.angular_velocity = {w.x(), w.y(), w.z()};
   m.linear_velocity = {u.x(), u.y(), u.z()};
@@ -202,341 +201,437 @@ void SetIdealSensing(EpisodeConfig* c) {
       c->rotors.ideal = true;
 }
 
-EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks) {
-  Validate(config);
-  const Clock::time_point setup_start = Clock::now();
-  EpisodeResult result;
-  result.seed = config.seed;
-  // MuJoCo 2.2.2's XML compiler and GL loader (mjr_makeContext) keep global state, and parallel
-  // episodes (`-j N`) crashed in them: setup and the renderer's teardown take turns.
-  static std::mutex setup_mutex;
-  std::unique_lock<std::mutex> setup_lock(setup_mutex);
+namespace {
 
-  // Scene, model, vehicle at its spawn pose hovering.
-  const scenes::SceneSpec spec = SpecFor(config);
-  const scenes::SceneBundle bundle = scenes::Generate(spec, config.seed);
-  const scenes::SceneInfo& info = bundle.info;
-  result.scene = info.type;
+// MuJoCo 2.2.2's XML compiler and GL loader (mjr_makeContext) keep global state, and parallel
+// episodes (`-j N`) crashed in them: an episode's setup and its teardown take turns.
+std::mutex& SetupMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+sim::LoadOptions LoadOptionsFor(const EpisodeConfig& c) {
   sim::LoadOptions load;
-  load.physics_hz = config.physics_hz;
-  const sim::WorldModel model = scenes::Compile(bundle, load);
-  result.attachment_violations = FindFruitAttachments(model, info);
-  const sim::Vehicle vehicle = sim::Vehicle::Find(model);
-  const controller::VehicleParams params = VehicleParamsFromSim(model, vehicle);
-  const controller::ControllerConfig controller_config =
-      ControllerConfigForScene(info, spec, config);  // checks the spawn index
-  sim::WorldState state(model);
-  const scenes::SpawnPose& spawn = info.spawn[config.spawn];
-  scenes::SetVehiclePose(model, &state, spawn.position + config.start_offset,
-                         spawn.yaw + config.start_yaw_offset, 0);
-  SetHoverStart(vehicle, params, &state);
-  mj_forward(state.mj_model(), state.mj_data());  // sensors for the first observation
+  load.physics_hz = c.physics_hz;
+  return load;
+}
 
-  // The controller flies with the camera mount its calibration gave it, not the true one.
+sim::RendererOptions RendererOptionsFor(const EpisodeConfig& c) {
+  sim::RendererOptions options;
+  options.backend = c.backend;
+  options.width = c.width;
+  options.height = c.height;
+  return options;
+}
+
+scenes::LabelOptions EpisodeLabelOptions() {
+  scenes::LabelOptions options;
+  options.keep_pixels = false;
+  return options;
+}
+
+// The controller flies with the camera mount its calibration gave it, not the true one.
+controller::VehicleParams BelievedParams(const controller::VehicleParams& params,
+                                         const EpisodeConfig& c) {
   controller::VehicleParams believed = params;
-  believed.T_body_camera = DrawCameraBelief(config.calibration, Eigen::Matrix3d::Identity(),
-                                            params.T_body_camera, config.seed)
-                               .T_body_camera;
-  controller::Controller controller(believed, controller_config, StaticObstaclesFromScene(info));
-  RotorModel rotors(config.rotors, config.seed);
-  controller::OdometryErrorModel odometry(
-      config.odometry, static_cast<unsigned>(scenes::DeriveSeed(config.seed, "odometry")));
+  believed.T_body_camera =
+      DrawCameraBelief(c.calibration, Eigen::Matrix3d::Identity(), params.T_body_camera, c.seed)
+          .T_body_camera;
+  return believed;
+}
 
-  std::unique_ptr<detector::Detector> detector = detector::MakeDetector(config.detector);
-  auto* oracle = dynamic_cast<detector::OracleDetector*>(detector.get());
-  result.detector = detector->name();
-  result.detector_uses_ground_truth = detector->uses_ground_truth();
-  WindProcess wind(config.wind, config.seed);
-  ImuErrorModel imu(config.imu, scenes::DeriveSeed(config.seed, "imu_errors"));
-  DetectionLatency<DetectedFrame> delivery(config.detection_latency,
-                                           scenes::DeriveSeed(config.seed, "detection_latency"));
-  DetectedFrame delivered;  // what the controller got last (obs.camera points into it)
-  std::optional<Eigen::Matrix3d> believed_K;  // the calibration's intrinsics
+}  // namespace
 
-  sim::RendererOptions render_options;
-  render_options.backend = config.backend;
-  render_options.width = config.width;
-  render_options.height = config.height;
-  auto renderer = std::make_unique<sim::Renderer>(model, render_options);
-  // The renderer goes under the setup lock too, however the episode ends.
-  struct Teardown {
-    std::unique_ptr<sim::Renderer>* renderer;
-    std::unique_lock<std::mutex>* lock;
-    ~Teardown() {
-      if (!lock->owns_lock()) lock->lock();
-      renderer->reset();
-    }
-  } teardown{&renderer, &setup_lock};
-  scenes::LabelOptions label_options;
-  label_options.keep_pixels = false;
-  const scenes::Labeler labeler(model, info, label_options);
-  EpisodeJudge judge(model, info);
+// Everything one episode owns, built in this order under the setup lock, and the loop's state.
+struct Episode::Impl {
+  Impl(const EpisodeConfig& c, const EpisodeCallbacks* cb);
 
-  EpisodeLog log(config.out_dir, config.log_frames);
+  // The stages of one tick, in order (Step).
+  controller::Observation Sense(double t);
+  void TakeFrame(double t);  // render, label, camera effects, detect, record
+  void Control(double t, controller::Observation* obs);
+  void Physics(double t);
+  void Judge();  // the truth checks, finished attempts, snapshots, progress and the end
+
+  bool FrameDue(double t) const { return t >= result.frames / config.camera_hz - 1e-9; }
+
+  const EpisodeConfig config;
+  const EpisodeCallbacks* const callbacks;
+  const scenes::SceneSpec spec;
+  const scenes::SceneBundle bundle;
+  const scenes::SceneInfo& info;
+  const sim::WorldModel model;
+  const sim::Vehicle vehicle;
+  const controller::VehicleParams params;
+  const controller::VehicleParams believed;
+  sim::WorldState state;
+  controller::Controller controller;
+  RotorModel rotors;
+  controller::OdometryErrorModel odometry;
+  const std::unique_ptr<detector::Detector> detector;
+  detector::OracleDetector* const oracle;  // `detector`, when it is the oracle
+  WindProcess wind;
+  ImuErrorModel imu;
+  DetectionLatency<DetectedFrame> delivery;
+  const std::unique_ptr<sim::Renderer> renderer;
+  const scenes::Labeler labeler;
+  EpisodeJudge judge;
+  EpisodeLog log;
   std::unique_ptr<EpisodeVideo> video;
   ChaseCamera chase_camera;
-  if (config.video) {
-    video = std::make_unique<EpisodeVideo>(
-        (std::filesystem::path(config.out_dir) / "episode.mp4").string(), config.width,
-        config.height, config.camera_hz);
-    std::filesystem::create_directories(std::filesystem::path(config.out_dir) / "snapshots");
-  }
   std::unique_ptr<FrameSampler> sampler;
-  if (config.sample_frames > 0) sampler = std::make_unique<FrameSampler>(config.sample_frames);
-  result.setup_time = Since(setup_start);
-  setup_lock.unlock();
 
-  // The loop: control every physics tick, a camera frame every 1/camera_hz s (at the first tick
-  // at or after it), physics, then the truth checks.
-  const Clock::time_point loop_start = Clock::now();
-  const double dt = model.timestep();
+  // The loop's state.
+  EpisodeResult result;
+  const double dt;
+  long step = 0;  // physics steps taken
   sim::Frame frame, chase;
   scenes::GroundTruth truth;
   std::vector<detector::Detection> detections;
-  std::vector<controller::Detection> frame_detections;
-  double latency_sum = 0;
-  double settle_until = -1;
-  long step = 0;
-  double next_progress = 0;
+  DetectedFrame delivered;                    // what the controller got last (obs.camera points in)
+  std::optional<Eigen::Matrix3d> believed_K;  // the calibration's intrinsics
+  double latency_sum = 0;                     // ms
+  std::optional<double> settle_until;         // s, sim time the episode ends once finished
+  double next_progress = 0;                   // s, sim time of the next progress report
   controller::MissionPhase last_phase = controller::MissionPhase::kIdle;
-  StageTimes& st = result.stages;
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
+  bool ended = false;
   struct {
     double time;
-    Eigen::Vector3d position;                                   // m, the vehicle body origin
-  } healthy{state.time(), ReadTruth(vehicle, state).position};  // the last healthy step's
+    Eigen::Vector3d position;             // m, the vehicle body origin
+  } healthy{0, Eigen::Vector3d::Zero()};  // the last healthy step's
+};
 
-  while (true) {
-    const double t = step * dt;
-    controller::Observation obs;
-    {
-      StageTimer timer(&st.control);
-      obs.time = t;
-      const controller::RigidState truth_now = ReadTruth(vehicle, state);
-      healthy = {state.time(), truth_now.position};  // the loop breaks on a fault before here
-      obs.odometry = odometry.Apply(t, truth_now);
-      obs.imu = MeasureImu(&imu, t, ReadImu(vehicle, state), dt);
-      obs.arm_angles = ReadArm(vehicle, state);
-      obs.gripper = ReadGripper(vehicle, state);
-    }
-    if (t >= result.frames / config.camera_hz - 1e-9) {
-      const bool evaluate =
-          config.ground_truth_every > 0 && result.frames % config.ground_truth_every == 0;
-      const bool label = evaluate || oracle != nullptr;
-      {
-        StageTimer timer(&st.render);
-        renderer->Render(state, sim::CameraSpec::Named("onboard"),
-                         sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
-      }
-      if (label) {
-        StageTimer timer(&st.label);
-        truth = labeler.Label(frame, state);
-      }
-      {
-        StageTimer timer(&st.effects);
-        frame.depth = ApplyStereoDepth(
-            frame.depth, frame.rgb, frame.width(), frame.height(), frame.intrinsics.fx,
-            config.depth,
-            scenes::DeriveSeed(config.seed, "stereo_depth", static_cast<uint64_t>(result.frames)));
-        PerturbFrame(
-            config.sensor, OnboardCameraMotion(vehicle, state, frame, 1.0 / config.camera_hz),
-            scenes::DeriveSeed(config.seed, "sensor_noise", static_cast<uint64_t>(result.frames)),
-            &frame);
-      }
-      if (callbacks && callbacks->frame) callbacks->frame(frame);
-      // A frame the detector is still too busy for is dropped: no boxes, no AP, no log line.
-      const bool detect = delivery.Accepts(t);
-      if (detect) {
-        StageTimer timer(&st.detect);
-        if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
-        detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
-        frame_detections = ToController(detections);
-        // Drawn once, at the first frame (when the true K is known). Same seed, same draws: the
-        // believed mount above and these believed intrinsics are one calibration.
-        if (!believed_K)
-          believed_K = DrawCameraBelief(config.calibration, frame.intrinsics.K(),
-                                        params.T_body_camera, config.seed)
-                           .K;
-        const Eigen::Matrix3d& K = *believed_K;
-        DetectedFrame taken;
-        taken.depth = frame.depth;
-        taken.K = K;
-        taken.detections = frame_detections;
-        taken.index = result.frames;
-        taken.boxes = detections;
-        if (label) taken.truth = truth;
-        taken.latency_ms = detector->last_latency_ms();
-        taken.phase = controller::MissionPhaseName(controller.mission().phase());
-        delivery.Push(t, std::move(taken));
-      }
-      if (detect && evaluate)
-        result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
-      if (detect) {
-        latency_sum += detector->last_latency_ms();
-        result.detector_latency_max_ms =
-            std::max(result.detector_latency_max_ms, detector->last_latency_ms());
-      }
-      if (sampler) {
-        StageTimer timer(&st.video);
-        sampler->Offer(result.frames, t, frame, detections, label ? &truth : nullptr);
-      }
-      if (video) {
-        StageTimer timer(&st.video);
-        const controller::RigidState body = ReadTruth(vehicle, state);
-        const Eigen::Vector3d x = body.orientation * Eigen::Vector3d::UnitX();
-        renderer->Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())),
-                         sim::kRgb, &chase);
-        std::ostringstream caption;
-        caption.setf(std::ios::fixed);
-        caption.precision(2);
-        caption << result.scene << " seed " << config.seed << "  t " << t << " s  "
-                << controller::MissionPhaseName(controller.mission().phase()) << "  attempts "
-                << controller.mission().attempts().size() << "  " << result.detector;
-        video->Add(chase, frame, detections, label ? &truth : nullptr, caption.str());
-      }
-      ++result.frames;
-    }
-    // Detections that reached the controller by now, with the depth and capture time of their
-    // frame (the controller places them with its pose at capture).
-    double capture_time = 0;
-    const bool arrived = delivery.Pop(t, &capture_time, &delivered);
-    if (arrived) {
-      obs.camera.time = capture_time;
-      obs.camera.width = frame.width();
-      obs.camera.height = frame.height();
-      obs.camera.depth = delivered.depth.data();
-      obs.camera.K = delivered.K;
-      obs.camera.T_body_camera = believed.T_body_camera;
-      obs.detections = delivered.detections;
-    }
-    {
-      StageTimer timer(&st.control);
-      controller::Command command = controller.Update(obs);
-      command.rotor_thrust = rotors.Deliver(command.rotor_thrust, dt);
-      ApplyCommand(vehicle, command, &state);
-    }
-    if (arrived) {
-      StageTimer timer(&st.log);
-      log.Frame(delivered.index, capture_time, t, delivered.boxes,
-                delivered.truth ? &*delivered.truth : nullptr, delivered.latency_ms,
-                delivered.phase, &controller.last_boxes());
-    }
-    {
-      StageTimer timer(&st.physics);
-      const std::array<double, 3> force = wind.Force(t);
-      mjtNum* applied = state.mj_data()->xfrc_applied + 6 * vehicle.root_body;
-      for (int i = 0; i < 3; ++i) applied[i] = force[i];
-      sim::Step(model, &state);
-    }
-    if (callbacks && callbacks->step)
-      callbacks->step({state.time(), controller.mission().attempt_open(), &state});
-    ++step;
-    if (state.health().Diverged()) {
-      end = EpisodeEnd::kDiverged;
-      break;
-    }
-    {
-      StageTimer timer(&st.judge);
-      judge.AfterStep(state);
-    }
+Episode::Impl::Impl(const EpisodeConfig& c, const EpisodeCallbacks* cb)
+    : config(c),
+      callbacks(cb),
+      spec(SpecFor(c)),
+      bundle(scenes::Generate(spec, c.seed)),
+      info(bundle.info),
+      model(scenes::Compile(bundle, LoadOptionsFor(c))),
+      vehicle(sim::Vehicle::Find(model)),
+      params(VehicleParamsFromSim(model, vehicle)),
+      believed(BelievedParams(params, c)),
+      state(model),
+      controller(believed, ControllerConfigForScene(info, spec, c),  // checks the spawn index
+                 StaticObstaclesFromScene(info)),
+      rotors(c.rotors, c.seed),
+      odometry(c.odometry, static_cast<unsigned>(scenes::DeriveSeed(c.seed, "odometry"))),
+      detector(detector::MakeDetector(c.detector)),
+      oracle(dynamic_cast<detector::OracleDetector*>(detector.get())),
+      wind(c.wind, c.seed),
+      imu(c.imu, scenes::DeriveSeed(c.seed, "imu_errors")),
+      delivery(c.detection_latency, scenes::DeriveSeed(c.seed, "detection_latency")),
+      renderer(std::make_unique<sim::Renderer>(model, RendererOptionsFor(c))),
+      labeler(model, info, EpisodeLabelOptions()),
+      judge(model, info),
+      log(c.out_dir, c.log_frames),
+      dt(model.timestep()) {
+  result.seed = c.seed;
+  result.scene = info.type;
+  result.attachment_violations = FindFruitAttachments(model, info);
+  result.detector = detector->name();
+  result.detector_uses_ground_truth = detector->uses_ground_truth();
+  // The vehicle at its spawn pose, hovering; sensors for the first observation.
+  const scenes::SpawnPose& spawn = info.spawn[c.spawn];
+  scenes::SetVehiclePose(model, &state, spawn.position + c.start_offset,
+                         spawn.yaw + c.start_yaw_offset, 0);
+  SetHoverStart(vehicle, params, &state);
+  sim::Forward(&state);
+  healthy = {state.time(), ReadTruth(vehicle, state).position};
+  if (c.video) {
+    video =
+        std::make_unique<EpisodeVideo>((std::filesystem::path(c.out_dir) / "episode.mp4").string(),
+                                       c.width, c.height, c.camera_hz);
+    std::filesystem::create_directories(std::filesystem::path(c.out_dir) / "snapshots");
+  }
+  if (c.sample_frames > 0) sampler = std::make_unique<FrameSampler>(c.sample_frames);
+}
 
-    // Attempts the mission finished this tick (only the first `targets` count).
-    const controller::Mission& mission = controller.mission();
-    while (judge.num_attempts() < std::min<int>(config.targets, mission.attempts().size())) {
-      const AttemptRecord& a = judge.AddAttempt(mission.attempts()[judge.num_attempts()]);
-      if (callbacks && callbacks->attempt) callbacks->attempt(a);
-    }
-    if (video && mission.phase() != last_phase) {
-      last_phase = mission.phase();
-      if (last_phase == controller::MissionPhase::kGrasp ||
-          last_phase == controller::MissionPhase::kPull ||
-          last_phase == controller::MissionPhase::kDrop) {
-        StageTimer timer(&st.video);
-        char name[64];
-        std::snprintf(name, sizeof(name), "t%07.2f_%s.png", state.time(),
-                      controller::MissionPhaseName(last_phase));
-        video->SaveLastFrame((std::filesystem::path(config.out_dir) / "snapshots" / name).string());
-      }
-    }
-    if (callbacks && callbacks->progress && state.time() >= next_progress) {
-      next_progress += 1.0;
-      EpisodeProgress p;
-      p.sim_time = state.time();
-      p.wall_time = Since(loop_start);
-      p.frames = result.frames;
-      p.attempts = judge.num_attempts();
-      for (const controller::Attempt& a : mission.attempts()) {
-        p.successes_so_far += a.outcome == controller::Outcome::kSuccess;
-      }
-      p.phase = controller::MissionPhaseName(mission.phase());
-      callbacks->progress(p);
-    }
+// Odometry, IMU, arm and gripper, every tick.
+controller::Observation Episode::Impl::Sense(double t) {
+  StageTimer timer(&result.stages.control);
+  controller::Observation obs;
+  obs.time = t;
+  const controller::RigidState truth_now = ReadTruth(vehicle, state);
+  healthy = {state.time(), truth_now.position};  // Step ends on a fault before the next Sense
+  obs.odometry = odometry.Apply(t, truth_now);
+  obs.imu = MeasureImu(&imu, t, ReadImu(vehicle, state), dt);
+  obs.arm_angles = ReadArm(vehicle, state);
+  obs.gripper = ReadGripper(vehicle, state);
+  return obs;
+}
 
-    // The end: settle after the last attempt (or the mission's end), or the time limit.
-    const bool finished = judge.num_attempts() >= config.targets ||
-                          mission.phase() == controller::MissionPhase::kDone;
-    if (finished && settle_until < 0) {
-      settle_until = state.time() + config.settle_time;
-      end = judge.num_attempts() >= config.targets ? EpisodeEnd::kTargetsDone
-                                                   : EpisodeEnd::kMissionDone;
+// A camera frame: rendered, labelled where ground truth is needed, through the camera's effects,
+// then to the detector unless it is still busy, and into the records.
+void Episode::Impl::TakeFrame(double t) {
+  StageTimes& st = result.stages;
+  const bool evaluate =
+      config.ground_truth_every > 0 && result.frames % config.ground_truth_every == 0;
+  const bool label = evaluate || oracle != nullptr;
+  {
+    StageTimer timer(&st.render);
+    renderer->Render(state, sim::CameraSpec::Named("onboard"),
+                     sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
+  }
+  if (label) {
+    StageTimer timer(&st.label);
+    truth = labeler.Label(frame, state);
+  }
+  {
+    StageTimer timer(&st.effects);
+    const auto index = static_cast<uint64_t>(result.frames);
+    frame.depth =
+        ApplyStereoDepth(frame.depth, frame.rgb, frame.width(), frame.height(), frame.intrinsics.fx,
+                         config.depth, scenes::DeriveSeed(config.seed, "stereo_depth", index));
+    PerturbFrame(config.sensor, OnboardCameraMotion(vehicle, state, frame, 1.0 / config.camera_hz),
+                 scenes::DeriveSeed(config.seed, "sensor_noise", index), &frame);
+  }
+  if (callbacks && callbacks->frame) callbacks->frame(frame);
+  // A frame the detector is still too busy for is dropped: no boxes, no AP, no log line.
+  const bool detect = delivery.Accepts(t);
+  if (detect) {
+    {
+      StageTimer timer(&st.detect);
+      if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
+      detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
     }
-    if (settle_until >= 0 && state.time() >= settle_until - 1e-9) break;
-    if (state.time() >= config.time_limit - 1e-9) {
-      if (settle_until < 0) end = EpisodeEnd::kTimeLimit;
-      break;
+    // Drawn once, at the first frame (when the true K is known). Same seed, same draws: the
+    // believed mount and these believed intrinsics are one calibration.
+    if (!believed_K)
+      believed_K = DrawCameraBelief(config.calibration, frame.intrinsics.K(), params.T_body_camera,
+                                    config.seed)
+                       .K;
+    DetectedFrame taken;
+    taken.depth = frame.depth;
+    taken.K = *believed_K;
+    taken.detections = ToController(detections);
+    taken.index = result.frames;
+    taken.boxes = detections;
+    if (label) taken.truth = truth;
+    taken.latency_ms = detector->last_latency_ms();
+    taken.phase = controller::MissionPhaseName(controller.mission().phase());
+    delivery.Push(t, std::move(taken));
+    if (evaluate)
+      result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
+    latency_sum += detector->last_latency_ms();
+    result.detector_latency_max_ms =
+        std::max(result.detector_latency_max_ms, detector->last_latency_ms());
+  }
+  if (sampler) {
+    StageTimer timer(&st.video);
+    sampler->Offer(result.frames, t, frame, detections, label ? &truth : nullptr);
+  }
+  if (video) {
+    StageTimer timer(&st.video);
+    const controller::RigidState body = ReadTruth(vehicle, state);
+    const Eigen::Vector3d x = body.orientation * Eigen::Vector3d::UnitX();
+    renderer->Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())), sim::kRgb,
+                     &chase);
+    std::ostringstream caption;
+    caption.setf(std::ios::fixed);
+    caption.precision(2);
+    caption << result.scene << " seed " << config.seed << "  t " << t << " s  "
+            << controller::MissionPhaseName(controller.mission().phase()) << "  attempts "
+            << controller.mission().attempts().size() << "  " << result.detector;
+    video->Add(chase, frame, detections, label ? &truth : nullptr, caption.str());
+  }
+  ++result.frames;
+}
+
+// Detections that reached the controller by now, with the depth and capture time of their frame
+// (the controller places them with its pose at capture); then the command to the actuators.
+void Episode::Impl::Control(double t, controller::Observation* obs) {
+  double capture_time = 0;
+  const bool arrived = delivery.Pop(t, &capture_time, &delivered);
+  if (arrived) {
+    obs->camera.time = capture_time;
+    obs->camera.width = frame.width();
+    obs->camera.height = frame.height();
+    obs->camera.depth = delivered.depth.data();
+    obs->camera.K = delivered.K;
+    obs->camera.T_body_camera = believed.T_body_camera;
+    obs->detections = delivered.detections;
+  }
+  {
+    StageTimer timer(&result.stages.control);
+    controller::Command command = controller.Update(*obs);
+    command.rotor_thrust = rotors.Deliver(command.rotor_thrust, dt);
+    ApplyCommand(vehicle, command, &state);
+  }
+  if (arrived) {
+    StageTimer timer(&result.stages.log);
+    log.Frame(delivered.index, capture_time, t, delivered.boxes,
+              delivered.truth ? &*delivered.truth : nullptr, delivered.latency_ms, delivered.phase,
+              &controller.last_boxes());
+  }
+}
+
+// Wind on the airframe, one physics step.
+void Episode::Impl::Physics(double t) {
+  StageTimer timer(&result.stages.physics);
+  const std::array<double, 3> force = wind.Force(t);
+  sim::SetBodyForce(&state, vehicle.root_body, Eigen::Vector3d(force[0], force[1], force[2]));
+  sim::Step(model, &state);
+}
+
+void Episode::Impl::Judge() {
+  {
+    StageTimer timer(&result.stages.judge);
+    judge.AfterStep(state);
+  }
+  // Attempts the mission finished this tick (only the first `targets` count).
+  const controller::Mission& mission = controller.mission();
+  while (judge.num_attempts() < std::min<int>(config.targets, mission.attempts().size())) {
+    const AttemptRecord& a = judge.AddAttempt(mission.attempts()[judge.num_attempts()]);
+    if (callbacks && callbacks->attempt) callbacks->attempt(a);
+  }
+  if (video && mission.phase() != last_phase) {
+    last_phase = mission.phase();
+    if (last_phase == controller::MissionPhase::kGrasp ||
+        last_phase == controller::MissionPhase::kPull ||
+        last_phase == controller::MissionPhase::kDrop) {
+      StageTimer timer(&result.stages.video);
+      char name[64];
+      std::snprintf(name, sizeof(name), "t%07.2f_%s.png", state.time(),
+                    controller::MissionPhaseName(last_phase));
+      video->SaveLastFrame((std::filesystem::path(config.out_dir) / "snapshots" / name).string());
     }
   }
+  if (callbacks && callbacks->progress && state.time() >= next_progress) {
+    next_progress += 1.0;
+    EpisodeProgress p;
+    p.sim_time = state.time();
+    p.wall_time = result.wall_time;
+    p.frames = result.frames;
+    p.attempts = judge.num_attempts();
+    for (const controller::Attempt& a : mission.attempts()) {
+      p.successes_so_far += a.outcome == controller::Outcome::kSuccess;
+    }
+    p.phase = controller::MissionPhaseName(mission.phase());
+    callbacks->progress(p);
+  }
 
+  // The end: settle after the last attempt (or the mission's end), or the time limit.
+  const bool finished =
+      judge.num_attempts() >= config.targets || mission.phase() == controller::MissionPhase::kDone;
+  if (finished && !settle_until) {
+    settle_until = state.time() + config.settle_time;
+    end = judge.num_attempts() >= config.targets ? EpisodeEnd::kTargetsDone
+                                                 : EpisodeEnd::kMissionDone;
+  }
+  if (settle_until && state.time() >= *settle_until - 1e-9) ended = true;
+  if (state.time() >= config.time_limit - 1e-9) {
+    if (!settle_until) end = EpisodeEnd::kTimeLimit;
+    ended = true;
+  }
+}
+
+Episode::Episode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks) {
+  const Clock::time_point setup_start = Clock::now();
+  Validate(config);
+  std::lock_guard<std::mutex> lock(SetupMutex());
+  impl_ = std::make_unique<Impl>(config, callbacks);
+  impl_->result.setup_time = Since(setup_start);
+}
+
+Episode::~Episode() {
+  std::lock_guard<std::mutex> lock(SetupMutex());  // the renderer's teardown, and the model's
+  impl_.reset();
+}
+
+bool Episode::Step() {
+  Impl& e = *impl_;
+  if (e.ended) return false;
+  const Clock::time_point start = Clock::now();
+  const double t = e.step * e.dt;
+  controller::Observation obs = e.Sense(t);
+  if (e.FrameDue(t)) e.TakeFrame(t);
+  e.Control(t, &obs);
+  e.Physics(t);
+  if (e.callbacks && e.callbacks->step)
+    e.callbacks->step({e.state.time(), e.controller.mission().attempt_open(), &e.state});
+  ++e.step;
+  if (e.state.health().Diverged()) {
+    e.end = EpisodeEnd::kDiverged;
+    e.ended = true;
+  } else {
+    e.Judge();
+  }
+  e.result.wall_time += Since(start);
+  return !e.ended;
+}
+
+EpisodeResult Episode::Finish() {
+  Impl& e = *impl_;
+  EpisodeResult& result = e.result;
+  const controller::Mission& mission = e.controller.mission();
   // An attempt still under way at the time limit counts, as a timeout; one under way when the
   // simulation faulted is a sim_fault, never judged on the state MuJoCo reset.
-  const controller::Mission& mission = controller.mission();
-  const bool faulted = end == EpisodeEnd::kDiverged;
-  if ((end == EpisodeEnd::kTimeLimit || faulted) && mission.attempt_open() &&
-      judge.num_attempts() < config.targets) {
+  const bool faulted = e.end == EpisodeEnd::kDiverged;
+  if ((e.end == EpisodeEnd::kTimeLimit || faulted) && mission.attempt_open() &&
+      e.judge.num_attempts() < e.config.targets) {
     controller::Attempt open;
     open.track_id = mission.target_id();
     open.target = mission.target();
     open.start_time = mission.attempt_start();
-    open.end_time = faulted ? healthy.time : state.time();
+    open.end_time = faulted ? e.healthy.time : e.state.time();
     open.outcome = faulted ? controller::Outcome::kSimFault : controller::Outcome::kTimeout;
-    judge.AddAttempt(open);
+    e.judge.AddAttempt(open);
   }
-  result.attempts = judge.Judge(state, !faulted);
+  result.attempts = e.judge.Judge(e.state, !faulted);
   result.skipped_unreachable = static_cast<int>(mission.skipped().size());
-  for (const controller::Attempt& a : mission.retried()) {
-    ++result.retried_outcomes[controller::OutcomeName(a.outcome)];
-  }
-  result.end = end;
-  result.health = state.health();
+  for (const controller::Attempt& a : mission.retried()) ++result.retried_outcomes[a.outcome];
+  result.end = e.end;
+  result.health = e.state.health();
   // After a fault MuJoCo has reset the state: the episode ends where it was last healthy.
-  if (!faulted) healthy = {state.time(), ReadTruth(vehicle, state).position};
-  result.sim_time = healthy.time;
-  result.final_position = healthy.position;
-  result.physics_steps = step;
-  result.wall_time = Since(loop_start);
-  result.frames_dropped = static_cast<int>(delivery.dropped());
+  if (!faulted) e.healthy = {e.state.time(), ReadTruth(e.vehicle, e.state).position};
+  result.sim_time = e.healthy.time;
+  result.final_position = e.healthy.position;
+  result.physics_steps = e.step;
+  result.frames_dropped = static_cast<int>(e.delivery.dropped());
   const int detected = result.frames - result.frames_dropped;
-  result.detector_latency_ms = detected > 0 ? latency_sum / detected : 0;
-  result.detection_delay_ms = 1000 * delivery.mean_latency();
+  result.detector_latency_ms = detected > 0 ? e.latency_sum / detected : 0;
+  result.detection_delay_ms = 1000 * e.delivery.mean_latency();
   for (const AttemptRecord& a : result.attempts) {
     result.successes += a.success;
     result.picked += a.picked;
-    ++result.outcome_counts[controller::OutcomeName(a.outcome)];
+    ++result.outcome_counts[a.outcome];
   }
-  if (sampler) {
+  StageTimes& st = result.stages;
+  if (e.sampler) {
     StageTimer timer(&st.video);
-    sampler->Write(config.out_dir);
+    e.sampler->Write(e.config.out_dir);
   }
-  if (video) {
+  if (e.video) {
     StageTimer timer(&st.video);
-    video->Finish();
+    e.video->Finish();
   }
   {
     StageTimer timer(&st.log);
-    for (const AttemptRecord& a : result.attempts) log.Attempt(a);
-    log.Summary(result, config);
+    for (const AttemptRecord& a : result.attempts) e.log.Attempt(a);
+    e.log.Summary(result, e.config);
   }
   return result;
+}
+
+EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks) {
+  Episode episode(config, callbacks);
+  while (episode.Step()) {
+  }
+  return episode.Finish();
+}
+
+std::vector<EpisodeResult> RunEpisodesInterleaved(const std::vector<EpisodeConfig>& configs) {
+  std::vector<std::unique_ptr<Episode>> episodes;
+  for (const EpisodeConfig& c : configs) episodes.push_back(std::make_unique<Episode>(c));
+  for (bool any = true; any;) {
+    any = false;
+    for (auto& e : episodes) any = e->Step() || any;
+  }
+  std::vector<EpisodeResult> results;
+  for (auto& e : episodes) results.push_back(e->Finish());
+  return results;
 }
 
 }  // namespace ffd::eval

@@ -7,9 +7,10 @@
 // Attempts are judged from sim truth at the end. Same config and seed: the same attempts.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
-#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -155,6 +156,13 @@ struct StageTimes {
 enum class EpisodeEnd { kTargetsDone, kMissionDone, kTimeLimit, kDiverged };
 const char* EpisodeEndName(EpisodeEnd end);
 
+// Attempts counted by the mission's outcome; names appear only in files (OutcomeCountsToJson).
+struct OutcomeCounts {
+  std::array<int, controller::kNumOutcomes> n{};
+  int& operator[](controller::Outcome o) { return n[static_cast<int>(o)]; }
+  int operator[](controller::Outcome o) const { return n[static_cast<int>(o)]; }
+};
+
 struct EpisodeResult {
   std::string scene;  // type name
   std::uint64_t seed = 0;
@@ -163,10 +171,10 @@ struct EpisodeResult {
   std::vector<AttemptRecord> attempts;
   int successes = 0;  // judged from truth
   int picked = 0;
-  std::map<std::string, int> outcome_counts;  // mission outcome name -> attempts
+  OutcomeCounts outcome_counts;  // attempts by the mission's outcome
   // Fruit the mission passed over before committing (no corridor): not attempts.
   int skipped_unreachable = 0;
-  std::map<std::string, int> retried_outcomes;  // failures retried within an attempt
+  OutcomeCounts retried_outcomes;  // failures retried within an attempt, by outcome
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
   sim::SimHealth health;
   // Attachment violations found in the model (must be empty: fruit held by contact only).
@@ -219,9 +227,36 @@ struct EpisodeCallbacks {
 // calibration and rotors (the camera look and odometry have their own switches).
 void SetIdealSensing(EpisodeConfig* config);
 
-// Runs one episode. Throws std::invalid_argument / scenes::SpecError / sim::ModelError for bad
-// configuration (naming the field and value); simulator anomalies end the episode with
-// EpisodeEnd::kDiverged instead.
+// One episode as a stepper, so that one driver can step many (STYLE.md rule 2):
+//   Episode e(config);  while (e.Step()) {}  EpisodeResult r = e.Finish();
+// The constructor builds the scene, vehicle, controller, detector and renderer, and throws
+// std::invalid_argument / scenes::SpecError / sim::ModelError for bad configuration (naming the
+// field and value). Each Step() is one physics tick through the stages: sense; when a camera frame
+// is due, render, label, camera effects, detect and record; control; physics; judge. It returns
+// false once the episode has ended (targets done and settled, the mission done, the time limit,
+// or a simulator anomaly: EpisodeEnd::kDiverged, never an exception). Finish() judges the
+// attempts from sim truth and writes the logs; call it once, after the last Step(). Episodes share
+// nothing but MuJoCo's setup lock, so any number may be stepped side by side.
+class Episode {
+ public:
+  explicit Episode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks = nullptr);
+  ~Episode();
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
+  bool Step();
+  EpisodeResult Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One episode to its end: Episode's loop.
 EpisodeResult RunEpisode(const EpisodeConfig& config, const EpisodeCallbacks* callbacks = nullptr);
+
+// The episodes of `configs` stepped side by side on this thread, one tick of each in turn, as a
+// batched driver steps them; their results, in order, are those RunEpisode gives each alone.
+std::vector<EpisodeResult> RunEpisodesInterleaved(const std::vector<EpisodeConfig>& configs);
 
 }  // namespace ffd::eval

@@ -22,6 +22,15 @@ nlohmann::json Rounded(double x, double scale = 1000) { return std::round(x * sc
 
 }  // namespace
 
+nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts) {
+  nlohmann::json j = nlohmann::json::object();  // names sorted, as the map before wrote them
+  for (int o = 0; o < controller::kNumOutcomes; ++o) {
+    const auto outcome = static_cast<controller::Outcome>(o);
+    if (counts[outcome] > 0) j[controller::OutcomeName(outcome)] = counts[outcome];
+  }
+  return j;
+}
+
 nlohmann::json AttemptToJson(const AttemptRecord& a) {
   return {
       {"index", a.index},
@@ -66,9 +75,9 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
           {"num_attempts", r.attempts.size()},
           {"successes", r.successes},
           {"picked", r.picked},
-          {"outcome_counts", r.outcome_counts},
+          {"outcome_counts", OutcomeCountsToJson(r.outcome_counts)},
           {"skipped_unreachable", r.skipped_unreachable},
-          {"retried_outcomes", r.retried_outcomes},
+          {"retried_outcomes", OutcomeCountsToJson(r.retried_outcomes)},
           {"attachment_violations", r.attachment_violations},
           {"health",
            {{"unstable_steps", r.health.unstable_steps},

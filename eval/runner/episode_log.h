@@ -17,6 +17,8 @@
 
 namespace ffd::eval {
 
+// {"name": count} of the outcomes counted at least once.
+nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts);
 nlohmann::json AttemptToJson(const AttemptRecord& attempt);
 // The summary: config essentials, counts, stage times and real-time factors, health.
 nlohmann::json EpisodeResultToJson(const EpisodeResult& result, const EpisodeConfig& config);

@@ -1,10 +1,7 @@
 #include "eval/runner/episode_setup.h"
 
-#include <mujoco/mujoco.h>
-
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 namespace ffd::eval {
@@ -151,41 +148,11 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
 
 std::vector<std::string> FindFruitAttachments(const sim::WorldModel& model,
                                               const scenes::SceneInfo& info) {
-  const mjModel* m = model.mj();
-  std::vector<std::string> out;
-  auto name = [&](int type, int id) {
-    const char* n = mj_id2name(m, type, id);
-    return std::string(n ? n : "#" + std::to_string(id));
-  };
-  if (m->nmocap > 0) out.push_back("model has " + std::to_string(m->nmocap) + " mocap bodies");
-  std::map<int, const scenes::FruitInfo*> fruit_of_body;
+  std::vector<sim::ContactOnlyBody> fruit;
   for (const scenes::FruitInfo& f : info.fruit) {
-    if (f.body.empty()) continue;
-    const int b = mj_name2id(m, mjOBJ_BODY, f.body.c_str());
-    if (b < 0) continue;
-    fruit_of_body[b] = &f;
-    if (m->body_parentid[b] != 0) {
-      out.push_back("fruit body '" + f.body + "' is a child of '" +
-                    name(mjOBJ_BODY, m->body_parentid[b]) + "', not of the world");
-    }
-    if (m->body_mocapid[b] >= 0) out.push_back("fruit body '" + f.body + "' is a mocap body");
+    if (!f.body.empty()) fruit.push_back({f.body, f.stem_weld});
   }
-  for (int e = 0; e < m->neq; ++e) {
-    const bool bodies = m->eq_type[e] == mjEQ_WELD || m->eq_type[e] == mjEQ_CONNECT;
-    if (!bodies) continue;
-    for (const int obj : {m->eq_obj1id[e], m->eq_obj2id[e]}) {
-      const auto it = fruit_of_body.find(obj);
-      if (it == fruit_of_body.end()) continue;
-      const scenes::FruitInfo& f = *it->second;
-      const int other = obj == m->eq_obj1id[e] ? m->eq_obj2id[e] : m->eq_obj1id[e];
-      const std::string eq = name(mjOBJ_EQUALITY, e);
-      if (eq != f.stem_weld || other != 0 || m->eq_type[e] != mjEQ_WELD) {
-        out.push_back("equality '" + eq + "' binds fruit '" + f.body + "' to '" +
-                      name(mjOBJ_BODY, other) + "' (only its stem weld to the world may)");
-      }
-    }
-  }
-  return out;
+  return sim::FindAttachments(model, fruit, "fruit");
 }
 
 }  // namespace ffd::eval

@@ -35,7 +35,7 @@ struct RenderBenchArgs {
 // A generated scene places the vehicle at its first spawn pose (facing a tree or rack).
 void PrepareState(const LoadedScene& scene, sim::WorldState* state) {
   const sim::WorldModel& model = scene.model;
-  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") < 0) return;
+  if (!model.HasBody("vehicle")) return;
   const sim::Vehicle vehicle = sim::Vehicle::Find(model);
   vehicle.SetHomePose(state);
   PlaceAtFirstSpawn(scene, state);

@@ -94,7 +94,11 @@ void RunEpisodes(const EpisodeArgs& args) {
     picked += r.picked;
     sim += r.sim_time;
     wall += r.wall_time;
-    for (const auto& [name, n] : r.outcome_counts) outcomes[name] += n;
+    for (int o = 0; o < controller::kNumOutcomes; ++o) {
+      const auto outcome = static_cast<controller::Outcome>(o);
+      if (r.outcome_counts[outcome] > 0)
+        outcomes[controller::OutcomeName(outcome)] += r.outcome_counts[outcome];
+    }
   }
   if (args.seeds.size() > 1) {
     std::printf(

@@ -25,7 +25,7 @@ void RunRender(const RenderArgs& args) {
   const LoadedScene scene = LoadScene(args.scene, args.seed);
   const sim::WorldModel& model = scene.model;
   sim::WorldState state(model);
-  if (mj_name2id(model.mj(), mjOBJ_BODY, "vehicle") >= 0) {
+  if (model.HasBody("vehicle")) {
     sim::Vehicle::Find(model).SetHomePose(&state);
     PlaceAtFirstSpawn(scene, &state);
   }

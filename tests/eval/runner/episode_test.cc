@@ -120,7 +120,7 @@ TEST(EpisodeTest, AFaultMidAttemptEndsTheEpisodeWithASimFault) {
   EXPECT_NEAR(r.attempts[0].end_time, r.sim_time, 1e-9);
   EXPECT_FALSE(r.attempts[0].success);
   EXPECT_FALSE(r.attempts[0].picked);
-  EXPECT_EQ(r.outcome_counts.at("sim_fault"), 1);
+  EXPECT_EQ(r.outcome_counts[controller::Outcome::kSimFault], 1);
   std::filesystem::remove_all(c.out_dir);
 }
 
@@ -140,6 +140,25 @@ TEST(EpisodeTest, SameConfigAndSeedGiveTheSameEpisode) {
   // A different seed is a different scene and different odometry errors.
   c.seed = kPickSeed + 1;
   EXPECT_NE(RunEpisode(c).final_position, a.final_position);
+}
+
+// Two episodes stepped in turn on one thread (two renderers, two GL contexts), as a batched
+// driver steps them, give what each gives alone: they share no state.
+TEST(EpisodeTest, InterleavedEpisodesGiveWhatEachGivesAlone) {
+  std::vector<EpisodeConfig> configs = {SmallOrchardEpisode(kPickSeed),
+                                        SmallOrchardEpisode(kPickSeed + 1)};
+  configs[0].time_limit = 8;
+  configs[1].time_limit = 5;  // the shorter one ends first; the other steps on alone
+  const std::vector<EpisodeResult> together = RunEpisodesInterleaved(configs);
+  ASSERT_EQ(together.size(), 2u);
+  for (size_t i = 0; i < configs.size(); ++i) {
+    const EpisodeResult alone = RunEpisode(configs[i]);
+    EXPECT_EQ(together[i].physics_steps, alone.physics_steps) << i;
+    EXPECT_EQ(together[i].frames, alone.frames) << i;
+    EXPECT_EQ(together[i].final_position, alone.final_position) << i << ": bit-identical physics";
+    EXPECT_EQ(together[i].attempts.size(), alone.attempts.size()) << i;
+  }
+  EXPECT_NE(together[0].physics_steps, together[1].physics_steps);
 }
 
 // The onboard frames (RGB and depth) the detector got, from the frame callback.
