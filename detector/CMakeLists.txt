@@ -19,6 +19,9 @@ if(NOT PROJECT_NAME)
   target_compile_options(ffdtb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                                   -Wcast-align -Wunused -Woverloaded-virtual)
   find_package(Torch REQUIRED)
+  # The safetensors format in common/ (header-only; carried to the GPU machine in .devdeps).
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)  # ffd_train's command line (header-only, also carried)
   set(FFD_DETECTOR_STANDALONE ON)
   # Sources include "detector/..." relative to the repository root.
   get_filename_component(FFD_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR} DIRECTORY)
@@ -34,18 +37,18 @@ if(FFDTB_FUZZ)
   message(STATUS "detector: fuzz build, skipping ffd_detector (fuzz/ compiles its readers)")
   return()
 endif()
-if(FFD_DETECTOR_STANDALONE)  # the base (atomic writes, ParallelFor): standard library only
+if(FFD_DETECTOR_STANDALONE)  # the base (atomic writes, ParallelFor, safetensors), COCO AP
   add_subdirectory(${FFD_REPO_ROOT}/common ${CMAKE_BINARY_DIR}/common)
+  add_subdirectory(${FFD_REPO_ROOT}/eval/metrics ${CMAKE_BINARY_DIR}/eval_metrics)
 endif()
 
-# Torch-free pieces (config, JSON, codec, assignment) and the LibTorch pieces in few, cohesive
+# Torch-free pieces (config, codec, assignment) and the LibTorch pieces in few, cohesive
 # translation units (each LibTorch TU costs ~20 s to compile here).
 add_library(ffd_detector_core STATIC
   assignment.cc
   augment.cc
   box_codec.cc
   config.cc
-  json_lite.cc
   model.cc
   matcher.cc
   onnx_export.cc
@@ -62,11 +65,13 @@ get_target_property(FFD_TORCH_INCLUDES torch INTERFACE_INCLUDE_DIRECTORIES)
 if(FFD_TORCH_INCLUDES)
   target_include_directories(ffd_detector_core SYSTEM PUBLIC ${FFD_TORCH_INCLUDES})
 endif()
-target_link_libraries(ffd_detector_core PUBLIC ffd_common ${TORCH_LIBRARIES} PRIVATE ffdtb_warnings)
+# eval/metrics: the trainer's validation AP is the COCO evaluator's.
+target_link_libraries(ffd_detector_core PUBLIC ffd_common ${TORCH_LIBRARIES}
+                                        PRIVATE ffd_eval_metrics ffdtb_warnings)
 
 # Command-line tool of the core: train, summary, bench (works on the bare GPU machine).
 add_executable(ffd_train tools/ffd_train.cc)
-target_link_libraries(ffd_train PRIVATE ffd_detector_core ffdtb_warnings)
+target_link_libraries(ffd_train PRIVATE ffd_detector_core CLI11::CLI11 ffdtb_warnings)
 
 # The Detector-facing library: the Detector interface, its registry and the detectors (FFD in
 # OpenCV dnn or LibTorch eager, any ONNX detector, the colour baseline in OpenCV, the oracle); tests link against it. Standalone

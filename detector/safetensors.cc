@@ -1,22 +1,17 @@
 #include "detector/safetensors.h"
 
-#include <algorithm>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 
-#include "common/file_io.h"
-#include "detector/json_lite.h"
+#include "common/safetensors.h"
 
 namespace ffd::detector {
 namespace {
 
 constexpr const char* kFormatKey = "format";
 constexpr const char* kWeightsFormat = "ffd-weights";
-constexpr uint64_t kMaxHeader = 100u << 20;  // 100 MB, as the reference implementation
 
 struct DtypeName {
   torch::ScalarType type;
@@ -36,18 +31,12 @@ const char* DtypeToName(torch::ScalarType t) {
   throw std::runtime_error(std::string("safetensors: unsupported dtype ") + c10::toString(t));
 }
 
-torch::ScalarType NameToDtype(const std::string& name, const std::string& where) {
+// Every dtype name the common reader accepts is one of these.
+torch::ScalarType NameToDtype(const std::string& name) {
   for (const auto& d : kDtypes) {
     if (name == d.name) return d.type;
   }
-  throw std::runtime_error(where + ": unsupported dtype '" + name + "'");
-}
-
-bool LittleEndianHost() {
-  const uint16_t x = 1;
-  unsigned char c = 0;
-  std::memcpy(&c, &x, 1);
-  return c == 1;
+  throw std::runtime_error("safetensors: unsupported dtype '" + name + "'");
 }
 
 std::string ShapeText(torch::IntArrayRef s) {
@@ -81,153 +70,25 @@ const std::string* TensorFile::FindMetadata(const std::string& key) const {
 }
 
 void WriteSafetensors(const std::string& path, const TensorFile& file) {
-  if (!LittleEndianHost()) throw std::runtime_error("safetensors: big-endian hosts unsupported");
-  Json header = Json::Object();
-  if (!file.metadata.empty()) {
-    Json meta = Json::Object();
-    for (const auto& [k, v] : file.metadata) meta.Set(k, Json::String(v));
-    header.Set("__metadata__", meta);
-  }
-  std::vector<torch::Tensor> data;
-  int64_t offset = 0;
+  std::vector<torch::Tensor> data;  // CPU and contiguous, alive until the file is written
+  std::vector<TensorBytes> tensors;
   for (const auto& [name, tensor] : file.tensors) {
-    if (name == "__metadata__" || header.Find(name) != nullptr) {
-      throw std::runtime_error("safetensors: duplicate or reserved tensor name '" + name + "'");
-    }
-    torch::Tensor t = tensor.detach().to(torch::kCPU).contiguous();
-    const int64_t bytes = t.numel() * static_cast<int64_t>(t.element_size());
-    Json entry = Json::Object();
-    entry.Set("dtype", Json::String(DtypeToName(t.scalar_type())));
-    Json shape = Json::Array();
-    for (int64_t s : t.sizes()) shape.Push(Json::Integer(s));
-    entry.Set("shape", shape);
-    Json offsets = Json::Array();
-    offsets.Push(Json::Integer(offset));
-    offsets.Push(Json::Integer(offset + bytes));
-    entry.Set("data_offsets", offsets);
-    header.Set(name, entry);
-    offset += bytes;
-    data.push_back(t);
+    data.push_back(tensor.detach().to(torch::kCPU).contiguous());
+    const torch::Tensor& t = data.back();
+    tensors.push_back({name, DtypeToName(t.scalar_type()),
+                       std::vector<int64_t>(t.sizes().begin(), t.sizes().end()), t.data_ptr(),
+                       static_cast<size_t>(t.numel()) * t.element_size()});
   }
-  std::string text = header.Dump();
-  while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
-  const uint64_t n = text.size();
-  AtomicFile out_file(path);
-  {
-    std::ostream& out = out_file.stream();
-    unsigned char len[8];
-    for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>((n >> (8 * i)) & 0xFF);
-    out.write(reinterpret_cast<const char*>(len), 8);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    for (const torch::Tensor& t : data) {
-      out.write(static_cast<const char*>(t.data_ptr()),
-                static_cast<std::streamsize>(t.numel() * t.element_size()));
-    }
-  }
-  out_file.Commit();
+  WriteSafetensorsFile(path, tensors, file.metadata);
 }
 
 TensorFile ReadSafetensors(const std::string& path) {
-  if (!LittleEndianHost()) throw std::runtime_error("safetensors: big-endian hosts unsupported");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::runtime_error("safetensors: cannot open '" + path + "'");
-  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
-  in.seekg(0);
-  if (file_size < 8) {
-    throw std::runtime_error("safetensors: '" + path + "' has " + std::to_string(file_size) +
-                             " bytes, fewer than the 8-byte header length (truncated?)");
-  }
-  unsigned char len[8];
-  in.read(reinterpret_cast<char*>(len), 8);
-  uint64_t n = 0;
-  for (int i = 0; i < 8; ++i) n |= static_cast<uint64_t>(len[i]) << (8 * i);
-  if (n > kMaxHeader || n > file_size - 8) {
-    throw std::runtime_error("safetensors: '" + path + "' header length " + std::to_string(n) +
-                             " exceeds the file's remaining " + std::to_string(file_size - 8) +
-                             " bytes (truncated or not a safetensors file)");
-  }
-  std::string text(n, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(n));
-  Json header;
-  try {
-    header = Json::Parse(text);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("safetensors: '" + path + "' header: " + e.what());
-  }
-  if (!header.IsObject())
-    throw std::runtime_error("safetensors: '" + path + "' header not an object");
-  const uint64_t data_size = file_size - 8 - n;
+  const SafetensorsFile raw = ReadSafetensorsFile(path);
   TensorFile file;
-  struct Entry {
-    std::string name;
-    torch::ScalarType type;
-    std::vector<int64_t> shape;
-    uint64_t begin, end;
-  };
-  std::vector<Entry> entries;
-  uint64_t max_end = 0;
-  for (const auto& [name, value] : header.Members()) {
-    const std::string where = "safetensors: '" + path + "' tensor '" + name + "'";
-    if (name == "__metadata__") {
-      for (const auto& [k, v] : value.Members()) file.metadata.emplace_back(k, v.AsString());
-      continue;
-    }
-    try {
-      Entry e{name,
-              NameToDtype(value.Find("dtype") ? value.Find("dtype")->AsString() : "", where),
-              {},
-              0,
-              0};
-      const Json* shape = value.Find("shape");
-      const Json* offsets = value.Find("data_offsets");
-      if (shape == nullptr || offsets == nullptr || offsets->Items().size() != 2) {
-        throw std::runtime_error("needs shape and data_offsets [begin, end]");
-      }
-      // Elements and bytes in uint64 with overflow checks: a shape from the file may multiply past
-      // int64 (and would then pass the offsets check).
-      uint64_t numel = 1;
-      for (const Json& s : shape->Items()) {
-        if (s.AsInt() < 0) throw std::runtime_error("negative dimension");
-        e.shape.push_back(s.AsInt());
-        if (__builtin_mul_overflow(numel, static_cast<uint64_t>(s.AsInt()), &numel))
-          throw std::runtime_error("shape overflows 64 bits");
-      }
-      if (e.shape.size() > 16) throw std::runtime_error("more than 16 dimensions");
-      e.begin = static_cast<uint64_t>(offsets->Items()[0].AsInt());
-      e.end = static_cast<uint64_t>(offsets->Items()[1].AsInt());
-      uint64_t expected = 0;
-      if (__builtin_mul_overflow(numel, c10::elementSize(e.type), &expected) ||
-          expected > data_size)
-        throw std::runtime_error("shape of " + std::to_string(numel) +
-                                 " elements needs more than " + "the file's " +
-                                 std::to_string(data_size) + " data bytes");
-      if (e.end < e.begin || e.end - e.begin != expected) {
-        throw std::runtime_error(
-            "data_offsets [" + std::to_string(e.begin) + ", " + std::to_string(e.end) + "] hold " +
-            std::to_string(e.end - e.begin) + " bytes, shape needs " + std::to_string(expected));
-      }
-      if (e.end > data_size) {
-        throw std::runtime_error("ends at byte " + std::to_string(e.end) + " of the data but the " +
-                                 "file holds only " + std::to_string(data_size) +
-                                 " data bytes (truncated)");
-      }
-      max_end = std::max(max_end, e.end);
-      entries.push_back(e);
-    } catch (const std::runtime_error& err) {
-      const std::string msg = err.what();
-      throw std::runtime_error(msg.rfind("safetensors:", 0) == 0 ? msg : where + ": " + msg);
-    }
-  }
-  if (max_end != data_size) {
-    throw std::runtime_error("safetensors: '" + path + "' has " + std::to_string(data_size) +
-                             " data bytes, tensors cover " + std::to_string(max_end));
-  }
-  std::vector<char> buffer(data_size);
-  in.read(buffer.data(), static_cast<std::streamsize>(data_size));
-  if (!in) throw std::runtime_error("safetensors: read failed for '" + path + "'");
-  for (const Entry& e : entries) {
-    torch::Tensor t = torch::empty(e.shape, torch::TensorOptions().dtype(e.type));
-    if (e.end > e.begin) std::memcpy(t.data_ptr(), buffer.data() + e.begin, e.end - e.begin);
+  file.metadata = raw.metadata;
+  for (const SafetensorsEntry& e : raw.tensors) {
+    torch::Tensor t = torch::empty(e.shape, torch::TensorOptions().dtype(NameToDtype(e.dtype)));
+    if (e.end > e.begin) std::memcpy(t.data_ptr(), raw.Bytes(e), e.end - e.begin);
     file.tensors.emplace_back(e.name, t);
   }
   return file;

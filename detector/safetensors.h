@@ -1,8 +1,5 @@
-// safetensors files (https://github.com/huggingface/safetensors format, written and read here
-// without the library): 8-byte little-endian header length N, N bytes of JSON
-//   {"name": {"dtype": "F32", "shape": [..], "data_offsets": [begin, end]}, ...,
-//    "__metadata__": {"key": "value", ...}}
-// then the raw little-endian tensor bytes, offsets relative to the end of the header.
+// safetensors files as torch::Tensor: common/safetensors.h reads and writes the format, here its
+// tensors become CPU tensors and back.
 // FFD weights carry their ModelConfig in __metadata__ (keys "model.*"), see docs/detector.md.
 #ifndef FFD_DETECTOR_SAFETENSORS_H_
 #define FFD_DETECTOR_SAFETENSORS_H_

@@ -19,6 +19,8 @@
 #include "detector/augment.h"
 #include "detector/safetensors.h"
 #include "detector/synthesis.h"
+#include "eval/metrics/coco_evaluator.h"
+#include "eval/metrics/coco_summary.h"
 
 namespace ffd::detector {
 namespace {
@@ -123,19 +125,42 @@ double Trainer::EvaluateAp50(const PackedDataset& data, int batch_size) {
       model_config_.image_width, "x", model_config_.image_height);
   torch::NoGradGuard no_grad;
   model_->eval();
-  std::vector<std::vector<Detection>> detections;
-  std::vector<std::vector<Box>> truth;
+  // COCO's evaluator, as `ffdtb eval-detections` and the results tables use it: the AP50 logged
+  // here is the one they print for the same images.
+  eval::Evaluator evaluator;
+  auto to_box = [](const Box& b) { return eval::Box{b.x0, b.y0, b.x1, b.y1}; };
   for (int64_t start = 0; start < data.size(); start += batch_size) {
     std::vector<int64_t> idx;
     for (int64_t i = start; i < std::min<int64_t>(data.size(), start + batch_size); ++i)
       idx.push_back(i);
     const Batch batch = MakeBatch(data, idx);
     const ModelOutput out = model_->forward(PreprocessImages(batch.images.to(device_)));
-    for (auto& d : DecodeDetections(out, model_config_.Layout(), 0.01f)) detections.push_back(d);
-    for (const auto& b : batch.boxes) truth.push_back(b);
+    const std::vector<std::vector<Detection>> decoded =
+        DecodeDetections(out, model_config_.Layout(), 0.01f);
+    for (size_t k = 0; k < idx.size(); ++k) {
+      std::vector<eval::GroundTruthBox> gt;
+      for (const Box& b : batch.boxes[k]) {
+        eval::GroundTruthBox g;
+        g.id = static_cast<int64_t>(gt.size());
+        g.image_id = idx[k];
+        g.bbox = to_box(b);
+        gt.push_back(g);
+      }
+      std::vector<eval::Detection> dt;
+      for (const Detection& d : decoded[k]) {
+        eval::Detection e;
+        e.image_id = idx[k];
+        e.bbox = to_box(d.box);
+        e.score = d.score;
+        dt.push_back(e);
+      }
+      evaluator.AddFrame(idx[k], gt, dt);
+    }
   }
   model_->train();
-  return AveragePrecision50(detections, truth);
+  const eval::EvalResult result = evaluator.Evaluate();
+  return eval::SummarizeAverage(result, /*precision=*/true, 0.5, "all",
+                                result.params.max_dets.back());
 }
 
 void Trainer::SaveCheckpoint() const {
@@ -358,60 +383,6 @@ double Trainer::Fit(const PackedDataset& train_data, const PackedDataset* val_da
   if (last_ap >= 0) extra.emplace_back("val_ap50", std::to_string(last_ap));
   SaveModel(train_.out_dir + "/ffd.safetensors", model_, extra);
   return last_ap;
-}
-
-double AveragePrecision50(const std::vector<std::vector<Detection>>& detections,
-                          const std::vector<std::vector<Box>>& ground_truth) {
-  TORCH_CHECK(detections.size() == ground_truth.size(), "AveragePrecision50: ", detections.size(),
-              " detection lists, ", ground_truth.size(), " ground-truth lists");
-  struct Scored {
-    float score;
-    size_t image;
-    Box box;
-  };
-  std::vector<Scored> all;
-  size_t num_gt = 0;
-  for (size_t i = 0; i < detections.size(); ++i) {
-    num_gt += ground_truth[i].size();
-    for (const Detection& d : detections[i]) all.push_back({d.score, i, d.box});
-  }
-  if (num_gt == 0) return all.empty() ? 1.0 : 0.0;
-  std::stable_sort(all.begin(), all.end(),
-                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
-  std::vector<std::vector<char>> taken(ground_truth.size());
-  for (size_t i = 0; i < ground_truth.size(); ++i) taken[i].assign(ground_truth[i].size(), 0);
-  std::vector<double> precision, recall;
-  double tp = 0, fp = 0;
-  for (const Scored& d : all) {
-    float best = 0.5f;
-    int best_g = -1;
-    for (size_t g = 0; g < ground_truth[d.image].size(); ++g) {
-      if (taken[d.image][g]) continue;
-      const float iou = IoU(d.box, ground_truth[d.image][g]);
-      if (iou >= best) {
-        best = iou;
-        best_g = static_cast<int>(g);
-      }
-    }
-    if (best_g >= 0) {
-      taken[d.image][best_g] = 1;
-      tp += 1;
-    } else {
-      fp += 1;
-    }
-    precision.push_back(tp / (tp + fp));
-    recall.push_back(tp / static_cast<double>(num_gt));
-  }
-  // Precision envelope, then the area under the step curve.
-  for (int k = static_cast<int>(precision.size()) - 2; k >= 0; --k) {
-    precision[k] = std::max(precision[k], precision[k + 1]);
-  }
-  double ap = 0.0, prev_recall = 0.0;
-  for (size_t k = 0; k < precision.size(); ++k) {
-    ap += (recall[k] - prev_recall) * precision[k];
-    prev_recall = recall[k];
-  }
-  return ap;
 }
 
 }  // namespace ffd::detector

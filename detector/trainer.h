@@ -55,7 +55,8 @@ class Trainer {
   double Fit(const PackedDataset& train_data, const PackedDataset* val_data,
              const PackedDataset* synthesis_bases = nullptr);
 
-  // AP at IoU 0.5 of the model (eval mode) on `data`.
+  // COCO AP at IoU 0.5 (eval/metrics' evaluator, 100 detections an image, as the results tables
+  // print it) of the model in eval mode on `data`; -1 when `data` holds no ground truth.
   double EvaluateAp50(const PackedDataset& data, int batch_size = 8);
 
   void SaveCheckpoint() const;
@@ -81,11 +82,6 @@ Sample PrepareTrainingSample(const TrainConfig& train, const PackedDataset& data
 
 // Threads preparing samples: train.data_threads, or when 0 the cores (at most 8).
 int DataThreads(const TrainConfig& train);
-
-// All-point interpolated average precision at IoU >= 0.5 (VOC style), one class; detections of
-// each image are greedily matched to its ground truth in descending score order.
-double AveragePrecision50(const std::vector<std::vector<Detection>>& detections,
-                          const std::vector<std::vector<Box>>& ground_truth);
 
 }  // namespace ffd::detector
 

@@ -34,7 +34,7 @@ elseif(FFDTB_FUZZ AND Torch_FOUND)
   # The weights reader and what its file's other half (LoadModel) needs, compiled here: the fuzz
   # build leaves out the rest of detector/.
   ffdtb_fuzz_target(fuzz_safetensors
-    SOURCES ${PROJECT_SOURCE_DIR}/detector/safetensors.cc ${PROJECT_SOURCE_DIR}/detector/json_lite.cc
+    SOURCES ${PROJECT_SOURCE_DIR}/detector/safetensors.cc
             ${PROJECT_SOURCE_DIR}/detector/config.cc ${PROJECT_SOURCE_DIR}/detector/model.cc
     LIBS ffd_common ${TORCH_LIBRARIES})
   get_target_property(_torch_includes torch INTERFACE_INCLUDE_DIRECTORIES)
@@ -52,7 +52,7 @@ if(TARGET ffd_eval_metrics)
   # The tool's packed-dataset reader (eval/tool/), its one source: the rest of the tool is not
   # needed to read a file.
   ffdtb_fuzz_target(fuzz_packed_dataset SOURCES ${PROJECT_SOURCE_DIR}/eval/tool/packed_dataset.cc
-                    LIBS ffd_eval_metrics)
+                    LIBS ffd_eval_metrics ffd_common)
 endif()
 if(TARGET ffd_eval_experiment)
   ffdtb_fuzz_target(fuzz_scenario_yaml LIBS ffd_eval_experiment)

@@ -73,7 +73,7 @@ build() {
   bash scripts/device_build.sh "$work/b" >"$work/build_ffdtb.log" 2>&1 || { tail -30 "$work/build_ffdtb.log"; exit 1; }
   local tp
   tp=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')
-  cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tp" \
+  cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tp;/tmp/ffdtb-deps/usr" \
     >"$work/build_det.log" 2>&1 && ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1 ||
     { tail -30 "$work/build_det.log"; exit 1; }
   echo "built ffdtb and ffd_train"

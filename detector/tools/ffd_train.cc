@@ -17,6 +17,7 @@
 //   ffd_train config                              print the default configuration
 #include <sys/resource.h>
 #include <torch/torch.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -44,25 +45,6 @@ using ffd::LoadAverageText;
 using ffd::MachineInfo;
 using ffd::Median;
 using ffd::Quantile;
-
-int Usage() {
-  std::fprintf(
-      stderr,
-      "usage: ffd_train train CONFIG [key=value ...]\n"
-      "       ffd_train summary [CONFIG] [key=value ...]\n"
-      "       ffd_train bench [CONFIG] [key=value ...]\n"
-      "       ffd_train bench-data CONFIG [key=value ...] [samples=N]\n"
-      "       ffd_train bench-infer [CONFIG] [key=value ...] [weights=W] [batches=1,64] "
-      "[iterations=N]\n"
-      "       ffd_train init-weights OUT [CONFIG] [key=value ...]\n"
-      "       ffd_train reference WEIGHTS OUT [batch=N]\n"
-      "       ffd_train make-discs OUT COUNT [CONFIG] [key=value ...]\n"
-      "       ffd_train synthesize BASES SOURCES OUT COUNT [CONFIG] [key=value ...]\n"
-      "       ffd_train predict WEIGHTS DATA OUT.json [score_threshold=0.05] [max_dets=100]"
-      " [device=cuda] [batch=16]\n"
-      "       ffd_train config\n");
-  return 2;
-}
 
 double CpuSeconds() {
   rusage u{};
@@ -233,8 +215,7 @@ int BenchInfer(std::vector<std::string> args) {
 // One eval-mode forward on seeded images, saved with its outputs (safetensors): images U8
 // [B, H, W, 3], logits [B, Nq, 2], boxes [B, Nq, 4] (encoded), scores [B, Nq], decoded [B, Nq, 4].
 int Reference(std::vector<std::string> args) {
-  if (args.size() < 2) return Usage();
-  const std::string weights = args[0], out_path = args[1];
+  const std::string weights = args[0], out_path = args[1];  // Run checked there are two
   args.erase(args.begin(), args.begin() + 2);
   const std::string batch_text = TakeArg(&args, "batch");
   const int batch = ParseIntList(batch_text.empty() ? "2" : batch_text, "batch")[0];
@@ -261,10 +242,35 @@ int Reference(std::vector<std::string> args) {
   return 0;
 }
 
-int Run(int argc, char** argv) {
-  if (argc < 2) return Usage();
-  const std::string cmd = argv[1];
-  std::vector<std::string> args(argv + 2, argv + argc);
+// What each command takes; its positional words go to the command as they come.
+struct Command {
+  const char* name;
+  const char* words;  // the positional words, as --help shows them
+  const char* help;
+  size_t min_words;
+};
+constexpr Command kCommands[] = {
+    {"train", "CONFIG [key=value ...]",
+     "train FFD from a config file (assets/models/ffd_train.cfg) and key=value overrides", 1},
+    {"summary", "[CONFIG] [key=value ...]", "the model's layers and parameter counts", 0},
+    {"bench", "[CONFIG] [key=value ...]", "time training steps on synthetic discs", 0},
+    {"bench-data", "CONFIG [key=value ...] [samples=N]",
+     "time the data pipeline (synthesis, augmentation) alone", 1},
+    {"bench-infer", "[CONFIG] [key=value ...] [weights=W] [batches=1,64] [iterations=N]",
+     "time eval-mode forwards per batch size", 0},
+    {"init-weights", "OUT [CONFIG] [key=value ...]", "write untrained weights", 1},
+    {"reference", "WEIGHTS OUT [batch=N]",
+     "one forward on seeded images, saved with its outputs (for other runtimes to match)", 2},
+    {"make-discs", "OUT COUNT [CONFIG] [key=value ...]", "a packed dataset of synthetic discs", 2},
+    {"synthesize", "BASES SOURCES OUT COUNT [CONFIG] [key=value ...]",
+     "occlusion-aware scene synthesis into a packed dataset", 4},
+    {"predict",
+     "WEIGHTS DATA OUT.json [score_threshold=0.05] [max_dets=100] [device=cuda] [batch=16]",
+     "COCO detections of a packed dataset", 3},
+    {"config", "", "print every config key with its default", 0},
+};
+
+int Dispatch(const std::string& cmd, std::vector<std::string> args) {
   ModelConfig model;
   TrainConfig train;
   if (cmd == "config") {
@@ -288,7 +294,6 @@ int Run(int argc, char** argv) {
   }
   if (cmd == "reference") return Reference(args);
   if (cmd == "init-weights") {
-    if (args.empty()) return Usage();
     ApplyConfigArgs({args.begin() + 1, args.end()}, &model, &train);
     torch::manual_seed(static_cast<uint64_t>(train.seed));
     FfdModel m(model);
@@ -297,9 +302,8 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (cmd == "make-discs") {
-    if (args.size() < 2) return Usage();
     const std::string out = args[0];
-    const int count = std::stoi(args[1]);
+    const int count = ParseIntList(args[1], "COUNT")[0];
     ApplyConfigArgs({args.begin() + 2, args.end()}, &model, &train);
     DiscDatasetOptions o;
     o.count = count;
@@ -312,22 +316,41 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (cmd == "synthesize") {
-    if (args.size() < 4) return Usage();
-    RunSynthesizeCommand(args[0], args[1], args[2], std::stoi(args[3]),
+    RunSynthesizeCommand(args[0], args[1], args[2], ParseIntList(args[3], "COUNT")[0],
                          {args.begin() + 4, args.end()});
     return 0;
   }
   if (cmd == "predict") {
-    if (args.size() < 3) return Usage();
     RunPredictCommand(args[0], args[1], args[2], {args.begin() + 3, args.end()});
     return 0;
   }
-  if (cmd == "train") {
-    if (args.empty()) return Usage();
-    RunTrainCommand(args);
-    return 0;
+  RunTrainCommand(args);  // "train"
+  return 0;
+}
+
+int Run(int argc, char** argv) {
+  CLI::App app{
+      "FFD in LibTorch: train, benchmark, predict (docs/detector.md). key=value words set "
+      "ModelConfig and TrainConfig keys (ffd_train config lists them) after the CONFIG file's."};
+  app.require_subcommand(1, 1);
+  std::vector<std::string> words;
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    if (*c.words) sub->add_option("words", words, c.words);
   }
-  return Usage();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is a success
+  }
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  for (const Command& c : kCommands) {
+    if (cmd == c.name && words.size() < c.min_words) {
+      std::fprintf(stderr, "ffd_train %s: needs %s\n", c.name, c.words);
+      return 2;
+    }
+  }
+  return Dispatch(cmd, words);
 }
 
 }  // namespace

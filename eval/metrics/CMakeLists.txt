@@ -9,7 +9,10 @@ add_library(ffd_eval_metrics STATIC
   pr_curves.cc
   stats.cc
 )
-target_include_directories(ffd_eval_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+if(NOT FFD_REPO_ROOT)  # also built from detector/'s standalone project (the GPU machine)
+  set(FFD_REPO_ROOT ${PROJECT_SOURCE_DIR})
+endif()
+target_include_directories(ffd_eval_metrics PUBLIC ${FFD_REPO_ROOT})
 target_link_libraries(ffd_eval_metrics PUBLIC ffd_common nlohmann_json::nlohmann_json
                                        PRIVATE ffdtb_warnings)
 if(OpenCV_FOUND)  # PR curve plots

@@ -1,26 +1,10 @@
 #include "eval/tool/packed_dataset.h"
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "common/file_io.h"
-#include "eval/metrics/coco_io.h"
+#include "common/safetensors.h"
 
 namespace ffd::eval {
-namespace {
-
-struct TensorBytes {
-  const char* name;
-  const char* dtype;
-  std::vector<std::int64_t> shape;
-  const void* data;
-  std::size_t bytes;
-};
-
-}  // namespace
 
 PackedDatasetWriter::PackedDatasetWriter(int width, int height, bool instance_maps)
     : width_(width), height_(height), instance_maps_(instance_maps) {
@@ -65,69 +49,29 @@ void PackedDatasetWriter::Write(const std::string& path) const {
                        instance_map_.data(),
                        instance_map_.size() * sizeof(std::int16_t)});
   }
-  // safetensors: u64 little-endian header length, JSON header, then the tensors' bytes.
-  nlohmann::json header = {{"__metadata__", {{"format", "ffd-dataset"}, {"format_version", "1"}}}};
-  std::uint64_t offset = 0;
-  for (const TensorBytes& t : tensors) {
-    header[t.name] = {
-        {"dtype", t.dtype}, {"shape", t.shape}, {"data_offsets", {offset, offset + t.bytes}}};
-    offset += t.bytes;
-  }
-  std::string text = header.dump();
-  while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // align the data to 8 bytes
-  AtomicFile file(path);
-  {
-    std::ostream& out = file.stream();
-    const std::uint64_t length = text.size();
-    unsigned char le[8];
-    for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>(length >> (8 * i));
-    out.write(reinterpret_cast<const char*>(le), 8);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    for (const TensorBytes& t : tensors)
-      out.write(static_cast<const char*>(t.data), static_cast<std::streamsize>(t.bytes));
-  }
-  file.Commit();
+  WriteSafetensorsFile(path, tensors, {{"format", "ffd-dataset"}, {"format_version", "1"}});
 }
 
 PackedImages ReadPackedImages(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("packed dataset: cannot open '" + path + "'");
-  unsigned char le[8];
-  in.read(reinterpret_cast<char*>(le), 8);
-  std::uint64_t length = 0;
-  for (int i = 0; i < 8; ++i) length |= static_cast<std::uint64_t>(le[i]) << (8 * i);
-  const auto size = std::filesystem::file_size(path);
-  if (!in || length > size - 8)
-    throw std::runtime_error("packed dataset: '" + path + "' is truncated or not safetensors");
-  std::string text(length, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(length));
-  const nlohmann::json header = ParseJson(text, "packed dataset: '" + path + "' header");
-  if (header.value("__metadata__", nlohmann::json::object()).value("format", "") != "ffd-dataset" ||
-      !header.contains("images")) {
+  const SafetensorsFile file = ReadSafetensorsFile(path);
+  const std::string* format = file.FindMetadata("format");
+  const SafetensorsEntry* images = file.Find("images");
+  if (format == nullptr || *format != "ffd-dataset" || images == nullptr)
     throw std::runtime_error("packed dataset: '" + path + "' is not an FFD packed dataset");
-  }
-  const nlohmann::json& images = header["images"];
-  const auto shape = images.at("shape").get<std::vector<std::int64_t>>();
-  const auto offsets = images.at("data_offsets").get<std::vector<std::uint64_t>>();
-  // Each size bounded before multiplying: negative or huge dimensions must not wrap to a match.
-  const bool sizes_ok = shape.size() == 4 && shape[0] >= 0 && shape[0] <= (1 << 24) &&
-                        shape[1] >= 1 && shape[1] <= 8192 && shape[2] >= 1 && shape[2] <= 8192 &&
-                        shape[3] == 3;
-  if (images.at("dtype") != "U8" || !sizes_ok || offsets.size() != 2 || offsets[1] < offsets[0] ||
-      offsets[1] - offsets[0] != static_cast<std::uint64_t>(shape[0] * shape[1] * shape[2] * 3) ||
-      offsets[1] > size || 8 + length + offsets[1] > size) {
+  const std::vector<std::int64_t>& shape = images->shape;
+  // The reader bounds each size and its bytes; these bounds keep an image's index arithmetic in
+  // int and the images plausible.
+  const bool sizes_ok = shape.size() == 4 && shape[0] <= (1 << 24) && shape[1] >= 1 &&
+                        shape[1] <= 8192 && shape[2] >= 1 && shape[2] <= 8192 && shape[3] == 3;
+  if (images->dtype != "U8" || !sizes_ok) {
     throw std::runtime_error("packed dataset: '" + path +
-                             "': images must be U8 [N, H, W, 3] (H, W in [1, 8192]) inside the "
-                             "file");
+                             "': images must be U8 [N, H, W, 3] (H, W in [1, 8192])");
   }
   PackedImages out;
   out.count = static_cast<int>(shape[0]);
   out.height = static_cast<int>(shape[1]);
   out.width = static_cast<int>(shape[2]);
-  out.rgb.resize(offsets[1] - offsets[0]);
-  in.seekg(static_cast<std::streamoff>(8 + length + offsets[0]));
-  in.read(reinterpret_cast<char*>(out.rgb.data()), static_cast<std::streamsize>(out.rgb.size()));
-  if (!in) throw std::runtime_error("packed dataset: '" + path + "': read failed");
+  out.rgb.assign(file.Bytes(*images), file.Bytes(*images) + (images->end - images->begin));
   return out;
 }
 

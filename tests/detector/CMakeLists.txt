@@ -23,8 +23,9 @@ if(TARGET ffd_detector AND OpenCV_FOUND)
   target_include_directories(onnx_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
 
-# detector/ runs unchanged on a real vehicle: no MuJoCo, sim/, scenes/, controller/ or eval/.
+# detector/ runs unchanged on a real vehicle: no MuJoCo, sim/, scenes/, controller/ or eval/ but
+# its metrics (the trainer's validation AP is the COCO evaluator's).
 if(COMMAND ffdtb_add_include_boundary_test)  # not in the standalone (GPU machine) build
   ffdtb_add_include_boundary_test(detector_includes_no_simulation detector
-    "mujoco|sim/|scenes/|controller/|eval/")
+    "mujoco|sim/|scenes/|controller/|eval/(effects|runner|experiment|report|tool)/")
 endif()

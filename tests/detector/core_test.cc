@@ -1,4 +1,4 @@
-// Torch-free parts of the FFD core: query layout, box codec, assignment solver, JSON, config.
+// Torch-free parts of the FFD core: query layout, box codec, assignment solver, config.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +11,6 @@
 #include "detector/assignment.h"
 #include "detector/box_codec.h"
 #include "detector/config.h"
-#include "detector/json_lite.h"
 #include "detector/query_layout.h"
 
 namespace ffd::detector {
@@ -118,19 +117,6 @@ TEST(AssignmentTest, SolvesAHandWorkedThreeByFour) {
   EXPECT_EQ(a, (std::vector<int>{0, 1, 3}));
   EXPECT_THROW(SolveAssignment({1.0, std::nan("")}, 1, 2), std::invalid_argument);
   EXPECT_THROW(SolveAssignment({1.0}, 1, 2), std::invalid_argument);
-}
-
-TEST(JsonTest, ParsesAndDumpsASafetensorsHeader) {
-  const std::string text =
-      "{\"w\": {\"dtype\": \"F32\", \"shape\": [2, 3], \"data_offsets\": [0, 24]},"
-      " \"__metadata__\": {\"k\": \"a \\\"q\\\" \\n\"}}";
-  const Json j = Json::Parse(text);
-  EXPECT_EQ(j.Find("w")->Find("shape")->Items()[1].AsInt(), 3);
-  EXPECT_EQ(j.Find("__metadata__")->Find("k")->AsString(), "a \"q\" \n");
-  EXPECT_EQ(Json::Parse(j.Dump()).Dump(), j.Dump());
-  EXPECT_THROW(Json::Parse("{\"a\": [1, 2}"), std::runtime_error);
-  EXPECT_THROW(Json::Parse("{\"a\": 1, \"a\": 2}"), std::runtime_error);
-  EXPECT_THROW(j.Find("w")->AsString(), std::runtime_error);
 }
 
 TEST(ConfigTest, ParsesKeyValuesAndRejectsUnknownKeysWithTheirLine) {

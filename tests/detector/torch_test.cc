@@ -506,15 +506,24 @@ TEST(AugmentTest, SensorAugmentationIsSeededAndKeepsTheMeanOfANoisyFlatImage) {
   EXPECT_TRUE(torch::equal(SensorAugment(flat, o, c), flat));
 }
 
-TEST(ApTest, PerfectAndPartialDetections) {
-  const std::vector<std::vector<Box>> gt = {{{0, 0, 10, 10}, {20, 20, 30, 30}}};
-  EXPECT_DOUBLE_EQ(AveragePrecision50({{{{0, 0, 10, 10}, 0.9f}, {{20, 20, 30, 30}, 0.8f}}}, gt),
-                   1.0);
-  // One hit, then a false positive with higher score: precision 0.5 at recall 0.5.
-  EXPECT_DOUBLE_EQ(AveragePrecision50({{{{50, 50, 60, 60}, 0.9f}, {{0, 0, 10, 10}, 0.8f}}}, gt),
-                   0.25);
-  // A duplicate of a matched box is a false positive (no NMS needed to count it).
-  EXPECT_DOUBLE_EQ(AveragePrecision50({{{{0, 0, 10, 10}, 0.9f}, {{0, 0, 10, 10}, 0.8f}}}, gt), 0.5);
+// The trainer's validation AP is the COCO evaluator's AP50 (what the results tables print): -1
+// where there is no ground truth to find, a value in [0, 1] that the same weights repeat.
+TEST(ApTest, ValidationApIsTheCocoEvaluatorsAp50) {
+  TrainConfig tc;
+  tc.progress = false;
+  tc.out_dir = TempPath("val_ap");
+  Trainer trainer(TinyConfig(), tc);
+  DiscDatasetOptions o;
+  o.count = 3;
+  o.width = 64;
+  o.height = 64;
+  const PackedDataset data = MakeDiscDataset(o);
+  const double ap = trainer.EvaluateAp50(data);
+  EXPECT_GE(ap, 0.0);
+  EXPECT_LE(ap, 1.0);
+  EXPECT_EQ(trainer.EvaluateAp50(data, 2), ap) << "batching does not change it";
+  o.min_discs = o.max_discs = 0;
+  EXPECT_EQ(trainer.EvaluateAp50(MakeDiscDataset(o)), -1.0);
 }
 
 TEST(TrainerTest, CosineScheduleAndResumeContinueTheRun) {
