@@ -16,3 +16,8 @@ ffdtb_add_include_boundary_test(eval_experiment_includes_no_runner eval/experime
   "eval/(runner|report|tool)/")
 ffdtb_add_include_boundary_test(eval_report_includes_neither_runner_nor_tool eval/report
   "eval/(runner|tool)/|sim/|detector/|controller/|mujoco")
+# The runner wires MuJoCo through sim/ (Forward, SetBodyForce, CameraVelocity, FindAttachments):
+# no mj_ function is called anywhere in eval/ (reading mjData through WorldState is allowed).
+add_test(NAME eval_makes_no_mujoco_call
+         COMMAND sh -c "! grep -rnE '(^|[^.>_[:alnum:]])mj_[[:alnum:]_]+\\(' '${PROJECT_SOURCE_DIR}/eval'")
+set_tests_properties(eval_makes_no_mujoco_call PROPERTIES LABELS unit)
