@@ -105,6 +105,24 @@ TEST_F(CliCocoTest, DetectReadsJpegsOfAnySizeAndBoxesComeBackInPhotoPixels) {
   EXPECT_DOUBLE_EQ(eval["summary"]["AP50"].get<double>(), 1.0) << r.output;
 }
 
+// --previews draws what a user would look at: the photo at twice its size with the detections
+// in red, one PNG an image (the folder has one image, so one of the three asked for).
+TEST_F(CliCocoTest, DetectPreviewsDrawTheDetectionsOnThePhoto) {
+  const Result r = RunTool("detect " + P("photos") + " --detector color --out " + P("dt.json") +
+                           " --previews 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote    1 previews"), std::string::npos) << r.output;
+  const cv::Mat preview = cv::imread(P("dt_previews/7.png"), cv::IMREAD_COLOR);
+  ASSERT_FALSE(preview.empty()) << r.output;
+  EXPECT_EQ(preview.cols, 640);
+  EXPECT_EQ(preview.rows, 640);
+  cv::Mat red;
+  cv::inRange(preview, cv::Scalar(0, 0, 255), cv::Scalar(0, 0, 255), red);
+  // Four boxes of at least 50 px a side at twice the size (the smallest disc is 25 px across),
+  // outlined 2 px wide: 1600 red pixels or more; half of that leaves room for clipped corners.
+  EXPECT_GT(cv::countNonZero(red), 800) << "every disc boxed";
+}
+
 TEST_F(CliCocoTest, AMissingPhotoIsOneLineNamingIt) {
   fs::remove(P("photos/images/a.jpg"));
   const Result r = RunTool("detect " + P("photos") + " --detector color --out " + P("dt.json"));
