@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -174,7 +175,7 @@ void WriteSafetensorsFile(const std::string& path, const std::vector<TensorBytes
   file.Commit();
 }
 
-SafetensorsFile ReadSafetensorsFile(const std::string& path) {
+SafetensorsFile ReadSafetensorsHeader(const std::string& path) {
   RequireLittleEndian();
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error("safetensors: cannot open '" + path + "'");
@@ -222,10 +223,31 @@ SafetensorsFile ReadSafetensorsFile(const std::string& path) {
     throw std::runtime_error("safetensors: '" + path + "' has " + std::to_string(data_size) +
                              " data bytes, tensors cover " + std::to_string(max_end));
   }
-  file.data.resize(data_size);
-  in.read(file.data.data(), static_cast<std::streamsize>(data_size));
-  if (!in) throw std::runtime_error("safetensors: read failed for '" + path + "'");
+  file.data_offset = 8 + n;
   return file;
+}
+
+// The bytes [begin, end) of the data section of `path`, which starts at `offset`, into `out`.
+void ReadDataRange(const std::string& path, std::uint64_t offset, std::uint64_t begin,
+                   std::uint64_t end, void* out) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(offset + begin));
+  in.read(static_cast<char*>(out), static_cast<std::streamsize>(end - begin));
+  if (!in) throw std::runtime_error("safetensors: read failed for '" + path + "'");
+}
+
+SafetensorsFile ReadSafetensorsFile(const std::string& path) {
+  SafetensorsFile file = ReadSafetensorsHeader(path);
+  std::uint64_t size = 0;  // the header check made the tensors cover the data section
+  for (const SafetensorsEntry& e : file.tensors) size = std::max(size, e.end);
+  file.data.resize(size);
+  ReadDataRange(path, file.data_offset, 0, size, file.data.data());
+  return file;
+}
+
+void ReadSafetensorsTensor(const std::string& path, const SafetensorsFile& header,
+                           const SafetensorsEntry& entry, void* out) {
+  ReadDataRange(path, header.data_offset, entry.begin, entry.end, out);
 }
 
 }  // namespace ffd

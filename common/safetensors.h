@@ -44,11 +44,13 @@ struct SafetensorsEntry {
   std::uint64_t begin = 0, end = 0;
 };
 
-// A whole file: the header's tensors in file order, the metadata and the data section.
+// A file: the header's tensors in file order, the metadata and (ReadSafetensorsFile) the data
+// section.
 struct SafetensorsFile {
   std::vector<SafetensorsEntry> tensors;
   SafetensorsMetadata metadata;
-  std::vector<char> data;
+  std::uint64_t data_offset = 0;  // bytes from the file's start to its data section
+  std::vector<char> data;         // empty from ReadSafetensorsHeader
 
   const SafetensorsEntry* Find(const std::string& name) const;
   const std::string* FindMetadata(const std::string& key) const;
@@ -59,5 +61,10 @@ struct SafetensorsFile {
 // bytes match their offsets, offsets inside the file, and tensors that cover the data section.
 // A truncated or malformed file throws std::runtime_error saying what was expected and found.
 SafetensorsFile ReadSafetensorsFile(const std::string& path);
+// The same checks with the header alone (no data read), for readers that want one tensor of a
+// large file: then ReadSafetensorsTensor reads that tensor's end - begin bytes into `out`.
+SafetensorsFile ReadSafetensorsHeader(const std::string& path);
+void ReadSafetensorsTensor(const std::string& path, const SafetensorsFile& header,
+                           const SafetensorsEntry& entry, void* out);
 
 }  // namespace ffd

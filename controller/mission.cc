@@ -16,6 +16,11 @@ constexpr const char* kPhaseNames[] = {
 #undef FFD_PHASE_NAME
 };
 
+// rad, between the body's z axis and the world's.
+double Tilt(const RigidState& state) {
+  return std::acos(std::clamp(state.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
+}
+
 bool Touching(const GripperSensors& g, double threshold) {
   return g.touch_left > threshold && g.touch_right > threshold;
 }
@@ -306,9 +311,8 @@ MissionOutput Mission::Step(const MissionInput& in) {
 }
 
 bool Mission::Aborted(const MissionInput& in) {
-  const double tilt =
-      std::acos(std::clamp(in.state.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
-  if (tilt > params_.crash_tilt || in.state.position.z() < home_.z() - params_.min_altitude) {
+  if (Tilt(in.state) > params_.crash_tilt ||
+      in.state.position.z() < home_.z() - params_.min_altitude) {
     if (!attempt_open_)
       attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kCrash});
     EndAttempt(Outcome::kCrash, in.time);
@@ -420,9 +424,7 @@ void Mission::Reach(const MissionInput& in) {
   }
   // Settled: the arm at its targets and the grasp centre (by the encoders) on the fruit.
   const ArmPose reached = arm_.Forward(in.arm);
-  const double tilt =
-      std::acos(std::clamp(in.state.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
-  bool settled = s >= 1 && tilt < params_.level_tolerance &&
+  bool settled = s >= 1 && Tilt(in.state) < params_.level_tolerance &&
                  std::hypot(reached.x - fruit_body.x(), reached.z - fruit_body.z()) <
                      params_.grasp_tolerance &&
                  std::abs(fruit_body.y()) < params_.grasp_tolerance;

@@ -273,7 +273,7 @@ struct Episode::Impl {
   WindProcess wind;
   ImuErrorModel imu;
   DetectionLatency<DetectedFrame> delivery;
-  const std::unique_ptr<sim::Renderer> renderer;
+  sim::Renderer renderer;
   const scenes::Labeler labeler;
   EpisodeJudge judge;
   EpisodeLog log;
@@ -322,7 +322,7 @@ Episode::Impl::Impl(const EpisodeConfig& c, const EpisodeCallbacks* cb)
       wind(c.wind, c.seed),
       imu(c.imu, scenes::DeriveSeed(c.seed, "imu_errors")),
       delivery(c.detection_latency, scenes::DeriveSeed(c.seed, "detection_latency")),
-      renderer(std::make_unique<sim::Renderer>(model, RendererOptionsFor(c))),
+      renderer(model, RendererOptionsFor(c)),
       labeler(model, info, EpisodeLabelOptions()),
       judge(model, info),
       log(c.out_dir, c.log_frames),
@@ -371,8 +371,8 @@ void Episode::Impl::TakeFrame(double t) {
   const bool label = evaluate || oracle != nullptr;
   {
     StageTimer timer(&st.render);
-    renderer->Render(state, sim::CameraSpec::Named("onboard"),
-                     sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
+    renderer.Render(state, sim::CameraSpec::Named("onboard"),
+                    sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
   }
   if (label) {
     StageTimer timer(&st.label);
@@ -426,8 +426,8 @@ void Episode::Impl::TakeFrame(double t) {
     StageTimer timer(&st.video);
     const controller::RigidState body = ReadTruth(vehicle, state);
     const Eigen::Vector3d x = body.orientation * Eigen::Vector3d::UnitX();
-    renderer->Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())), sim::kRgb,
-                     &chase);
+    renderer.Render(state, chase_camera.Follow(body.position, std::atan2(x.y(), x.x())), sim::kRgb,
+                    &chase);
     std::ostringstream caption;
     caption.setf(std::ios::fixed);
     caption.precision(2);

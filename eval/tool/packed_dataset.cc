@@ -53,7 +53,7 @@ void PackedDatasetWriter::Write(const std::string& path) const {
 }
 
 PackedImages ReadPackedImages(const std::string& path) {
-  const SafetensorsFile file = ReadSafetensorsFile(path);
+  const SafetensorsFile file = ReadSafetensorsHeader(path);  // the images alone are read
   const std::string* format = file.FindMetadata("format");
   const SafetensorsEntry* images = file.Find("images");
   if (format == nullptr || *format != "ffd-dataset" || images == nullptr)
@@ -71,7 +71,8 @@ PackedImages ReadPackedImages(const std::string& path) {
   out.count = static_cast<int>(shape[0]);
   out.height = static_cast<int>(shape[1]);
   out.width = static_cast<int>(shape[2]);
-  out.rgb.assign(file.Bytes(*images), file.Bytes(*images) + (images->end - images->begin));
+  out.rgb.resize(images->end - images->begin);
+  ReadSafetensorsTensor(path, file, *images, out.rgb.data());
   return out;
 }
 

@@ -56,6 +56,13 @@ TEST(SafetensorsFileTest, RoundTripsTensorsInOrderAndMetadata) {
   EXPECT_EQ(*file.FindMetadata("k"), "a \"q\" \n");
   EXPECT_EQ(file.FindMetadata("missing"), nullptr);
   EXPECT_EQ((std::filesystem::file_size(path) - file.data.size()) % 8, 0u) << "8-byte aligned";
+  // One tensor of the file without the rest: the header, then that tensor's bytes.
+  const SafetensorsFile header = ReadSafetensorsHeader(path);
+  EXPECT_TRUE(header.data.empty());
+  EXPECT_EQ(header.data_offset, file.data_offset);
+  std::vector<std::uint8_t> back(2);
+  ReadSafetensorsTensor(path, header, *header.Find("a_second"), back.data());
+  EXPECT_EQ(back, u);
 }
 
 TEST(SafetensorsFileTest, TheWriterRefusesWhatItCouldNotReadBack) {
