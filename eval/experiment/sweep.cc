@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -23,8 +24,9 @@ namespace fs = std::filesystem;
 
 constexpr int64_t kMaxAxisValues = 10000;
 // Every point holds a resolved scenario and every run a line of the plan: both bounded before
-// they are built (docs/reliability.md).
-constexpr int64_t kMaxPoints = 10'000;
+// they are built (docs/reliability.md). A point costs about 0.8 ms to plan (4.5 ms under the
+// sanitizers, where fuzzing allows 20 s an input); more than 1 000 is a campaign for several sweeps.
+constexpr int64_t kMaxPoints = 1'000;
 constexpr int64_t kMaxRuns = 1'000'000;  // points x seeds
 
 struct SweepFields {
@@ -226,36 +228,65 @@ void CheckDetectorAxis(const SweepAxis& axis, const std::string& file, const YAM
                       "under detectors:");
 }
 
-// Scalar leaves of `j` under dotted keys (array items as key[i]); nulls left out.
-void Flatten(const nlohmann::json& j, const std::string& key, nlohmann::json* out) {
+// A scenario's scalar leaves under dotted keys (array items as key[i]), nulls left out, in the
+// order of a depth-first walk: the same for every point of one base.
+using FlatFields = std::vector<std::pair<std::string, nlohmann::json>>;
+
+void Flatten(const nlohmann::json& j, const std::string& key, FlatFields* out) {
   if (j.is_object()) {
     for (const auto& [k, v] : j.items()) Flatten(v, key.empty() ? k : key + "." + k, out);
   } else if (j.is_array()) {
     for (size_t i = 0; i < j.size(); ++i) Flatten(j[i], key + "[" + std::to_string(i) + "]", out);
   } else if (!j.is_null()) {
-    (*out)[key] = j;
+    out->emplace_back(key, j);
   }
 }
 
+FlatFields FlatFieldsOf(const ResolvedScenario& scenario) {
+  nlohmann::json j = ResolvedScenarioToJson(scenario);
+  FlatFields f;
+  Flatten(j["resolved"]["scene_spec"], "scene_spec", &f);
+  for (const char* drop : {"resolved", "name", "source", "versions", "episodes"}) j.erase(drop);
+  Flatten(j, "", &f);
+  return f;
+}
+
 // Every point's conditions: the flattened fields that differ between points (and are set in all).
+// Linear in points x fields: each point's fields are lined up with the first point's by position
+// (looked up by key only where the walks part), since the largest plan must load in moments.
 void SetConditions(std::vector<SweepPoint>* points) {
-  std::vector<nlohmann::json> flat;
-  for (const SweepPoint& p : *points) {
-    nlohmann::json j = ResolvedScenarioToJson(p.scenario);
-    nlohmann::json f = nlohmann::json::object();
-    Flatten(j["resolved"]["scene_spec"], "scene_spec", &f);
-    for (const char* drop : {"resolved", "name", "source", "versions", "episodes"}) j.erase(drop);
-    Flatten(j, "", &f);
-    flat.push_back(f);
-  }
-  for (const auto& [key, value] : flat.front().items()) {
-    bool everywhere = true, differs = false;
-    for (const nlohmann::json& f : flat) {
-      everywhere = everywhere && f.contains(key);
-      differs = differs || (f.contains(key) && f[key] != value);
+  FlatFields front;
+  std::vector<std::vector<nlohmann::json>> values;  // per point, the value of each front key
+  std::vector<char> everywhere, differs;
+  for (const SweepPoint& point : *points) {
+    FlatFields f = FlatFieldsOf(point.scenario);
+    if (values.empty()) {
+      front = f;
+      everywhere.assign(front.size(), 1);
+      differs.assign(front.size(), 0);
     }
-    if (!everywhere || !differs) continue;
-    for (size_t p = 0; p < points->size(); ++p) (*points)[p].conditions[key] = flat[p][key];
+    std::vector<nlohmann::json> aligned(front.size());  // null: the point lacks the key
+    std::map<std::string, nlohmann::json*> by_key;     // built only when the walks part
+    for (size_t i = 0; i < front.size(); ++i) {
+      if (i < f.size() && f[i].first == front[i].first) {
+        aligned[i] = std::move(f[i].second);
+      } else {
+        if (by_key.empty())
+          for (auto& [k, v] : f) by_key.emplace(k, &v);
+        const auto it = by_key.find(front[i].first);
+        if (it != by_key.end()) aligned[i] = *it->second;
+      }
+      if (aligned[i].is_null())
+        everywhere[i] = 0;
+      else if (aligned[i] != front[i].second)
+        differs[i] = 1;
+    }
+    values.push_back(std::move(aligned));
+  }
+  for (size_t i = 0; i < front.size(); ++i) {
+    if (!everywhere[i] || !differs[i]) continue;
+    for (size_t p = 0; p < points->size(); ++p)
+      (*points)[p].conditions[front[i].first] = std::move(values[p][i]);
   }
 }
 

@@ -254,12 +254,17 @@ TEST_F(SweepTest, AThrowingRunIsRetriedOnceOnResume) {
 }
 
 TEST_F(SweepTest, SizeIsBoundedAsPointsTimesSeeds) {
-  // 50 x 100 points is within the point limit; x 300 seeds is 1.5 million runs.
-  EXPECT_THROW(Plan("version: 1\nbase: base.yaml\naxes:\n"
-                    "  sensor.gaussian_noise: {start: 0, stop: 49, step: 1}\n"
-                    "  wind.direction_deg: {start: -180, stop: -81, step: 1}\n"
-                    "seeds: {first: 0, count: 300}\n"),
-               ConfigError);
+  // 20 x 50 points is the point limit; x 1001 seeds is just over a million runs.
+  const std::string grid =
+      "version: 1\nbase: base.yaml\naxes:\n"
+      "  sensor.gaussian_noise: {start: 0, stop: 19, step: 1}\n"
+      "  wind.direction_deg: {start: -180, stop: -131, step: 1}\n";
+  EXPECT_EQ(Plan(grid).points.size(), 1000u);
+  EXPECT_THROW(Plan(grid + "seeds: {first: 0, count: 1001}\n"), ConfigError);
+  EXPECT_THROW(Plan("version: 1\nbase: base.yaml\nmode: random\nsamples: 1001\n"
+                    "axes: {wind.mean_speed: {uniform: [0, 1]}}\n"),
+               ConfigError)
+      << "one point over the limit";
   EXPECT_THROW(Plan("version: 1\nbase: base.yaml\nmode: random\nsamples: 100000000\n"
                     "axes: {wind.mean_speed: {uniform: [0, 1]}}\n"),
                ConfigError);
