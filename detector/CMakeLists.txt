@@ -22,6 +22,8 @@ if(NOT PROJECT_NAME)
   # The safetensors format in common/ (header-only; carried to the GPU machine in .devdeps).
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 CONFIG REQUIRED)  # ffd_train's command line (header-only, also carried)
+  # The base's YAML field visitor reads the configs (its .deb is carried; LD_LIBRARY_PATH finds it).
+  find_package(yaml-cpp REQUIRED)
   set(FFD_DETECTOR_STANDALONE ON)
   # Sources include "detector/..." relative to the repository root.
   get_filename_component(FFD_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR} DIRECTORY)

@@ -1,15 +1,16 @@
 #include "detector/config.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
+#include <climits>
 #include <sstream>
 #include <stdexcept>
 
+#include "common/config_fields.h"
+
 namespace ffd::detector {
 namespace {
+
+constexpr int64_t kBig = INT_MAX;  // "no upper bound" for counts and periods
 
 std::string Trim(const std::string& s) {
   const size_t b = s.find_first_not_of(" \t\r");
@@ -18,113 +19,123 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::string Format(int x) { return std::to_string(x); }
-std::string Format(bool x) { return x ? "true" : "false"; }
-std::string Format(const std::string& x) { return x; }
 std::string Format(double x) {
   std::ostringstream os;
   os.precision(17);
   os << x;
   return os.str();
 }
-std::string Format(const std::vector<int>& x) {
+std::string Format(const std::vector<int64_t>& x) {
   std::string out;
   for (size_t i = 0; i < x.size(); ++i) out += (i ? "," : "") + std::to_string(x[i]);
   return out;
 }
-
-// Parse errors carry the context; `where` is "file:line: key 'k'".
-[[noreturn]] void Bad(const std::string& where, const std::string& expected,
-                      const std::string& got) {
-  throw std::invalid_argument(where + ": expected " + expected + ", got '" + got + "'");
-}
-void Parse(const std::string& s, const std::string& where, int* out) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno == ERANGE || v < -2147483647L || v > 2147483647L) {
-    Bad(where, "an integer", s);
-  }
-  *out = static_cast<int>(v);
-}
-void Parse(const std::string& s, const std::string& where, double* out) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-    Bad(where, "a finite number", s);
-  *out = v;
-}
-void Parse(const std::string& s, const std::string& where, bool* out) {
-  if (s == "true" || s == "1") {
-    *out = true;
-  } else if (s == "false" || s == "0") {
-    *out = false;
-  } else {
-    Bad(where, "true or false", s);
-  }
-}
-void Parse(const std::string& s, const std::string&, std::string* out) { *out = s; }
-void Parse(const std::string& s, const std::string& where, std::vector<int>* out) {
-  std::vector<int> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    int x = 0;
-    Parse(Trim(item), where, &x);
-    v.push_back(x);
-  }
-  if (v.empty()) Bad(where, "a comma-separated list of integers", s);
-  *out = v;
+std::string Format(const std::vector<int>& x) {
+  return Format(std::vector<int64_t>(x.begin(), x.end()));
 }
 
-struct Collector {
+// The structs hold int; the base's visitor reads and writes int64_t.
+void Int(FieldVisitor& v, const char* key, int& x, int64_t lo, int64_t hi, const char* doc) {
+  int64_t wide = x;
+  v.Integer(key, wide, lo, hi, doc);
+  x = static_cast<int>(wide);
+}
+void Ints(FieldVisitor& v, const char* key, std::vector<int>& x, int64_t lo, int64_t hi,
+          const char* doc) {
+  std::vector<int64_t> wide(x.begin(), x.end());
+  v.IntegerList(key, wide, lo, hi, doc);
+  x.assign(wide.begin(), wide.end());
+}
+
+// Both structs as one tree: training keys at the root, model keys under `model`.
+VisitFn Both(ModelConfig* model, TrainConfig* train) {
+  return [model, train](FieldVisitor& v) {
+    if (train != nullptr) train->Visit(v);
+    if (model != nullptr)
+      v.Section("model", "the network (stored in every weights file)",
+                [model](FieldVisitor& m) { model->Visit(m); });
+  };
+}
+
+// The key/value form (weights metadata, overrides): dotted keys in visitor order, numbers at full
+// precision, lists comma separated. A checkpoint resumes only when these strings match.
+struct KeyValueWriter : FieldVisitor {
   KeyValues* out;
-  template <typename T>
-  void operator()(const char* key, const T& value) {
-    out->emplace_back(key, Format(value));
+  std::string prefix;
+  KeyValueWriter(KeyValues* o, std::string p) : out(o), prefix(std::move(p)) {}
+  void Put(const char* key, std::string value) {
+    out->emplace_back(prefix + key, std::move(value));
+  }
+  void Number(const char* key, double& v, double, double, const char*, const char*) override {
+    Put(key, Format(v));
+  }
+  void OptNumber(const char* key, std::optional<double>& v, double, double, const char*,
+                 const char*) override {
+    Put(key, v ? Format(*v) : "");
+  }
+  void Integer(const char* key, int64_t& v, int64_t, int64_t, const char*) override {
+    Put(key, std::to_string(v));
+  }
+  void Boolean(const char* key, bool& v, const char*) override { Put(key, v ? "true" : "false"); }
+  void Text(const char* key, std::string& v, const std::vector<std::string>&,
+            const char*) override {
+    Put(key, v);
+  }
+  void Vec3(const char* key, std::array<double, 3>& v, double, double, const char*,
+            const char*) override {
+    Put(key, Format(v[0]) + "," + Format(v[1]) + "," + Format(v[2]));
+  }
+  void TextList(const char* key, std::vector<std::string>& v, const char*) override {
+    std::string text;
+    for (const std::string& s : v) text += (text.empty() ? "" : ",") + s;
+    Put(key, text);
+  }
+  void IntegerList(const char* key, std::vector<int64_t>& v, int64_t, int64_t,
+                   const char*) override {
+    Put(key, Format(v));
+  }
+  void Section(const char* key, const char*, const VisitFn& body) override {
+    KeyValueWriter child(out, prefix + key + ".");
+    body(child);
   }
 };
 
-struct Setter {
-  const std::string& key;
-  const std::string& value;
-  const std::string& where;
-  bool found = false;
-  template <typename T>
-  void operator()(const char* k, T& field) {
-    if (key == k) {
-      Parse(value, where, &field);
-      found = true;
-    }
+// The dotted keys whose values are lists (a key/value pair "2,2,3" becomes [2, 2, 3]).
+struct ListKeys : FieldVisitor {
+  std::set<std::string>* out;
+  std::string prefix;
+  ListKeys(std::set<std::string>* o, std::string p) : out(o), prefix(std::move(p)) {}
+  void Number(const char*, double&, double, double, const char*, const char*) override {}
+  void OptNumber(const char*, std::optional<double>&, double, double, const char*,
+                 const char*) override {}
+  void Integer(const char*, int64_t&, int64_t, int64_t, const char*) override {}
+  void Boolean(const char*, bool&, const char*) override {}
+  void Text(const char*, std::string&, const std::vector<std::string>&, const char*) override {}
+  void Vec3(const char* key, std::array<double, 3>&, double, double, const char*,
+            const char*) override {
+    out->insert(prefix + key);
+  }
+  void TextList(const char* key, std::vector<std::string>&, const char*) override {
+    out->insert(prefix + key);
+  }
+  void IntegerList(const char* key, std::vector<int64_t>&, int64_t, int64_t, const char*) override {
+    out->insert(prefix + key);
+  }
+  void Section(const char* key, const char*, const VisitFn& body) override {
+    ListKeys child(out, prefix + key + ".");
+    body(child);
   }
 };
 
-struct KeyLister {
-  std::string* out;
-  template <typename T>
-  void operator()(const char* k, const T&) {
-    *out += (out->empty() ? "" : ", ") + std::string(k);
+// The base reports bad input as ConfigError; this module's callers expect std::invalid_argument.
+template <class F>
+void AsInvalidArgument(const std::string& source, F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    throw std::invalid_argument(what.rfind(source, 0) == 0 ? what : source + ": " + what);
   }
-};
-
-void ApplyOne(const std::string& key, const std::string& value, const std::string& where,
-              ModelConfig* model, TrainConfig* train) {
-  if (model != nullptr) {
-    Setter s{key, value, where};
-    model->Visit(s);
-    if (s.found) return;
-  }
-  if (train != nullptr) {
-    Setter s{key, value, where};
-    train->Visit(s);
-    if (s.found) return;
-  }
-  std::string valid;
-  KeyLister lister{&valid};
-  if (model != nullptr) model->Visit(lister);
-  if (train != nullptr) train->Visit(lister);
-  throw std::invalid_argument(where + ": unknown key. Valid keys: " + valid);
 }
 
 void Require(bool ok, const std::string& key, const std::string& range, const std::string& got) {
@@ -132,7 +143,88 @@ void Require(bool ok, const std::string& key, const std::string& range, const st
     throw std::invalid_argument("config key '" + key + "' must be " + range + ", got " + got);
 }
 
+void ValidateBoth(const std::string& source, ModelConfig* model, TrainConfig* train) {
+  try {
+    if (model != nullptr) model->Validate();
+    if (train != nullptr) train->Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+}
+
 }  // namespace
+
+void ModelConfig::Visit(FieldVisitor& v) {
+  Int(v, "version", version, 1, 1, "config format version");
+  Int(v, "image_width", image_width, 1, 8192, "network input width, px (a multiple of tile_size)");
+  Int(v, "image_height", image_height, 1, 8192,
+      "network input height, px (a multiple of tile_size)");
+  Ints(v, "backbone_layers", backbone_layers, 1, 64,
+       "3x3 conv+BN+ReLU layers per stage (1 to 8 stages)");
+  Ints(v, "backbone_channels", backbone_channels, 1, 4096,
+       "channels per stage (as many as backbone_layers)");
+  Int(v, "tile_size", tile_size, 8, 128, "px: 8, 16, 32, 64 or 128, the stages' total stride");
+  Int(v, "queries_per_tile", queries_per_tile, 1, 256, "N_g, queries per tile");
+  Int(v, "query_dim", query_dim, 4, 4096, "d, the query width");
+  Int(v, "lor_repeats", lor_repeats, 0, 64, "QT + CCGC blocks");
+  Int(v, "ccgc_expansion", ccgc_expansion, 1, 16, "r, the CCGC expansion");
+  v.Text("ccgc_gate", ccgc_gate, {"sigmoid", "softmax"}, "CCGC gate (softmax: the ablation)");
+  Int(v, "box_ffn_layers", box_ffn_layers, 1, 16, "FFN_b depth (FFN_c has one layer)");
+  v.Text("downsample", downsample, {"conv", "pool"},
+         "conv: each stage's first conv is strided; pool: max-pool after the stage (older files)");
+}
+
+void TrainConfig::Visit(FieldVisitor& v) {
+  Int(v, "version", version, 1, 1, "config format version");
+  v.Text("train_data", train_data, {}, "packed dataset(s), comma separated (docs/detector.md)");
+  v.Text("val_data", val_data, {}, "validation packed dataset(s), comma separated; optional");
+  v.Text("out_dir", out_dir, {}, "checkpoints, final weights and the log");
+  Int(v, "epochs", epochs, 1, kBig, "epochs to train");
+  Int(v, "max_iterations", max_iterations, 0, kBig, "> 0: stop after this many (overrides epochs)");
+  Int(v, "time_budget_s", time_budget_s, 0, kBig,
+      "> 0: after 30 iterations, fix the run's length to what fits this many seconds");
+  Int(v, "batch_size", batch_size, 1, 1 << 20, "images per iteration");
+  v.Number("lr", lr, 0, 100, "", "learning rate (> 0)");
+  v.Number("min_lr", min_lr, 0, 100, "", "cosine annealing floor (at most lr)");
+  v.Number("weight_decay", weight_decay, 0, 100, "", "AdamW weight decay");
+  v.Number("adam_beta1", adam_beta1, 0, 1, "", "AdamW beta1 (< 1)");
+  v.Number("adam_beta2", adam_beta2, 0, 1, "", "AdamW beta2 (< 1)");
+  Int(v, "seed", seed, 0, kBig, "initialisation, sample order and augmentation");
+  v.Number("background_weight", background_weight, 0, 1e6, "",
+           "CE weight of the background class (> 0; fruit has weight 1)");
+  v.Number("box_weight", box_weight, 0, 1e6, "",
+           "lambda in L = L_c + lambda L_b and the matching cost");
+  v.Number("smooth_l1_beta", smooth_l1_beta, 0, 1e6, "", "beta of the smooth L1 loss (> 0)");
+  v.Text("matcher", matcher, {"tiled", "global"}, "tiled Hungarian, or DETR-style global (timing)");
+  v.Boolean("mirror", mirror, "horizontal flip with p = 0.5");
+  v.Number("augment_colour_p", augment_colour_p, 0, 1, "",
+           "hue/saturation/brightness/contrast perturbation probability");
+  v.Number("augment_rotate_deg", augment_rotate_deg, 0, 180, "deg",
+           "rotation in [-r, r], boxes recomputed from masks");
+  v.Number("augment_translate_px", augment_translate_px, 0, 1e4, "px", "translation in [-t, t]");
+  v.Number("augment_scale", augment_scale, 0, 1, "", "scale in [1 - s, 1 + s] (s < 1)");
+  v.Number("augment_sensor_p", augment_sensor_p, 0, 1, "",
+           "probability of each of blur, motion blur, exposure, noise and JPEG (0: off)");
+  v.Number("augment_blur_px", augment_blur_px, 0, 10, "px", "lens blur sigma up to this");
+  v.Number("augment_motion_px", augment_motion_px, 0, 30, "px", "motion blur length up to this");
+  v.Number("augment_exposure_stops", augment_exposure_stops, 0, 3, "stops",
+           "exposure change up to this");
+  v.Number("augment_noise_dn", augment_noise_dn, 0, 64, "DN",
+           "noise sigma at mid-grey up to this, of 255");
+  Int(v, "augment_jpeg_quality_min", augment_jpeg_quality_min, 1, 95, "lowest JPEG quality");
+  v.Text("synthesis_bases", synthesis_bases, {},
+         "packed fruit-free images: on-the-fly scene synthesis when set");
+  v.Number("synthesis_p", synthesis_p, 0, 1, "", "probability a sample is a synthesized scene");
+  Int(v, "synthesis_max_instances", synthesis_max_instances, 1, 1 << 20, "N_max");
+  Int(v, "val_every", val_every, 0, kBig, "epochs between validations (0: never)");
+  Int(v, "checkpoint_every", checkpoint_every, 0, kBig,
+      "epochs between checkpoints (0: only at the end)");
+  v.Boolean("progress", progress, "progress bar on stderr");
+  v.Text("device", device, {}, "cpu, cuda or cuda:N");
+  Int(v, "threads", threads, 0, 1024, "torch intra-op threads (0: torch's default)");
+  Int(v, "data_threads", data_threads, 0, 256,
+      "threads preparing samples (0: the cores, at most 8)");
+}
 
 std::vector<int> ModelConfig::StageStrides() const {
   std::vector<int> strides(backbone_layers.size(), 2);
@@ -174,171 +266,120 @@ QueryLayout ModelConfig::Layout() const {
 }
 
 void ModelConfig::Validate() const {
-  Require(version == 1, "model.version", "1", std::to_string(version));
+  ModelConfig copy = *this;
+  AsInvalidArgument("config", [&] { CheckFields("config", Both(&copy, nullptr)); });
   Require(
       tile_size == 8 || tile_size == 16 || tile_size == 32 || tile_size == 64 || tile_size == 128,
       "model.tile_size", "one of 8, 16, 32, 64, 128", std::to_string(tile_size));
-  Require(!backbone_layers.empty() && backbone_layers.size() == backbone_channels.size(),
-          "model.backbone_layers", "non-empty and as long as model.backbone_channels",
-          Format(backbone_layers) + " vs " + Format(backbone_channels));
-  // Upper bounds too: a weights file's metadata sizes the model before a byte of it is checked,
+  // Bounded stages too: a weights file's metadata sizes the model before a byte of it is checked,
   // and one absurd file must not allocate gigabytes in an episode thread (docs/reliability.md).
-  Require(backbone_layers.size() <= 8, "model.backbone_layers", "at most 8 stages",
-          Format(backbone_layers));
-  for (int n : backbone_layers)
-    Require(n >= 1 && n <= 64, "model.backbone_layers", "in [1, 64] each", Format(backbone_layers));
-  for (int c : backbone_channels) {
-    Require(c >= 1 && c <= 4096, "model.backbone_channels", "in [1, 4096] each",
-            Format(backbone_channels));
-  }
+  Require(!backbone_layers.empty() && backbone_layers.size() == backbone_channels.size() &&
+              backbone_layers.size() <= 8,
+          "model.backbone_layers", "1 to 8 stages, as many as model.backbone_channels",
+          Format(backbone_layers) + " vs " + Format(backbone_channels));
   int total = 1;
   for (int s : StageStrides()) total *= s;
   Require(total == tile_size, "model.tile_size", "reachable by the stage strides",
           std::to_string(tile_size));
-  Require(image_width > 0 && image_width <= 8192 && image_width % tile_size == 0,
-          "model.image_width", "a multiple of model.tile_size in [1, 8192]",
+  Require(image_width % tile_size == 0, "model.image_width", "a multiple of model.tile_size",
           std::to_string(image_width));
-  Require(image_height > 0 && image_height <= 8192 && image_height % tile_size == 0,
-          "model.image_height", "a multiple of model.tile_size in [1, 8192]",
+  Require(image_height % tile_size == 0, "model.image_height", "a multiple of model.tile_size",
           std::to_string(image_height));
-  Require(queries_per_tile >= 1 && queries_per_tile <= 256, "model.queries_per_tile", "in [1, 256]",
-          std::to_string(queries_per_tile));
-  Require(query_dim >= 4 && query_dim <= 4096, "model.query_dim", "in [4, 4096]",
-          std::to_string(query_dim));
-  Require(lor_repeats >= 0 && lor_repeats <= 64, "model.lor_repeats", "in [0, 64]",
-          std::to_string(lor_repeats));
-  Require(ccgc_expansion >= 1 && ccgc_expansion <= 16, "model.ccgc_expansion", "in [1, 16]",
-          std::to_string(ccgc_expansion));
-  Require(ccgc_gate == "sigmoid" || ccgc_gate == "softmax", "model.ccgc_gate", "sigmoid or softmax",
-          ccgc_gate);
-  Require(downsample == "conv" || downsample == "pool", "model.downsample", "conv or pool",
-          downsample);
-  Require(box_ffn_layers >= 1 && box_ffn_layers <= 16, "model.box_ffn_layers", "in [1, 16]",
-          std::to_string(box_ffn_layers));
 }
 
 void TrainConfig::Validate() const {
-  Require(version == 1, "version", "1", std::to_string(version));
-  Require(epochs >= 1, "epochs", ">= 1", std::to_string(epochs));
-  Require(max_iterations >= 0, "max_iterations", ">= 0", std::to_string(max_iterations));
-  Require(time_budget_s >= 0, "time_budget_s", ">= 0", std::to_string(time_budget_s));
-  Require(batch_size >= 1, "batch_size", ">= 1", std::to_string(batch_size));
+  TrainConfig copy = *this;
+  AsInvalidArgument("config", [&] { CheckFields("config", Both(nullptr, &copy)); });
+  // The open ends of the ranges, and the rule between two keys.
   Require(lr > 0, "lr", "> 0", Format(lr));
-  Require(min_lr >= 0 && min_lr <= lr, "min_lr", "in [0, lr]", Format(min_lr));
-  Require(weight_decay >= 0, "weight_decay", ">= 0", Format(weight_decay));
-  Require(adam_beta1 >= 0 && adam_beta1 < 1, "adam_beta1", "in [0, 1)", Format(adam_beta1));
-  Require(adam_beta2 >= 0 && adam_beta2 < 1, "adam_beta2", "in [0, 1)", Format(adam_beta2));
+  Require(min_lr <= lr, "min_lr", "in [0, lr]", Format(min_lr));
+  Require(adam_beta1 < 1, "adam_beta1", "in [0, 1)", Format(adam_beta1));
+  Require(adam_beta2 < 1, "adam_beta2", "in [0, 1)", Format(adam_beta2));
   Require(background_weight > 0, "background_weight", "> 0", Format(background_weight));
-  Require(box_weight >= 0, "box_weight", ">= 0", Format(box_weight));
   Require(smooth_l1_beta > 0, "smooth_l1_beta", "> 0", Format(smooth_l1_beta));
-  Require(matcher == "tiled" || matcher == "global", "matcher", "tiled or global", matcher);
-  Require(augment_colour_p >= 0 && augment_colour_p <= 1, "augment_colour_p", "in [0, 1]",
-          Format(augment_colour_p));
-  Require(augment_rotate_deg >= 0 && augment_rotate_deg <= 180, "augment_rotate_deg", "in [0, 180]",
-          Format(augment_rotate_deg));
-  Require(augment_translate_px >= 0, "augment_translate_px", ">= 0", Format(augment_translate_px));
-  Require(augment_scale >= 0 && augment_scale < 1, "augment_scale", "in [0, 1)",
-          Format(augment_scale));
-  Require(augment_sensor_p >= 0 && augment_sensor_p <= 1, "augment_sensor_p", "in [0, 1]",
-          Format(augment_sensor_p));
-  Require(augment_blur_px >= 0 && augment_blur_px <= 10, "augment_blur_px", "in [0, 10]",
-          Format(augment_blur_px));
-  Require(augment_motion_px >= 0 && augment_motion_px <= 30, "augment_motion_px", "in [0, 30]",
-          Format(augment_motion_px));
-  Require(augment_exposure_stops >= 0 && augment_exposure_stops <= 3, "augment_exposure_stops",
-          "in [0, 3]", Format(augment_exposure_stops));
-  Require(augment_noise_dn >= 0 && augment_noise_dn <= 64, "augment_noise_dn", "in [0, 64]",
-          Format(augment_noise_dn));
-  Require(augment_jpeg_quality_min >= 1 && augment_jpeg_quality_min <= 95,
-          "augment_jpeg_quality_min", "in [1, 95]", std::to_string(augment_jpeg_quality_min));
-  Require(synthesis_p >= 0 && synthesis_p <= 1, "synthesis_p", "in [0, 1]", Format(synthesis_p));
-  Require(synthesis_max_instances >= 1, "synthesis_max_instances", ">= 1",
-          std::to_string(synthesis_max_instances));
-  Require(val_every >= 0, "val_every", ">= 0", std::to_string(val_every));
-  Require(checkpoint_every >= 0, "checkpoint_every", ">= 0", std::to_string(checkpoint_every));
-  Require(threads >= 0, "threads", ">= 0", std::to_string(threads));
-  Require(data_threads >= 0 && data_threads <= 256, "data_threads", "0 to 256",
-          std::to_string(data_threads));
+  Require(augment_scale < 1, "augment_scale", "in [0, 1)", Format(augment_scale));
 }
 
 KeyValues ToKeyValues(const ModelConfig& config) {
   KeyValues kv;
-  Collector c{&kv};
   ModelConfig copy = config;
-  copy.Visit(c);
+  KeyValueWriter writer(&kv, "");
+  Both(&copy, nullptr)(writer);
   return kv;
 }
 
 KeyValues ToKeyValues(const TrainConfig& config) {
   KeyValues kv;
-  Collector c{&kv};
   TrainConfig copy = config;
-  copy.Visit(c);
+  KeyValueWriter writer(&kv, "");
+  Both(nullptr, &copy)(writer);
   return kv;
 }
 
 void ApplyConfigText(const std::string& text, const std::string& source, ModelConfig* model,
                      TrainConfig* train) {
-  std::stringstream ss(text);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(ss, line)) {
-    ++line_no;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line = line.substr(0, hash);
-    line = Trim(line);
-    if (line.empty()) continue;
-    const std::string where_line = source + ":" + std::to_string(line_no);
-    const size_t eq = line.find('=');
-    if (eq == std::string::npos) {
-      throw std::invalid_argument(where_line + ": expected 'key = value', got '" + line + "'");
-    }
-    const std::string key = Trim(line.substr(0, eq));
-    ApplyOne(key, Trim(line.substr(eq + 1)), where_line + ": key '" + key + "'", model, train);
-  }
-  try {
-    if (model != nullptr) model->Validate();
-    if (train != nullptr) train->Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
-  }
+  AsInvalidArgument(source, [&] {
+    const YAML::Node root = ParseYaml(text, source);
+    if (!root.IsNull()) LoadFields(root, source, "", Both(model, train));
+  });
+  ValidateBoth(source, model, train);
 }
 
 void LoadConfigFile(const std::string& path, ModelConfig* model, TrainConfig* train) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open config file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  ApplyConfigText(ss.str(), path, model, train);
+  AsInvalidArgument(path, [&] {
+    const YAML::Node root = ParseYamlFile(path);
+    if (!root.IsNull()) LoadFields(root, path, "", Both(model, train));
+  });
+  ValidateBoth(path, model, train);
+}
+
+void ApplyKeyValues(const KeyValues& kv, const std::string& source, ModelConfig* model,
+                    TrainConfig* train) {
+  std::set<std::string> lists;
+  {
+    ModelConfig m;
+    TrainConfig t;
+    ListKeys lister(&lists, "");
+    Both(model ? &m : nullptr, train ? &t : nullptr)(lister);
+  }
+  AsInvalidArgument(source, [&] {
+    YAML::Node root(YAML::NodeType::Map);
+    for (const auto& [key, value] : kv) {
+      YAML::Node node(value);  // a scalar: the loader converts and range-checks it
+      if (lists.count(key)) {
+        node = YAML::Node(YAML::NodeType::Sequence);
+        std::stringstream ss(value);
+        for (std::string item; std::getline(ss, item, ',');) node.push_back(Trim(item));
+      }
+      SetYamlPath(root, key, node);
+    }
+    LoadFields(root, source, "", Both(model, train));
+  });
+  ValidateBoth(source, model, train);
 }
 
 void ApplyOverride(const std::string& key_equals_value, ModelConfig* model, TrainConfig* train) {
-  ApplyConfigText(key_equals_value, "command line", model, train);
+  const size_t eq = key_equals_value.find('=');
+  if (eq == std::string::npos || Trim(key_equals_value.substr(0, eq)).empty())
+    throw std::invalid_argument("command line: expected key=value, got '" + key_equals_value + "'");
+  ApplyKeyValues({{Trim(key_equals_value.substr(0, eq)), Trim(key_equals_value.substr(eq + 1))}},
+                 "command line '" + key_equals_value + "'", model, train);
 }
 
 ModelConfig ModelConfigFromKeyValues(const KeyValues& kv, const std::string& source) {
+  KeyValues model_kv;
+  for (const auto& [key, unused] : ToKeyValues(ModelConfig())) {
+    const auto it =
+        std::find_if(kv.rbegin(), kv.rend(), [&](const auto& p) { return p.first == key; });
+    if (it != kv.rend())
+      model_kv.push_back(*it);
+    else if (key == "model.downsample")  // files written before the key pooled after every stage
+      model_kv.emplace_back(key, "pool");
+    else
+      throw std::invalid_argument(source + ": missing config key '" + key + "'");
+  }
   ModelConfig config;
-  KeyValues expected = ToKeyValues(config);
-  for (const auto& [key, unused] : expected) {
-    bool present = false;
-    for (const auto& [k, v] : kv) {
-      if (k == key) {
-        ApplyOne(k, v, source + ": key '" + k + "'", &config, nullptr);
-        present = true;
-      }
-    }
-    // Files written before model.downsample existed pooled after every stage.
-    if (!present && key == "model.downsample") {
-      config.downsample = "pool";
-      present = true;
-    }
-    if (!present) throw std::invalid_argument(source + ": missing config key '" + key + "'");
-  }
-  try {
-    config.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
-  }
+  ApplyKeyValues(model_kv, source, &config, nullptr);
   return config;
 }
 
@@ -354,10 +395,16 @@ std::vector<std::string> DiffConfigs(const ModelConfig& a, const ModelConfig& b)
 }
 
 std::string FormatConfig(const ModelConfig& model, const TrainConfig& train) {
-  std::string out = "# FFD configuration (docs/detector.md). key = value, '#' comments.\n";
-  for (const auto& [k, v] : ToKeyValues(model)) out += k + " = " + v + "\n";
-  for (const auto& [k, v] : ToKeyValues(train)) out += k + " = " + v + "\n";
-  return out;
+  ModelConfig m = model;
+  TrainConfig t = train;
+  return "# FFD configuration (docs/detector.md): YAML, model keys under model:.\n" +
+         FieldsToYaml(Both(&m, &t));
+}
+
+std::string ConfigMarkdownRows() {
+  ModelConfig m;
+  TrainConfig t;
+  return FieldsMarkdownRows(Both(&m, &t));
 }
 
 }  // namespace ffd::detector

@@ -1,10 +1,14 @@
-// FFD configuration: plain structs with their defaults, one visitor per struct that is the single
-// list of keys (used by the key=value loader, by the writer and by the weights file's metadata).
-// No torch and no third-party parser, so the core builds where only LibTorch and CMake exist.
+// FFD configuration: plain structs with their defaults, and one Visit per struct through the base's
+// field visitor (common/config_fields.h) that is the single list of keys with their ranges: the
+// YAML loader, the range checks, the weights file's key/value metadata and the docs table all
+// come from it. No torch here; the visitor's YAML and JSON libraries are carried to the GPU
+// machine.
 //
-// File format (docs/detector.md): one `key = value` per line, `#` starts a comment, model keys are
-// prefixed `model.`; integer lists are comma separated ("2,2,3,3,4"). Unknown keys, malformed
-// values and out-of-range values are errors naming the file, the line and the key.
+// File format (docs/detector.md): YAML, training keys at the top and model keys under `model:`.
+// On the command line and in a weights file's metadata the same keys are `key=value` pairs with
+// model keys dotted (`model.tile_size=16`) and integer lists comma separated ("2,2,3,3,4").
+// Unknown keys, malformed values and out-of-range values are errors naming the file, the line
+// and the key.
 #ifndef FFD_DETECTOR_CONFIG_H_
 #define FFD_DETECTOR_CONFIG_H_
 
@@ -13,6 +17,10 @@
 #include <vector>
 
 #include "detector/query_layout.h"
+
+namespace ffd {
+struct FieldVisitor;
+}
 
 namespace ffd::detector {
 
@@ -46,25 +54,12 @@ struct ModelConfig {
   };
   StageSampling Sampling(size_t stage) const;
   QueryLayout Layout() const;
-  // Throws std::invalid_argument naming the key and the valid range.
+  // Ranges and the rules between keys; throws std::invalid_argument naming the key and what is
+  // valid.
   void Validate() const;
 
-  template <typename V>
-  void Visit(V& v) {
-    v("model.version", version);
-    v("model.image_width", image_width);
-    v("model.image_height", image_height);
-    v("model.backbone_layers", backbone_layers);
-    v("model.backbone_channels", backbone_channels);
-    v("model.tile_size", tile_size);
-    v("model.queries_per_tile", queries_per_tile);
-    v("model.query_dim", query_dim);
-    v("model.lor_repeats", lor_repeats);
-    v("model.ccgc_expansion", ccgc_expansion);
-    v("model.ccgc_gate", ccgc_gate);
-    v("model.box_ffn_layers", box_ffn_layers);
-    v("model.downsample", downsample);
-  }
+  // Every key (without the `model.` prefix) with its range: config.cc.
+  void Visit(FieldVisitor& v);
 };
 
 struct TrainConfig {
@@ -95,7 +90,7 @@ struct TrainConfig {
   double augment_translate_px = 50;  // translation in [-t, t] px
   double augment_scale = 0.2;        // scale in [1 - s, 1 + s]
   // Sensor augmentation (augment.h): each of blur, motion blur, exposure, noise, JPEG with this
-  // probability; 0 turns it off (the recipe in assets/models/ffd_train.cfg sets it).
+  // probability; 0 turns it off (the recipe in assets/models/ffd_train.yaml sets it).
   double augment_sensor_p = 0.0;
   double augment_blur_px = 1.5;    // lens blur sigma up to this, px
   double augment_motion_px = 6.0;  // motion blur length up to this, px
@@ -114,47 +109,8 @@ struct TrainConfig {
 
   void Validate() const;
 
-  template <typename V>
-  void Visit(V& v) {
-    v("version", version);
-    v("train_data", train_data);
-    v("val_data", val_data);
-    v("out_dir", out_dir);
-    v("epochs", epochs);
-    v("max_iterations", max_iterations);
-    v("time_budget_s", time_budget_s);
-    v("batch_size", batch_size);
-    v("lr", lr);
-    v("min_lr", min_lr);
-    v("weight_decay", weight_decay);
-    v("adam_beta1", adam_beta1);
-    v("adam_beta2", adam_beta2);
-    v("seed", seed);
-    v("background_weight", background_weight);
-    v("box_weight", box_weight);
-    v("smooth_l1_beta", smooth_l1_beta);
-    v("matcher", matcher);
-    v("mirror", mirror);
-    v("augment_colour_p", augment_colour_p);
-    v("augment_rotate_deg", augment_rotate_deg);
-    v("augment_translate_px", augment_translate_px);
-    v("augment_scale", augment_scale);
-    v("augment_sensor_p", augment_sensor_p);
-    v("augment_blur_px", augment_blur_px);
-    v("augment_motion_px", augment_motion_px);
-    v("augment_exposure_stops", augment_exposure_stops);
-    v("augment_noise_dn", augment_noise_dn);
-    v("augment_jpeg_quality_min", augment_jpeg_quality_min);
-    v("synthesis_bases", synthesis_bases);
-    v("synthesis_p", synthesis_p);
-    v("synthesis_max_instances", synthesis_max_instances);
-    v("val_every", val_every);
-    v("checkpoint_every", checkpoint_every);
-    v("progress", progress);
-    v("device", device);
-    v("threads", threads);
-    v("data_threads", data_threads);
-  }
+  // Every key with its range: config.cc.
+  void Visit(FieldVisitor& v);
 };
 
 using KeyValues = std::vector<std::pair<std::string, std::string>>;
@@ -163,12 +119,15 @@ using KeyValues = std::vector<std::pair<std::string, std::string>>;
 KeyValues ToKeyValues(const ModelConfig& config);
 KeyValues ToKeyValues(const TrainConfig& config);
 
-// Parses key=value text (`source` names it in errors) and applies it onto *model and *train
+// Parses YAML config text (`source` names it in errors) and applies it onto *model and *train
 // (either may be null, then its keys are unknown). Validates the result.
 void ApplyConfigText(const std::string& text, const std::string& source, ModelConfig* model,
                      TrainConfig* train);
-// Reads a config file and applies it (see ApplyConfigText).
+// Reads a YAML config file and applies it (see ApplyConfigText).
 void LoadConfigFile(const std::string& path, ModelConfig* model, TrainConfig* train);
+// Applies key/value pairs (dotted model keys, lists comma separated) and validates the result.
+void ApplyKeyValues(const KeyValues& kv, const std::string& source, ModelConfig* model,
+                    TrainConfig* train);
 // Applies one "key=value" override (command line).
 void ApplyOverride(const std::string& key_equals_value, ModelConfig* model, TrainConfig* train);
 
@@ -178,8 +137,10 @@ ModelConfig ModelConfigFromKeyValues(const KeyValues& kv, const std::string& sou
 // The keys whose values differ, as "key: a vs b" lines; empty when equal.
 std::vector<std::string> DiffConfigs(const ModelConfig& a, const ModelConfig& b);
 
-// Config file text for both structs (commented defaults file).
+// Config file text (YAML) for both structs.
 std::string FormatConfig(const ModelConfig& model, const TrainConfig& train);
+// Markdown rows "| `key` | default | range | unit | meaning |" of every key (docs/detector.md).
+std::string ConfigMarkdownRows();
 
 }  // namespace ffd::detector
 

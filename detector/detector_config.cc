@@ -1,10 +1,13 @@
 #include "detector/detector_config.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cstdlib>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/config_fields.h"
 
 namespace ffd::detector {
 namespace {
@@ -29,40 +32,52 @@ std::string Join(const std::vector<std::string>& v) {
 
 std::vector<ConfigEntry> ReadDetectorConfig(const std::string& config) {
   if (config.empty()) return {};
-  std::vector<std::string> lines;
-  std::vector<std::string> wheres;
-  if (IsInlineDetectorConfig(config)) {
-    std::stringstream ss(config);
-    std::string part;
-    while (std::getline(ss, part, ';')) {
-      lines.push_back(part);
-      wheres.push_back("config '" + config + "'");
-    }
-  } else {
-    std::ifstream in(config);
-    if (!in) {
-      throw std::invalid_argument("detector config file '" + config + "' cannot be read");
-    }
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-      lines.push_back(line.substr(0, line.find('#')));
-      wheres.push_back("file '" + config + "' line " + std::to_string(n));
-    }
-  }
   std::vector<ConfigEntry> entries;
   std::set<std::string> seen;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const std::string line = Trim(lines[i]);
-    if (line.empty()) continue;
-    const size_t eq = line.find('=');
-    if (eq == std::string::npos || Trim(line.substr(0, eq)).empty()) {
-      throw std::invalid_argument(wheres[i] + ": expected 'key = value', got '" + line + "'");
-    }
-    ConfigEntry e{Trim(line.substr(0, eq)), Trim(line.substr(eq + 1)), wheres[i]};
-    if (!seen.insert(e.key).second) {
+  auto add = [&](ConfigEntry e) {
+    if (!seen.insert(e.key).second)
       throw std::invalid_argument(e.where + ": key '" + e.key + "' given twice");
-    }
     entries.push_back(std::move(e));
+  };
+  if (IsInlineDetectorConfig(config)) {
+    std::stringstream ss(config);
+    for (std::string part; std::getline(ss, part, ';');) {
+      const std::string pair = Trim(part);
+      if (pair.empty()) continue;
+      const size_t eq = pair.find('=');
+      const std::string where = "config '" + config + "'";
+      if (eq == std::string::npos || Trim(pair.substr(0, eq)).empty())
+        throw std::invalid_argument(where + ": expected 'key=value', got '" + pair + "'");
+      add({Trim(pair.substr(0, eq)), Trim(pair.substr(eq + 1)), where});
+    }
+    return entries;
+  }
+  // A file: a flat YAML mapping, read by the base's parser (lines, duplicate keys).
+  YAML::Node root;
+  try {
+    root = ParseYamlFile(config);
+  } catch (const ConfigError& e) {
+    throw std::invalid_argument(std::string("detector config ") + e.what());
+  }
+  if (root.IsNull()) return {};
+  if (!root.IsMap())
+    throw std::invalid_argument(Where(config, root) + ": expected a mapping of key: value");
+  for (const auto& kv : root) {
+    const std::string where = Where(config, kv.first);
+    std::string value;
+    if (kv.second.IsScalar()) {
+      value = kv.second.Scalar();
+    } else if (kv.second.IsSequence()) {  // [a, b, c]: the comma list ConfigDoubles reads
+      for (const auto& item : kv.second) {
+        if (!item.IsScalar())
+          throw std::invalid_argument(where + ": " + kv.first.Scalar() +
+                                      ": expected a list of values");
+        value += (value.empty() ? "" : ",") + item.Scalar();
+      }
+    } else if (!kv.second.IsNull()) {
+      throw std::invalid_argument(where + ": " + kv.first.Scalar() + ": expected a value");
+    }
+    add({kv.first.Scalar(), value, where});
   }
   return entries;
 }

@@ -1,7 +1,8 @@
-// Config of a registered detector (DetectorSpec::config): `key = value` lines with `#` comments
-// in a file, or the same pairs inline, separated by `;`, when the string contains '=' (handy on a
-// command line: "backend=libtorch"). Values are parsed by the detector that owns the keys; every
-// error names the file or inline text, the key, the value and what was expected.
+// Config of a registered detector (DetectorSpec::config): a flat YAML mapping in a file (the
+// base's parser: lines, duplicate keys), or `key=value` pairs inline, separated by `;`, when the
+// string contains '=' (handy on a command line: "backend=libtorch"). Values are parsed by the
+// detector that owns the keys; every error names the file or inline text, the key, the value and
+// what was expected.
 #ifndef FFD_DETECTOR_DETECTOR_CONFIG_H_
 #define FFD_DETECTOR_DETECTOR_CONFIG_H_
 
@@ -13,7 +14,7 @@ namespace ffd::detector {
 struct ConfigEntry {
   std::string key;
   std::string value;
-  std::string where;  // "file 'x.cfg' line 3" or "config 'a=1;b=2'", for errors
+  std::string where;  // "x.yaml:3" or "config 'a=1;b=2'", for errors
 };
 
 // Whether `config` is inline pairs rather than a file name (the one rule; scenario loaders use it
@@ -22,8 +23,8 @@ inline bool IsInlineDetectorConfig(const std::string& config) {
   return config.find('=') != std::string::npos;
 }
 
-// Empty `config`: no entries. Throws std::invalid_argument when a file cannot be read or a line is
-// not `key = value`, and for a key given twice.
+// Empty `config`: no entries. Throws std::invalid_argument when a file cannot be read or is not a
+// flat mapping, when an inline pair is not `key=value`, and for a key given twice.
 std::vector<ConfigEntry> ReadDetectorConfig(const std::string& config);
 
 // Typed values; each throws std::invalid_argument "<where>: key = 'value': expected ...".

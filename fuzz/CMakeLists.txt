@@ -25,7 +25,8 @@ function(ffdtb_fuzz_target name)
 endfunction()
 
 # Torch-free readers: their sources alone.
-ffdtb_fuzz_target(fuzz_detector_config SOURCES ${PROJECT_SOURCE_DIR}/detector/detector_config.cc)
+ffdtb_fuzz_target(fuzz_detector_config SOURCES ${PROJECT_SOURCE_DIR}/detector/detector_config.cc
+  LIBS ffd_common)
 ffdtb_fuzz_target(fuzz_onnx SOURCES ${PROJECT_SOURCE_DIR}/detector/onnx_proto.cc)
 
 if(TARGET ffd_detector_core)

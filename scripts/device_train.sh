@@ -25,7 +25,7 @@ egl=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
 mkdir -p "$data" "$runs"
 
 ffdtb() { LD_LIBRARY_PATH="$deps" __EGL_VENDOR_LIBRARY_FILENAMES="$egl" "$work/b/bin/ffdtb" "$@"; }
-ffd_train() { "$work/det/ffd_train" "$@"; }
+ffd_train() { LD_LIBRARY_PATH="$deps" "$work/det/ffd_train" "$@"; }
 
 # name preset split images [first_scene]. The train sets render as four shards of 1000 images each
 # (scene ranges 250 apart, 8 or 10 views a scene: disjoint), one process each, so the 16 cores render
@@ -46,7 +46,7 @@ shards() {  # $1 family, $2 file (data or base): the shards' files, comma separa
   echo "$list"
 }
 
-# name key=value... (assets/models/ffd_train.cfg holds the recipe). Every run trains for the same
+# name key=value... (assets/models/ffd_train.yaml holds the recipe). Every run trains for the same
 # wall-clock budget; its iteration count is fixed after 30 iterations and logged (time_budget_s).
 # The 16 CPU cores prepare the samples: data_threads per run, most for the shipped model.
 d="$data"
@@ -103,7 +103,7 @@ prepare() {
   build
   render
   ffd_train bench device=cuda | tee "$work/bench_train_step.txt"
-  ffd_train bench-data assets/models/ffd_train.cfg train_data="$(shards harvest data)" \
+  ffd_train bench-data assets/models/ffd_train.yaml train_data="$(shards harvest data)" \
     synthesis_bases="$(shards harvest base)" data_threads=5 threads=1 |
     tee "$work/bench_data.txt"
 }
@@ -112,7 +112,7 @@ launch() {
   for spec in "${RUNS[@]}"; do
     read -r name rest <<<"$spec"
     # shellcheck disable=SC2086
-    setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg device=cuda threads=1 \
+    LD_LIBRARY_PATH="$deps" setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.yaml device=cuda threads=1 \
       out_dir="$runs/$name" $rest >"$runs/$name.log" 2>&1 </dev/null &
   done
   sleep 2
@@ -158,14 +158,14 @@ score_run() {
 # https://doi.org/10.5281/zenodo.10245367 for the originals), copied to .devdata/real_train (a
 # git-ignored folder named in the device call's carry) and packed here by scripts/coco_pack.py,
 # since the GPU machine has no OpenCV for C++. Both runs use the recipe in
-# assets/models/ffd_train.cfg; the real-photo AP is measured afterwards on the CPU with
+# assets/models/ffd_train.yaml; the real-photo AP is measured afterwards on the CPU with
 # `ffdtb detect` on assets/data/real_apples_val (JPEGs need OpenCV).
 CROSS_COMMON="device=cuda threads=1 batch_size=32 val_every=0 checkpoint_every=0 time_budget_s=$budget model.tile_size=16"
 cross_launch() {  # name key=value...: one crossing run in the background, outliving the device call
   local name=$1
   shift
   # shellcheck disable=SC2086
-  setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.cfg $CROSS_COMMON \
+  LD_LIBRARY_PATH="$deps" setsid nohup "$work/det/ffd_train" train assets/models/ffd_train.yaml $CROSS_COMMON \
     out_dir="$runs/$name" "$@" >"$runs/$name.log" 2>&1 </dev/null &
 }
 # The real run starts at once (it needs no renders), the sim run once the renders are done.
@@ -248,7 +248,7 @@ finish() {
 ship() {
   local out="${OUT:-$work/out}" r="$runs/both16"
   mkdir -p "$out"
-  ffd_train train assets/models/ffd_train.cfg device=cuda threads=1 data_threads=15 batch_size=32 \
+  ffd_train train assets/models/ffd_train.yaml device=cuda threads=1 data_threads=15 batch_size=32 \
     val_every=100 checkpoint_every=100 max_iterations=7886 model.tile_size=16 out_dir="$r" \
     train_data="$(shards tree data),$(shards harvest data)" \
     val_data="$d/tree_val/data.safetensors,$d/harvest_val/data.safetensors" \

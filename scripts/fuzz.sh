@@ -38,7 +38,6 @@ done
 # Scene specs: the YAML blocks of docs/scenes.md.
 awk '/^```yaml/{f=1; n++; next} /^```/{f=0} f{print > (dir "/doc_" n ".yaml")}' \
   dir="$corpus/fuzz_scene_spec" docs/scenes.md
-cp assets/models/*.cfg "$corpus/fuzz_detector_config/"
 
 status=0
 for bin in build-fuzz/fuzz/fuzz_*; do

@@ -251,7 +251,7 @@ struct Command {
 };
 constexpr Command kCommands[] = {
     {"train", "CONFIG [key=value ...]",
-     "train FFD from a config file (assets/models/ffd_train.cfg) and key=value overrides", 1},
+     "train FFD from a config file (assets/models/ffd_train.yaml) and key=value overrides", 1},
     {"summary", "[CONFIG] [key=value ...]", "the model's layers and parameter counts", 0},
     {"bench", "[CONFIG] [key=value ...]", "time training steps on synthetic discs", 0},
     {"bench-data", "CONFIG [key=value ...] [samples=N]",

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 constexpr int64_t kMaxAxisValues = 10000;
 // Every point holds a resolved scenario and every run a line of the plan: both bounded before
 // they are built (docs/reliability.md). A point costs about 0.8 ms to plan (4.5 ms under the
-// sanitizers, where fuzzing allows 20 s an input); more than 1 000 is a campaign for several sweeps.
+// sanitizers, where fuzzing allows 20 s an input); more than 1 000 is a campaign for several
+// sweeps.
 constexpr int64_t kMaxPoints = 1'000;
 constexpr int64_t kMaxRuns = 1'000'000;  // points x seeds
 
@@ -266,7 +267,7 @@ void SetConditions(std::vector<SweepPoint>* points) {
       differs.assign(front.size(), 0);
     }
     std::vector<nlohmann::json> aligned(front.size());  // null: the point lacks the key
-    std::map<std::string, nlohmann::json*> by_key;     // built only when the walks part
+    std::map<std::string, nlohmann::json*> by_key;      // built only when the walks part
     for (size_t i = 0; i < front.size(); ++i) {
       if (i < f.size() && f[i].first == front[i].first) {
         aligned[i] = std::move(f[i].second);

@@ -21,10 +21,17 @@ void AddTrainCommands(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "train", "Train FFD (resumes from out_dir; writes out_dir/ffd.safetensors)");
     cmd->add_option("config", *args, config_help);
-    cmd->add_flag("--print-config", *print, "Print the default configuration and exit");
-    cmd->callback([args, print] {
+    auto keys = std::make_shared<bool>(false);
+    cmd->add_flag("--print-config", *print, "Print the default configuration (YAML) and exit");
+    cmd->add_flag("--print-keys", *keys,
+                  "Print every key's default, range and meaning as Markdown (docs/detector.md)");
+    cmd->callback([args, print, keys] {
       if (*print) {
         std::printf("%s", detector::FormatConfig({}, {}).c_str());
+        return;
+      }
+      if (*keys) {
+        std::printf("%s", detector::ConfigMarkdownRows().c_str());
         return;
       }
       if (args->empty()) throw std::invalid_argument("train: give a CONFIG file or key=value");

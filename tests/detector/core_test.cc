@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -12,6 +14,7 @@
 #include "detector/box_codec.h"
 #include "detector/config.h"
 #include "detector/query_layout.h"
+#include "ffdtb/source_dir.h"
 
 namespace ffd::detector {
 namespace {
@@ -122,24 +125,62 @@ TEST(AssignmentTest, SolvesAHandWorkedThreeByFour) {
 TEST(ConfigTest, ParsesKeyValuesAndRejectsUnknownKeysWithTheirLine) {
   ModelConfig model;
   TrainConfig train;
-  ApplyConfigText("# c\nmodel.tile_size = 64\nlr = 0.002  # inline\nmatcher = global\n", "t.cfg",
+  ApplyConfigText("# c\nmodel:\n  tile_size: 64\nlr: 0.002  # inline\nmatcher: global\n", "t.yaml",
                   &model, &train);
   EXPECT_EQ(model.tile_size, 64);
   EXPECT_DOUBLE_EQ(train.lr, 0.002);
   EXPECT_EQ(train.matcher, "global");
   try {
-    ApplyConfigText("lr = 1\nmodel.tile_sise = 32\n", "t.cfg", &model, &train);
+    ApplyConfigText("lr: 1\nmodel:\n  tile_sise: 32\n", "t.yaml", &model, &train);
     FAIL() << "unknown key accepted";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("t.cfg:2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("t.yaml:3"), std::string::npos) << msg;
     EXPECT_NE(msg.find("model.tile_sise"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("model.tile_size"), std::string::npos) << "lists valid keys: " << msg;
+    EXPECT_NE(msg.find("tile_size"), std::string::npos) << "lists valid keys: " << msg;
   }
-  EXPECT_THROW(ApplyConfigText("model.tile_size = 48\n", "t.cfg", &model, &train),
+  EXPECT_THROW(ApplyConfigText("model: {tile_size: 48}\n", "t.yaml", &model, &train),
                std::invalid_argument);
-  EXPECT_THROW(ApplyConfigText("batch_size = eight\n", "t.cfg", &model, &train),
+  EXPECT_THROW(ApplyConfigText("batch_size: eight\n", "t.yaml", &model, &train),
                std::invalid_argument);
+  EXPECT_THROW(ApplyConfigText("lr: 0.1\nlr: 0.2\n", "t.yaml", &model, &train),
+               std::invalid_argument)
+      << "a key given twice";
+}
+
+TEST(ConfigTest, OverridesAreKeyValuesWithDottedModelKeysAndCommaLists) {
+  ModelConfig model;
+  TrainConfig train;
+  ApplyOverride("model.backbone_channels=8,16,32,64,128", &model, &train);
+  ApplyOverride("lr = 0.005", &model, &train);
+  ApplyOverride("mirror=false", &model, &train);
+  EXPECT_EQ(model.backbone_channels, (std::vector<int>{8, 16, 32, 64, 128}));
+  EXPECT_DOUBLE_EQ(train.lr, 0.005);
+  EXPECT_FALSE(train.mirror);
+  try {
+    ApplyOverride("model.query_dim=2", &model, &train);
+    FAIL() << "out of range accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("model.query_dim: 2 is out of range; valid: [4, 4096]"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(ApplyOverride("lr", &model, &train), std::invalid_argument);
+  // The file written by FormatConfig loads back to the same keys.
+  ModelConfig m2;
+  TrainConfig t2;
+  ApplyConfigText(FormatConfig(model, train), "printed", &m2, &t2);
+  EXPECT_EQ(ToKeyValues(m2), ToKeyValues(model));
+  EXPECT_EQ(ToKeyValues(t2), ToKeyValues(train));
+}
+
+// docs/detector.md carries the key table generated from the code (`ffdtb train --print-keys`).
+TEST(ConfigTest, DocsTableMatchesTheCode) {
+  std::ifstream in(FFDTB_SOURCE_DIR "/docs/detector.md");
+  ASSERT_TRUE(in) << "docs/detector.md missing";
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(docs.find(ConfigMarkdownRows()), std::string::npos)
+      << "regenerate the table in docs/detector.md with `ffdtb train --print-keys`";
 }
 
 TEST(ConfigTest, KeyValuesRoundTripAndDiffNamesKeys) {
@@ -170,8 +211,8 @@ TEST(ConfigTest, ModelSizesFromAFileAreBounded) {
   }
   ModelConfig model;
   TrainConfig train;
-  for (const char* text : {"lr = nan\n", "weight_decay = inf\n", "box_weight = nan\n"})
-    EXPECT_THROW(ApplyConfigText(text, "t.cfg", &model, &train), std::invalid_argument) << text;
+  for (const char* text : {"lr: .nan\n", "weight_decay: .inf\n", "box_weight: nan\n"})
+    EXPECT_THROW(ApplyConfigText(text, "t.yaml", &model, &train), std::invalid_argument) << text;
 }
 
 TEST(ConfigTest, StageStridesGiveTheTileSize) {

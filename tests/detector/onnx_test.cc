@@ -344,10 +344,10 @@ TEST(OnnxDetectorTest, AHugeDeclaredInputIsRefused) {
 }
 
 TEST(OnnxDetectorTest, ConfigFileAndInlineTextAgree) {
-  const std::string path = TempPath("onnx.cfg");
-  std::ofstream(path) << "# a YOLOv8 export\nlayout = yolov8\ninput_width = 640\n"
-                         "input_height = 640\ninput_scale = 0.00392156862745098\n"
-                         "channel_order = bgr\nclass_index = 2\nnms_iou = 0.5\n";
+  const std::string path = TempPath("onnx.yaml");
+  std::ofstream(path) << "# a YOLOv8 export\nlayout: yolov8\ninput_width: 640\n"
+                         "input_height: 640\ninput_scale: 0.00392156862745098\n"
+                         "channel_order: bgr\nclass_index: 2  # COCO car\nnms_iou: 0.5\n";
   const OnnxDetectorConfig a = ParseOnnxDetectorConfig(path);
   const OnnxDetectorConfig b = ParseOnnxDetectorConfig(
       "layout=yolov8;input_width=640;input_height=640;input_scale=0.00392156862745098;"
@@ -361,14 +361,13 @@ TEST(OnnxDetectorTest, ConfigFileAndInlineTextAgree) {
     EXPECT_EQ(c.class_index, 2);
     EXPECT_FLOAT_EQ(c.nms_iou, 0.5f);
   }
-  std::ofstream(path) << "layout = yolov8\ninput_width = -3\n";
+  std::ofstream(path) << "layout: yolov8\ninput_width: -3\n";
   try {
     ParseOnnxDetectorConfig(path);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), ("file '" + path +
-                            "' line 2: input_width = '-3': expected an integer in [1, 8192]")
-                               .c_str());
+    EXPECT_STREQ(e.what(),
+                 (path + ":2: input_width = '-3': expected an integer in [1, 8192]").c_str());
   }
 }
 

@@ -27,8 +27,7 @@ TEST(SceneSpecTest, OutOfRangeValueNamesFileLineKeyAndRange) {
 }
 
 TEST(SceneSpecTest, ADuplicateKeyIsAnErrorWithItsLine) {
-  EXPECT_EQ(ErrorOf("orchard:\n  rows: 2\n  rows: 30\n"),
-            "test.yaml: line 3: key 'rows' given twice");
+  EXPECT_EQ(ErrorOf("orchard:\n  rows: 2\n  rows: 30\n"), "test.yaml:3: key 'rows' given twice");
 }
 
 TEST(SceneSpecTest, NanAndInfinityAreOutOfRange) {
@@ -104,7 +103,7 @@ TEST(SceneSpecTest, ValidateRejectsOutOfRangeSpecBuiltInCode) {
     ValidateSceneSpec(spec, "code");
     FAIL() << "expected SpecError";
   } catch (const SpecError& e) {
-    EXPECT_NE(std::string(e.what()).find("farm.tiers = 0 is out of range; valid: [1, 8]"),
+    EXPECT_NE(std::string(e.what()).find("farm.tiers = 0 is not valid; valid: [1, 8]"),
               std::string::npos)
         << e.what();
   }
