@@ -1,14 +1,11 @@
-// One detector output as the controller consumes it (eval adapts the Detector's type to this).
+// What the controller made of one detection (the base's Detection, common/box.h), for the frame
+// logs.
 #pragma once
+
+#include "common/box.h"
 
 namespace ffd::controller {
 
-struct Detection {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // px, continuous image coordinates, row 0 at the top
-  double score = 0;                       // confidence in [0, 1]
-};
-
-// What the controller made of one detection, for the frame logs.
 struct BoxDiagnostic {
   const char* status = "";  // "accepted", "below_score", or the LocalisationStatus that refused it
   int track_id = -1;        // the track it fed; -1 when none

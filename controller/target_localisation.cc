@@ -53,8 +53,8 @@ double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, dou
 namespace {
 // The ray through the box centre in the camera frame, with z = 1.
 Eigen::Vector3d CentreRay(const Detection& detection, const CameraView& camera) {
-  return camera.K.inverse() * Eigen::Vector3d(0.5 * (detection.x0 + detection.x1),
-                                              0.5 * (detection.y0 + detection.y1), 1);
+  return camera.K.inverse() * Eigen::Vector3d(0.5 * (detection.box.x0 + detection.box.x1),
+                                              0.5 * (detection.box.y0 + detection.box.y1), 1);
 }
 
 Eigen::Isometry3d WorldFromCamera(const CameraView& camera, const RigidState& odometry) {
@@ -69,9 +69,10 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
                                   const RigidState& odometry, const LocalisationParams& params) {
   LocalisedTarget out;
   out.score = detection.score;
-  const double cu = 0.5 * (detection.x0 + detection.x1), cv = 0.5 * (detection.y0 + detection.y1);
-  const double hw = 0.5 * params.central_fraction * std::abs(detection.x1 - detection.x0);
-  const double hh = 0.5 * params.central_fraction * std::abs(detection.y1 - detection.y0);
+  const double cu = 0.5 * (detection.box.x0 + detection.box.x1),
+               cv = 0.5 * (detection.box.y0 + detection.box.y1);
+  const double hw = 0.5 * params.central_fraction * std::abs(detection.box.x1 - detection.box.x0);
+  const double hh = 0.5 * params.central_fraction * std::abs(detection.box.y1 - detection.box.y0);
   // Pixel (u, v) covers [u, u+1): the region's pixels are those whose centres fall inside it.
   const int u0 = static_cast<int>(std::ceil(cu - hw - 0.5)),
             u1 = static_cast<int>(std::floor(cu + hw - 0.5)) + 1;
@@ -81,10 +82,12 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     out.status = LocalisationStatus::kOutsideImage;
     return out;
   }
-  const double w = std::abs(detection.x1 - detection.x0), h = std::abs(detection.y1 - detection.y0);
+  const double w = std::abs(detection.box.x1 - detection.box.x0),
+               h = std::abs(detection.box.y1 - detection.box.y0);
   // Boxes cut by the image border are kept (as before): their depth is still the fruit's.
-  const bool at_border = std::min(detection.x0, detection.y0) <= 0.5 ||
-                         detection.x1 >= camera.width - 0.5 || detection.y1 >= camera.height - 0.5;
+  const bool at_border = std::min(detection.box.x0, detection.box.y0) <= 0.5 ||
+                         detection.box.x1 >= camera.width - 0.5 ||
+                         detection.box.y1 >= camera.height - 0.5;
   if (!at_border && std::min(w, h) < params.min_box_aspect * std::max(w, h)) {
     out.status = LocalisationStatus::kPartial;
     return out;
@@ -120,8 +123,8 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
 
 double SizeRange(const Detection& detection, const CameraView& camera,
                  const LocalisationParams& params) {
-  const double size =
-      std::max(std::abs(detection.x1 - detection.x0), std::abs(detection.y1 - detection.y0));
+  const double size = std::max(std::abs(detection.box.x1 - detection.box.x0),
+                               std::abs(detection.box.y1 - detection.box.y0));
   if (size <= 0) return 0;
   // LocaliseDetection's expected size inverted: size = 2 r fx / (surface depth + r), and the
   // centre lies at depth (surface + r) on the ray.

@@ -259,14 +259,14 @@ Sample WarpSample(const Sample& sample, const Affine& forward) {
   }
   for (size_t k = 0; k < sample.boxes.size(); ++k) {
     const int id = k < sample.instance_ids.size() ? sample.instance_ids[k] : 0;
-    Box b;
+    BoxF b;
     if (out.instance_map.defined() && id > 0) {
       const auto& e = extent[static_cast<size_t>(id)];
       if (e[2] <= e[0]) continue;  // the instance left the image
       b = {static_cast<float>(e[0]), static_cast<float>(e[1]), static_cast<float>(e[2]),
            static_cast<float>(e[3])};
     } else {
-      const Box& s = sample.boxes[k];
+      const BoxF& s = sample.boxes[k];
       double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
       for (const auto& [x, y] :
            {std::pair<double, double>{s.x0, s.y0}, {s.x1, s.y0}, {s.x0, s.y1}, {s.x1, s.y1}}) {

@@ -40,7 +40,7 @@ struct AugmentOptions {
 struct Sample {
   torch::Tensor image;         // [H, W, 3] uint8
   torch::Tensor instance_map;  // [H, W] int16, or undefined
-  std::vector<Box> boxes;
+  std::vector<BoxF> boxes;
   std::vector<int> instance_ids;  // per box, 0: no mask
 };
 

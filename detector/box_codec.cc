@@ -7,7 +7,7 @@
 
 namespace ffd::detector {
 
-EncodedBox EncodeBox(const Box& box, const QueryLayout& layout, int tile) {
+EncodedBox EncodeBox(const BoxF& box, const QueryLayout& layout, int tile) {
   if (!(box.Width() > 0.f && box.Height() > 0.f)) {
     throw std::invalid_argument(
         "EncodeBox: box must have positive size, got w = " + std::to_string(box.Width()) +
@@ -20,7 +20,7 @@ EncodedBox EncodeBox(const Box& box, const QueryLayout& layout, int tile) {
           std::log(box.Height() / static_cast<float>(layout.image_height))};
 }
 
-Box DecodeBox(const EncodedBox& e, const QueryLayout& layout, int tile) {
+BoxF DecodeBox(const EncodedBox& e, const QueryLayout& layout, int tile) {
   const float g = static_cast<float>(layout.tile_size);
   const float cx = e[0] * g + layout.TileOriginX(tile);
   const float cy = e[1] * g + layout.TileOriginY(tile);
@@ -29,7 +29,7 @@ Box DecodeBox(const EncodedBox& e, const QueryLayout& layout, int tile) {
   return {cx - 0.5f * w, cy - 0.5f * h, cx + 0.5f * w, cy + 0.5f * h};
 }
 
-float IoU(const Box& a, const Box& b) {
+float IoU(const BoxF& a, const BoxF& b) {
   const float iw = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
   const float ih = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
   if (iw <= 0.f || ih <= 0.f) return 0.f;
@@ -38,7 +38,7 @@ float IoU(const Box& a, const Box& b) {
   return uni > 0.f ? inter / uni : 0.f;
 }
 
-bool Overlaps(const Box& a, const Box& b) {
+bool Overlaps(const BoxF& a, const BoxF& b) {
   return std::min(a.x1, b.x1) > std::max(a.x0, b.x0) && std::min(a.y1, b.y1) > std::max(a.y0, b.y0);
 }
 

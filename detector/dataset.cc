@@ -47,7 +47,7 @@ void SavePackedDataset(const std::string& path, const PackedDataset& data) {
   std::vector<int32_t> box_image, box_instance;
   for (size_t i = 0; i < data.boxes.size(); ++i) {
     for (size_t k = 0; k < data.boxes[i].size(); ++k) {
-      const Box& b = data.boxes[i][k];
+      const BoxF& b = data.boxes[i][k];
       boxes.insert(boxes.end(), {b.x0, b.y0, b.x1, b.y1});
       box_image.push_back(static_cast<int32_t>(i));
       box_instance.push_back(data.instance_ids[i][k]);
@@ -135,15 +135,15 @@ PackedDataset MakeDiscDataset(const DiscDatasetOptions& o) {
       img[p] = static_cast<uint8_t>(rng() % 160);  // dim noise
     }
     const int discs = o.min_discs + static_cast<int>(rng() % (o.max_discs - o.min_discs + 1));
-    std::vector<Box> placed;
+    std::vector<BoxF> placed;
     for (int attempt = 0; attempt < 200 && static_cast<int>(placed.size()) < discs; ++attempt) {
       const float r =
           o.min_radius + static_cast<float>(Uniform(rng)) * (o.max_radius - o.min_radius);
       const float cx = r + static_cast<float>(Uniform(rng)) * (w - 2 * r);
       const float cy = r + static_cast<float>(Uniform(rng)) * (h - 2 * r);
-      const Box candidate{cx - r - 1, cy - r - 1, cx + r + 1, cy + r + 1};
+      const BoxF candidate{cx - r - 1, cy - r - 1, cx + r + 1, cy + r + 1};
       bool free = true;
-      for (const Box& b : placed) free = free && !Overlaps(b, candidate);
+      for (const BoxF& b : placed) free = free && !Overlaps(b, candidate);
       if (!free) continue;
       placed.push_back(candidate);
       const int16_t id = static_cast<int16_t>(placed.size());
@@ -188,10 +188,10 @@ Batch MakeBatch(const PackedDataset& data, const std::vector<int64_t>& indices,
                 ")");
     const bool flip = k < mirror.size() && mirror[k];
     torch::Tensor img = data.images[i];  // [H, W, 3]
-    std::vector<Box> boxes = data.boxes[i];
+    std::vector<BoxF> boxes = data.boxes[i];
     if (flip) {
       img = img.flip({1});
-      for (Box& b : boxes) b = {w - b.x1, b.y0, w - b.x0, b.y1};
+      for (BoxF& b : boxes) b = {w - b.x1, b.y0, w - b.x0, b.y1};
     }
     images.push_back(img);
     batch.boxes.push_back(std::move(boxes));

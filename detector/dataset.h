@@ -22,7 +22,7 @@ namespace ffd::detector {
 struct PackedDataset {
   torch::Tensor images;                        // [N, H, W, 3] uint8
   torch::Tensor instance_map;                  // [N, H, W] int16, or undefined
-  std::vector<std::vector<Box>> boxes;         // per image
+  std::vector<std::vector<BoxF>> boxes;        // per image
   std::vector<std::vector<int>> instance_ids;  // per image, per box (0: none)
 
   int64_t size() const { return images.defined() ? images.size(0) : 0; }
@@ -52,8 +52,8 @@ struct DiscDatasetOptions {
 PackedDataset MakeDiscDataset(const DiscDatasetOptions& options);
 
 struct Batch {
-  torch::Tensor images;                 // [B, H, W, 3] uint8
-  std::vector<std::vector<Box>> boxes;  // per image
+  torch::Tensor images;                  // [B, H, W, 3] uint8
+  std::vector<std::vector<BoxF>> boxes;  // per image
 };
 // Gathers `indices`; images with mirror[i] set are flipped left-right with their boxes.
 Batch MakeBatch(const PackedDataset& data, const std::vector<int64_t>& indices,

@@ -31,14 +31,14 @@ std::vector<Detection> Detector::Detect(const Image& image) {
 }
 
 std::vector<Detection> ClipToImage(std::vector<Detection> detections, int width, int height) {
-  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  const double w = width, h = height;
   std::vector<Detection> out;
   out.reserve(detections.size());
   for (Detection d : detections) {
-    d.box.x0 = std::clamp(d.box.x0, 0.0f, w);
-    d.box.x1 = std::clamp(d.box.x1, 0.0f, w);
-    d.box.y0 = std::clamp(d.box.y0, 0.0f, h);
-    d.box.y1 = std::clamp(d.box.y1, 0.0f, h);
+    d.box.x0 = std::clamp(d.box.x0, 0.0, w);
+    d.box.x1 = std::clamp(d.box.x1, 0.0, w);
+    d.box.y0 = std::clamp(d.box.y0, 0.0, h);
+    d.box.y1 = std::clamp(d.box.y1, 0.0, h);
     if (d.box.x1 > d.box.x0 && d.box.y1 > d.box.y0) out.push_back(d);
   }
   return out;
@@ -60,10 +60,12 @@ std::vector<Detection> FromLetterbox(std::vector<Detection> detections, const Le
   if (!fit.identity()) {
     const float sx = static_cast<float>(fit.scale_x()), sy = static_cast<float>(fit.scale_y());
     for (Detection& d : detections) {
-      d.box.x0 = (d.box.x0 - static_cast<float>(fit.offset_x)) / sx;
-      d.box.x1 = (d.box.x1 - static_cast<float>(fit.offset_x)) / sx;
-      d.box.y0 = (d.box.y0 - static_cast<float>(fit.offset_y)) / sy;
-      d.box.y1 = (d.box.y1 - static_cast<float>(fit.offset_y)) / sy;
+      BoxF b = d.box.Cast<float>();  // in the network's float, exact: its boxes are float
+      b.x0 = (b.x0 - static_cast<float>(fit.offset_x)) / sx;
+      b.x1 = (b.x1 - static_cast<float>(fit.offset_x)) / sx;
+      b.y0 = (b.y0 - static_cast<float>(fit.offset_y)) / sy;
+      b.y1 = (b.y1 - static_cast<float>(fit.offset_y)) / sy;
+      d.box = b.Cast<double>();
     }
   }
   return ClipToImage(std::move(detections), fit.width, fit.height);

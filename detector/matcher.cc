@@ -13,7 +13,7 @@ double SmoothL1(double x, double beta) {
   return a < beta ? 0.5 * a * a / beta : a - 0.5 * beta;
 }
 
-bool Usable(const Box& b, const QueryLayout& layout) {
+bool Usable(const BoxF& b, const QueryLayout& layout) {
   return b.Width() > 1e-3f && b.Height() > 1e-3f && layout.TileAt(b.CenterX(), b.CenterY()) >= 0;
 }
 
@@ -50,7 +50,7 @@ double PairCost(float neg_log_fruit, const float* pred, const EncodedBox& target
 }  // namespace
 
 std::vector<ImageMatch> MatchTiled(const ModelOutput& predictions,
-                                   const std::vector<std::vector<Box>>& ground_truth,
+                                   const std::vector<std::vector<BoxF>>& ground_truth,
                                    const QueryLayout& layout, const MatchCostConfig& cost) {
   const CpuPredictions p = ToCpu(predictions, layout, ground_truth.size());
   auto nlf = p.neg_log_fruit.accessor<float, 2>();
@@ -58,7 +58,7 @@ std::vector<ImageMatch> MatchTiled(const ModelOutput& predictions,
   const int n_g = layout.queries_per_tile;
   std::vector<ImageMatch> result(ground_truth.size());
   for (size_t i = 0; i < ground_truth.size(); ++i) {
-    const std::vector<Box>& gt = ground_truth[i];
+    const std::vector<BoxF>& gt = ground_truth[i];
     std::map<int, std::vector<int>> by_tile;  // tile -> gt indices (only occupied tiles)
     for (size_t g = 0; g < gt.size(); ++g) {
       if (!Usable(gt[g], layout)) {
@@ -93,7 +93,7 @@ std::vector<ImageMatch> MatchTiled(const ModelOutput& predictions,
 }
 
 std::vector<ImageMatch> MatchGlobal(const ModelOutput& predictions,
-                                    const std::vector<std::vector<Box>>& ground_truth,
+                                    const std::vector<std::vector<BoxF>>& ground_truth,
                                     const QueryLayout& layout, const MatchCostConfig& cost) {
   const CpuPredictions p = ToCpu(predictions, layout, ground_truth.size());
   auto nlf = p.neg_log_fruit.accessor<float, 2>();
@@ -113,7 +113,7 @@ std::vector<ImageMatch> MatchGlobal(const ModelOutput& predictions,
     if (rows == 0) continue;
     std::vector<double> c(static_cast<size_t>(rows) * nq);
     for (int r = 0; r < rows; ++r) {
-      const Box& b = ground_truth[i][members[r]];
+      const BoxF& b = ground_truth[i][members[r]];
       for (int tile = 0; tile < layout.NumTiles(); ++tile) {
         const EncodedBox target = EncodeBox(b, layout, tile);
         for (int s = 0; s < layout.queries_per_tile; ++s) {
@@ -137,7 +137,7 @@ std::vector<ImageMatch> MatchGlobal(const ModelOutput& predictions,
 }
 
 LossTerms ComputeLoss(const ModelOutput& predictions, const std::vector<ImageMatch>& matches,
-                      const std::vector<std::vector<Box>>& ground_truth, const QueryLayout& layout,
+                      const std::vector<std::vector<BoxF>>& ground_truth, const QueryLayout& layout,
                       const LossConfig& config) {
   const int64_t b = predictions.logits.size(0);
   const int64_t nq = layout.NumQueries();

@@ -32,14 +32,14 @@ struct ImageMatch {
 // matched (exact assignment) against that tile's N_g predictions only. Predictions may live on any
 // device; they are copied to the CPU.
 std::vector<ImageMatch> MatchTiled(const ModelOutput& predictions,
-                                   const std::vector<std::vector<Box>>& ground_truth,
+                                   const std::vector<std::vector<BoxF>>& ground_truth,
                                    const QueryLayout& layout, const MatchCostConfig& cost);
 
 // DETR-style global Hungarian matching of every ground truth against all N_q queries (for the
 // paper's timing comparison); a box matched to a query of another tile is encoded relative to that
 // query's tile.
 std::vector<ImageMatch> MatchGlobal(const ModelOutput& predictions,
-                                    const std::vector<std::vector<Box>>& ground_truth,
+                                    const std::vector<std::vector<BoxF>>& ground_truth,
                                     const QueryLayout& layout, const MatchCostConfig& cost);
 
 struct LossConfig {
@@ -58,7 +58,7 @@ struct LossTerms {
 
 // Unmatched queries learn background; matched ones learn fruit and their ground truth's box.
 LossTerms ComputeLoss(const ModelOutput& predictions, const std::vector<ImageMatch>& matches,
-                      const std::vector<std::vector<Box>>& ground_truth, const QueryLayout& layout,
+                      const std::vector<std::vector<BoxF>>& ground_truth, const QueryLayout& layout,
                       const LossConfig& config);
 
 }  // namespace ffd::detector

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "common/box.h"
 #include "detector/box_codec.h"
 #include "detector/config.h"
-#include "detector/detection.h"
 
 namespace ffd::detector {
 

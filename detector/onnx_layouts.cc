@@ -89,7 +89,7 @@ std::vector<Detection> SuppressOverlaps(std::vector<Detection> detections, float
   for (const Detection& d : detections) {
     bool overlaps = false;
     for (const Detection& k : kept) {
-      if (IoU(d.box, k.box) > iou) {
+      if (IoU(d.box.Cast<float>(), k.box.Cast<float>()) > iou) {  // as before: float
         overlaps = true;
         break;
       }

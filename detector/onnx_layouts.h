@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "detector/detection.h"
+#include "common/box.h"
 
 namespace ffd::detector {
 

@@ -19,7 +19,7 @@ struct Patch {
 // Crops instance `id` of source image `i` to its mask's tight box; empty mask -> empty patch.
 // Plain loops over the source tensors: this runs for every pasted instance of every synthesized
 // training sample, where per-op tensor overhead dominated.
-Patch CutOut(const PackedDataset& sources, int64_t i, const Box& box, int id) {
+Patch CutOut(const PackedDataset& sources, int64_t i, const BoxF& box, int id) {
   const int64_t h = sources.Height(), w = sources.Width();
   const int64_t x0 = std::clamp<int64_t>(static_cast<int64_t>(std::floor(box.x0)), 0, w);
   const int64_t y0 = std::clamp<int64_t>(static_cast<int64_t>(std::floor(box.y0)), 0, h);
@@ -89,10 +89,10 @@ SynthesizedScene SynthesizeScene(const torch::Tensor& base, const PackedDataset&
     for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
       const int64_t x = static_cast<int64_t>(rng() % static_cast<uint64_t>(w - pw + 1));
       const int64_t y = static_cast<int64_t>(rng() % static_cast<uint64_t>(h - ph + 1));
-      const Box box{static_cast<float>(x), static_cast<float>(y), static_cast<float>(x + pw),
-                    static_cast<float>(y + ph)};
+      const BoxF box{static_cast<float>(x), static_cast<float>(y), static_cast<float>(x + pw),
+                     static_cast<float>(y + ph)};
       bool free = true;
-      for (const Box& b : scene.boxes) free = free && !Overlaps(b, box);
+      for (const BoxF& b : scene.boxes) free = free && !Overlaps(b, box);
       if (!free) continue;
       const int16_t id = static_cast<int16_t>(scene.boxes.size() + 1);
       for (int64_t py = 0; py < ph; ++py) {

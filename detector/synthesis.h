@@ -22,7 +22,7 @@ struct SynthesisOptions {
 struct SynthesizedScene {
   torch::Tensor image;         // [H, W, 3] uint8
   torch::Tensor instance_map;  // [H, W] int16, k > 0 the pasted instance k
-  std::vector<Box> boxes;      // tight boxes of the pasted masks, pairwise non-overlapping
+  std::vector<BoxF> boxes;     // tight boxes of the pasted masks, pairwise non-overlapping
   std::vector<int> instance_ids;
 };
 

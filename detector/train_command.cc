@@ -233,10 +233,14 @@ void RunPredictCommand(const std::string& weights, const std::string& data_path,
                 [](const Detection& a, const Detection& b) { return a.score > b.score; });
       if (static_cast<int>(d.size()) > max_dets) d.resize(max_dets);
       for (const Detection& x : d) {
-        const float x0 = std::clamp(x.box.x0, 0.f, static_cast<float>(layout.image_width));
-        const float y0 = std::clamp(x.box.y0, 0.f, static_cast<float>(layout.image_height));
-        const float x1 = std::clamp(x.box.x1, 0.f, static_cast<float>(layout.image_width));
-        const float y1 = std::clamp(x.box.y1, 0.f, static_cast<float>(layout.image_height));
+        const float x0 =
+            std::clamp(static_cast<float>(x.box.x0), 0.f, static_cast<float>(layout.image_width));
+        const float y0 =
+            std::clamp(static_cast<float>(x.box.y0), 0.f, static_cast<float>(layout.image_height));
+        const float x1 =
+            std::clamp(static_cast<float>(x.box.x1), 0.f, static_cast<float>(layout.image_width));
+        const float y1 =
+            std::clamp(static_cast<float>(x.box.y1), 0.f, static_cast<float>(layout.image_height));
         std::snprintf(buf, sizeof(buf),
                       "%s\n{\"image_id\": %lld, \"category_id\": 1, \"bbox\": [%.3f, %.3f, %.3f, "
                       "%.3f], \"score\": %.6f}",

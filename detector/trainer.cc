@@ -128,7 +128,6 @@ double Trainer::EvaluateAp50(const PackedDataset& data, int batch_size) {
   // COCO's evaluator, as `ffdtb eval-detections` and the results tables use it: the AP50 logged
   // here is the one they print for the same images.
   eval::Evaluator evaluator;
-  auto to_box = [](const Box& b) { return eval::Box{b.x0, b.y0, b.x1, b.y1}; };
   for (int64_t start = 0; start < data.size(); start += batch_size) {
     std::vector<int64_t> idx;
     for (int64_t i = start; i < std::min<int64_t>(data.size(), start + batch_size); ++i)
@@ -139,18 +138,18 @@ double Trainer::EvaluateAp50(const PackedDataset& data, int batch_size) {
         DecodeDetections(out, model_config_.Layout(), 0.01f);
     for (size_t k = 0; k < idx.size(); ++k) {
       std::vector<eval::GroundTruthBox> gt;
-      for (const Box& b : batch.boxes[k]) {
+      for (const BoxF& b : batch.boxes[k]) {
         eval::GroundTruthBox g;
         g.id = static_cast<int64_t>(gt.size());
         g.image_id = idx[k];
-        g.bbox = to_box(b);
+        g.bbox = b.Cast<double>();
         gt.push_back(g);
       }
       std::vector<eval::Detection> dt;
       for (const Detection& d : decoded[k]) {
         eval::Detection e;
         e.image_id = idx[k];
-        e.bbox = to_box(d.box);
+        e.bbox = d.box;
         e.score = d.score;
         dt.push_back(e);
       }

@@ -79,7 +79,7 @@ int CocoBuilder::AddImage(const CocoImageInfo& image, const GroundTruth& gt) {
       continue;
     }
     ++instance;
-    const double x = l.box[0], y = l.box[1], bw = l.box[2] - l.box[0], bh = l.box[3] - l.box[1];
+    const double x = l.box.x0, y = l.box.y0, bw = l.box.x1 - l.box.x0, bh = l.box.y1 - l.box.y0;
     json_["annotations"].push_back(
         {{"id", next_annotation_id_++},
          {"image_id", image_id},

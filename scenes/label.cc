@@ -98,7 +98,7 @@ GroundTruth Labeler::Label(const sim::Frame& frame, const sim::WorldState& state
         y0 = std::min(y0, v);
         y1 = std::max(y1, v);
       }
-      label.box = Eigen::Vector4d(x0, y0, x1 + 1, y1 + 1);
+      label.box = {static_cast<double>(x0), static_cast<double>(y0), x1 + 1.0, y1 + 1.0};
     }
     label.ignore = label.visible_pixels < options_.min_visible_pixels;
     if (options_.keep_pixels) label.pixels = std::move(pixels[f]);

@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "common/box.h"
 #include "scenes/scene_info.h"
 #include "sim/frame.h"
 #include "sim/world_model.h"
@@ -27,14 +28,14 @@ struct FruitLabel {
   // Pixels the fruit would cover with nothing in front of it, inside the image: pixel centres whose
   // ray meets the fruit sphere (radius scaled to the area of MuJoCo's tessellated sphere).
   int unoccluded_pixels = 0;
-  double visible_fraction = 0;                    // visible / unoccluded, clamped to [0, 1]
-  Eigen::Vector4d box = Eigen::Vector4d::Zero();  // x0 y0 x1 y1, px, extent of the visible pixels
-  double distance = 0;                            // m, camera centre to fruit centre
-  double depth = 0;                               // m, fruit centre along the optical axis
-  bool on_ground = false;                         // lying on the ground (fallen), not hanging
-  bool truncated = false;   // the unoccluded fruit reaches past the image border
-  bool ignore = false;      // visible_pixels < min_visible_pixels
-  std::vector<int> pixels;  // row-major pixel indices v * width + u of the visible pixels
+  double visible_fraction = 0;  // visible / unoccluded, clamped to [0, 1]
+  Box box;                      // px, extent of the visible pixels (common/box.h)
+  double distance = 0;          // m, camera centre to fruit centre
+  double depth = 0;             // m, fruit centre along the optical axis
+  bool on_ground = false;       // lying on the ground (fallen), not hanging
+  bool truncated = false;       // the unoccluded fruit reaches past the image border
+  bool ignore = false;          // visible_pixels < min_visible_pixels
+  std::vector<int> pixels;      // row-major pixel indices v * width + u of the visible pixels
 };
 
 struct GroundTruth {

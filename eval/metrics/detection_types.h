@@ -1,5 +1,6 @@
-// Boxes, ground truth and detections as the detection metrics see them. Boxes are x0 y0 x1 y1 in
-// pixels (ARCHITECTURE.md); COCO's x y w h appears only in eval/metrics/coco_io.h.
+// Ground truth and detections as the detection metrics see them: the base's Box (common/box.h,
+// x0 y0 x1 y1 in pixels) with the image and category COCO files attach; COCO's x y w h appears
+// only in eval/metrics/coco_io.h.
 #pragma once
 
 #include <cstdint>
@@ -7,16 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "common/box.h"
+
 namespace ffd::eval {
-
-struct Box {
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels, x1 >= x0, y1 >= y0
-
-  double Width() const { return x1 - x0; }
-  double Height() const { return y1 - y0; }
-  double Area() const { return Width() * Height(); }  // pixels^2
-  static Box FromXywh(double x, double y, double w, double h) { return {x, y, x + w, y + h}; }
-};
 
 // One ground-truth object of one image.
 struct GroundTruthBox {
@@ -34,7 +28,7 @@ struct GroundTruthBox {
   double BucketArea() const { return area ? *area : bbox.Area(); }
 };
 
-// One scored detection of one image.
+// One scored detection of one image (a COCO results entry).
 struct Detection {
   int64_t image_id = 0;
   int64_t category_id = 1;

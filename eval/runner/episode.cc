@@ -84,28 +84,24 @@ scenes::SceneSpec SpecFor(const EpisodeConfig& c) {
 }
 
 // The oracle's input: the labelled hanging fruit (fallen fruit are not picking targets).
-std::vector<detector::Detection> OracleBoxes(const scenes::GroundTruth& truth) {
-  std::vector<detector::Detection> out;
+std::vector<ffd::Detection> OracleBoxes(const scenes::GroundTruth& truth) {
+  std::vector<ffd::Detection> out;
   for (const scenes::FruitLabel& l : truth.fruit) {
     if (l.ignore || l.on_ground || l.visible_pixels == 0) continue;
-    detector::Detection d;
-    d.box = {static_cast<float>(l.box[0]), static_cast<float>(l.box[1]),
-             static_cast<float>(l.box[2]), static_cast<float>(l.box[3])};
-    d.score = 1.0f;
-    out.push_back(d);
+    out.push_back({l.box, 1.0});
   }
   return out;
 }
 
 FrameRecord EvaluatedFrame(int index, double time, const scenes::GroundTruth& truth,
-                           const std::vector<detector::Detection>& detections) {
+                           const std::vector<ffd::Detection>& detections) {
   FrameRecord f;
   f.frame = index;
   f.time = time;
   f.gt = LabelBoxes(truth, /*fallen_as_ignore=*/true);
-  for (const detector::Detection& d : detections) {
-    Detection e;
-    e.bbox = {d.box.x0, d.box.y0, d.box.x1, d.box.y1};
+  for (const ffd::Detection& d : detections) {
+    Detection e;  // the metrics' record: the box in an image
+    e.bbox = d.box;
     e.score = d.score;
     f.detections.push_back(e);
   }
@@ -153,22 +149,12 @@ controller::ImuSample MeasureImu(ImuErrorModel* model, double t, const controlle
 struct DetectedFrame {
   std::vector<float> depth;
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::vector<controller::Detection> detections;
+  std::vector<ffd::Detection> detections;
   int index = 0;
-  std::vector<detector::Detection> boxes;
   std::optional<scenes::GroundTruth> truth;
   double latency_ms = 0;
   std::string phase;
 };
-
-std::vector<controller::Detection> ToController(const std::vector<detector::Detection>& in) {
-  std::vector<controller::Detection> out;
-  out.reserve(in.size());
-  for (const detector::Detection& d : in) {
-    out.push_back({d.box.x0, d.box.y0, d.box.x1, d.box.y1, d.score});
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -287,7 +273,7 @@ struct Episode::Impl {
   long step = 0;  // physics steps taken
   sim::Frame frame, chase;
   scenes::GroundTruth truth;
-  std::vector<detector::Detection> detections;
+  std::vector<ffd::Detection> detections;
   DetectedFrame delivered;                    // what the controller got last (obs.camera points in)
   std::optional<Eigen::Matrix3d> believed_K;  // the calibration's intrinsics
   double latency_sum = 0;                     // ms
@@ -405,9 +391,8 @@ void Episode::Impl::TakeFrame(double t) {
     DetectedFrame taken;
     taken.depth = frame.depth;
     taken.K = *believed_K;
-    taken.detections = ToController(detections);
+    taken.detections = detections;
     taken.index = result.frames;
-    taken.boxes = detections;
     if (label) taken.truth = truth;
     taken.latency_ms = detector->last_latency_ms();
     taken.phase = controller::MissionPhaseName(controller.mission().phase());
@@ -461,7 +446,7 @@ void Episode::Impl::Control(double t, controller::Observation* obs) {
   }
   if (arrived) {
     StageTimer timer(&result.stages.log);
-    log.Frame(delivered.index, capture_time, t, delivered.boxes,
+    log.Frame(delivered.index, capture_time, t, delivered.detections,
               delivered.truth ? &*delivered.truth : nullptr, delivered.latency_ms, delivered.phase,
               &controller.last_boxes());
   }

@@ -105,13 +105,13 @@ EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_frames) : out_dir_(o
 }
 
 void EpisodeLog::Frame(int index, double time, double delivered,
-                       const std::vector<detector::Detection>& detections,
+                       const std::vector<ffd::Detection>& detections,
                        const scenes::GroundTruth* truth, double latency_ms,
                        const std::string& phase,
                        const std::vector<controller::BoxDiagnostic>* boxes) {
   if (!frames_.is_open()) return;
   nlohmann::json dets = nlohmann::json::array();
-  for (const detector::Detection& d : detections) {
+  for (const ffd::Detection& d : detections) {
     dets.push_back({Rounded(d.box.x0, 100), Rounded(d.box.y0, 100), Rounded(d.box.x1, 100),
                     Rounded(d.box.y1, 100), Rounded(d.score, 1e4)});
   }
@@ -131,7 +131,7 @@ void EpisodeLog::Frame(int index, double time, double delivered,
     for (const scenes::FruitLabel& l : truth->fruit) {
       if (l.visible_pixels == 0) continue;
       gt.push_back({{"fruit", l.fruit},
-                    {"box", {l.box[0], l.box[1], l.box[2], l.box[3]}},
+                    {"box", {l.box.x0, l.box.y0, l.box.x1, l.box.y1}},
                     {"visible_pixels", l.visible_pixels},
                     {"visible_fraction", Rounded(l.visible_fraction)},
                     {"distance", Rounded(l.distance)},

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/box.h"
 #include "controller/detection.h"
-#include "detector/detection.h"
 #include "eval/runner/episode.h"
 #include "scenes/label.h"
 
@@ -34,7 +34,7 @@ class EpisodeLog {
   // x0 y0 x1 y1 in px; `phase`: the mission's at capture; `boxes`: what the controller made of
   // each detection (null: not recorded).
   void Frame(int index, double time, double delivered,
-             const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth,
+             const std::vector<ffd::Detection>& detections, const scenes::GroundTruth* truth,
              double latency_ms, const std::string& phase,
              const std::vector<controller::BoxDiagnostic>* boxes);
   void Attempt(const AttemptRecord& attempt);

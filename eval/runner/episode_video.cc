@@ -18,17 +18,17 @@ namespace {
 constexpr int kScale = 2;  // each view shown at 2x: 320x256 boxes are hard to see otherwise
 
 // The onboard view at 2x into `out` (already sized), ground truth magenta, detections green.
-void DrawOnboard(const sim::Frame& onboard, const std::vector<detector::Detection>& detections,
+void DrawOnboard(const sim::Frame& onboard, const std::vector<ffd::Detection>& detections,
                  const scenes::GroundTruth* truth, cv::Mat out) {
   cv::resize(RgbToBgrMat(onboard), out, out.size(), 0, 0, cv::INTER_NEAREST);
   if (truth) {
     for (const scenes::FruitLabel& l : truth->fruit) {
       if (l.visible_pixels == 0 || l.ignore) continue;
-      cv::rectangle(out, cv::Point2d(l.box[0] * kScale, l.box[1] * kScale),
-                    cv::Point2d(l.box[2] * kScale, l.box[3] * kScale), cv::Scalar(255, 0, 255), 1);
+      cv::rectangle(out, cv::Point2d(l.box.x0 * kScale, l.box.y0 * kScale),
+                    cv::Point2d(l.box.x1 * kScale, l.box.y1 * kScale), cv::Scalar(255, 0, 255), 1);
     }
   }
-  for (const detector::Detection& d : detections) {
+  for (const ffd::Detection& d : detections) {
     cv::rectangle(out, cv::Point2d(d.box.x0 * kScale - 2, d.box.y0 * kScale - 2),
                   cv::Point2d(d.box.x1 * kScale + 2, d.box.y1 * kScale + 2), cv::Scalar(0, 255, 0),
                   2);
@@ -75,7 +75,7 @@ EpisodeVideo::EpisodeVideo(const std::string& path, int width, int height, doubl
 EpisodeVideo::~EpisodeVideo() = default;
 
 void EpisodeVideo::Add(const sim::Frame& chase, const sim::Frame& onboard,
-                       const std::vector<detector::Detection>& detections,
+                       const std::vector<ffd::Detection>& detections,
                        const scenes::GroundTruth* truth, const std::string& caption) {
   const int w = onboard.width() * kScale, h = onboard.height() * kScale;
   cv::Mat left = impl_->canvas(cv::Rect(0, 0, w, h)), right = impl_->canvas(cv::Rect(w, 0, w, h));
@@ -105,7 +105,7 @@ FrameSampler::FrameSampler(int count) : impl_(std::make_unique<Impl>()) {
 FrameSampler::~FrameSampler() = default;
 
 void FrameSampler::Offer(int index, double time, const sim::Frame& onboard,
-                         const std::vector<detector::Detection>& detections,
+                         const std::vector<ffd::Detection>& detections,
                          const scenes::GroundTruth* truth) {
   Impl& s = *impl_;
   if (index % s.stride != 0) return;

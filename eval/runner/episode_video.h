@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "detector/detection.h"
+#include "common/box.h"
 #include "scenes/label.h"
 #include "sim/frame.h"
 #include "sim/renderer.h"
@@ -38,7 +38,7 @@ class EpisodeVideo {
 
   // Adds one frame; `truth` may be null. `caption`: a line of text (time, phase).
   void Add(const sim::Frame& chase, const sim::Frame& onboard,
-           const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth,
+           const std::vector<ffd::Detection>& detections, const scenes::GroundTruth* truth,
            const std::string& caption);
   // Ends the video; throws when encoding failed.
   void Finish();
@@ -63,7 +63,7 @@ class FrameSampler {
 
   // Frames must be offered in order, index 0, 1, 2, ...; `truth` may be null.
   void Offer(int index, double time, const sim::Frame& onboard,
-             const std::vector<detector::Detection>& detections, const scenes::GroundTruth* truth);
+             const std::vector<ffd::Detection>& detections, const scenes::GroundTruth* truth);
   // Writes the chosen frames as `dir`/sample_<frame, 6 digits>.png; returns their paths.
   std::vector<std::string> Write(const std::string& dir) const;
 

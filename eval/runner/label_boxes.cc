@@ -7,7 +7,7 @@ std::vector<GroundTruthBox> LabelBoxes(const scenes::GroundTruth& truth, bool fa
   for (const scenes::FruitLabel& l : truth.fruit) {
     if (l.visible_pixels == 0) continue;
     GroundTruthBox g;
-    g.bbox = {l.box[0], l.box[1], l.box[2], l.box[3]};
+    g.bbox = l.box;
     g.area = l.visible_pixels;
     g.ignore = l.ignore || (fallen_as_ignore && l.on_ground);
     g.visible_fraction = l.visible_fraction;

@@ -132,7 +132,7 @@ void RunCocoFit(const CocoFitArgs& args) {
     for (const Window& win : Windows(args.fit, bgr.cols, bgr.rows, out_w, out_h)) {
       const int64_t id = static_cast<int64_t>(images.size()) + 1;
       const cv::Mat img = Render(bgr, win, out_w, out_h);
-      std::vector<std::array<float, 4>> packed_boxes;
+      std::vector<BoxF> packed_boxes;
       for (const GroundTruthBox* b : boxes_of[gt.image_ids[i]]) {
         const Box m{b->bbox.x0 * win.sx + win.ox, b->bbox.y0 * win.sy + win.oy,
                     b->bbox.x1 * win.sx + win.ox, b->bbox.y1 * win.sy + win.oy};
@@ -141,9 +141,7 @@ void RunCocoFit(const CocoFitArgs& args) {
         if (c.Width() <= 0 || c.Height() <= 0) continue;  // outside this window
         const bool keep = c.Area() >= kKeepFraction * m.Area();
         (keep ? kept : ignored) += 1;
-        if (packed && keep)
-          packed_boxes.push_back({static_cast<float>(c.x0), static_cast<float>(c.y0),
-                                  static_cast<float>(c.x1), static_cast<float>(c.y1)});
+        if (packed && keep) packed_boxes.push_back(c.Cast<float>());
         nlohmann::json a = {{"id", next_ann++},
                             {"image_id", id},
                             {"category_id", b->category_id},

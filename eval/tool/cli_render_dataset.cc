@@ -88,7 +88,7 @@ nlohmann::json CameraJson(const sim::Frame& frame, const scenes::Viewpoint& v) {
 void AddPacked(const sim::Frame& frame, const sim::Frame& base, const scenes::GroundTruth& gt,
                PackedDatasetWriter* data, PackedDatasetWriter* bases) {
   std::vector<std::int16_t> map(static_cast<std::size_t>(gt.width) * gt.height, 0);
-  std::vector<std::array<float, 4>> boxes;
+  std::vector<BoxF> boxes;
   std::vector<int> ids;
   int k = 0;
   for (const auto& l : gt.fruit) {
@@ -96,8 +96,7 @@ void AddPacked(const sim::Frame& frame, const sim::Frame& base, const scenes::Gr
     ++k;
     for (const int i : l.pixels) map[i] = static_cast<std::int16_t>(k);
     if (l.ignore) continue;
-    boxes.push_back({static_cast<float>(l.box[0]), static_cast<float>(l.box[1]),
-                     static_cast<float>(l.box[2]), static_cast<float>(l.box[3])});
+    boxes.push_back(l.box.Cast<float>());  // the packed format's float boxes
     ids.push_back(k);
   }
   data->AddImage(frame.rgb.data(), boxes, ids, map.data());
@@ -133,8 +132,8 @@ cv::Mat Preview(const cv::Mat& bgr, const scenes::GroundTruth& gt) {
     const cv::Scalar colour = l.ignore      ? cv::Scalar(0, 200, 255)
                               : l.on_ground ? cv::Scalar(255, 160, 0)
                                             : cv::Scalar(0, 255, 0);
-    cv::rectangle(big, cv::Point(static_cast<int>(2 * l.box[0]), static_cast<int>(2 * l.box[1])),
-                  cv::Point(static_cast<int>(2 * l.box[2]) - 1, static_cast<int>(2 * l.box[3]) - 1),
+    cv::rectangle(big, cv::Point(static_cast<int>(2 * l.box.x0), static_cast<int>(2 * l.box.y0)),
+                  cv::Point(static_cast<int>(2 * l.box.x1) - 1, static_cast<int>(2 * l.box.y1) - 1),
                   colour, 1);
   }
   return big;

@@ -28,11 +28,8 @@ DatasetDetections DetectDataset(const std::string& folder, const detector::Detec
   DatasetDetections out;
   out.gt = ReadCocoGroundTruth(annotations);
   const CocoGroundTruth& gt = out.gt;
-  std::map<int64_t, std::vector<detector::Detection>> gt_boxes;  // for the oracle only
-  for (const GroundTruthBox& b : gt.annotations)
-    gt_boxes[b.image_id].push_back({{static_cast<float>(b.bbox.x0), static_cast<float>(b.bbox.y0),
-                                     static_cast<float>(b.bbox.x1), static_cast<float>(b.bbox.y1)},
-                                    1.0f});
+  std::map<int64_t, std::vector<ffd::Detection>> gt_boxes;  // for the oracle only
+  for (const GroundTruthBox& b : gt.annotations) gt_boxes[b.image_id].push_back({b.bbox, 1.0});
   const bool packed = fs::is_regular_file(dir / "data.safetensors");
   PackedImages images;
   if (packed) images = ReadPackedImages((dir / "data.safetensors").string());
@@ -67,12 +64,11 @@ DatasetDetections DetectDataset(const std::string& folder, const detector::Detec
       image = {rgb.data, rgb.cols, rgb.rows, static_cast<int>(rgb.step)};
     }
     if (oracle != nullptr) oracle->SetGroundTruth(gt_boxes[image_id]);
-    std::vector<detector::Detection> d = det->Detect(image);
+    std::vector<ffd::Detection> d = det->Detect(image);
     out.latency_ms.push_back(det->last_latency_ms());
     std::sort(d.begin(), d.end(), [](const auto& a, const auto& b) { return a.score > b.score; });
     if (static_cast<int>(d.size()) > max_dets) d.resize(max_dets);
-    for (const detector::Detection& x : d)
-      out.detections.push_back({image_id, 1, {x.box.x0, x.box.y0, x.box.x1, x.box.y1}, x.score});
+    for (const ffd::Detection& x : d) out.detections.push_back({image_id, 1, x.box, x.score});
     if (progress) std::fprintf(stderr, "\r%zu/%zu images", i + 1, n);
   }
   if (progress) std::fprintf(stderr, "\n");

@@ -78,15 +78,12 @@ EpisodeRecord Evaluate(const SweepDetector& entry, const std::vector<View>& view
   for (size_t i = 0; i < views.size(); ++i) {
     const View& view = views[i];
     if (oracle != nullptr) {
-      std::vector<detector::Detection> truth;
+      std::vector<ffd::Detection> truth;
       for (const GroundTruthBox& g : view.gt)
-        if (!g.ignore)
-          truth.push_back({{static_cast<float>(g.bbox.x0), static_cast<float>(g.bbox.y0),
-                            static_cast<float>(g.bbox.x1), static_cast<float>(g.bbox.y1)},
-                           1.0f});
+        if (!g.ignore) truth.push_back({g.bbox, 1.0});
       oracle->SetGroundTruth(truth);
     }
-    std::vector<detector::Detection> found =
+    std::vector<ffd::Detection> found =
         det->Detect({view.rgb.data, view.rgb.cols, view.rgb.rows, static_cast<int>(view.rgb.step)});
     record.detector_latency_ms.push_back(det->last_latency_ms());
     std::stable_sort(found.begin(), found.end(),
@@ -95,9 +92,9 @@ EpisodeRecord Evaluate(const SweepDetector& entry, const std::vector<View>& view
     FrameRecord frame;
     frame.frame = static_cast<int64_t>(i);
     frame.gt = view.gt;
-    for (const detector::Detection& d : found) {
+    for (const ffd::Detection& d : found) {
       Detection out;
-      out.bbox = {d.box.x0, d.box.y0, d.box.x1, d.box.y1};
+      out.bbox = d.box;
       out.score = d.score;
       frame.detections.push_back(out);
     }

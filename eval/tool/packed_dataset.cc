@@ -11,8 +11,7 @@ PackedDatasetWriter::PackedDatasetWriter(int width, int height, bool instance_ma
   if (width <= 0 || height <= 0) throw std::invalid_argument("packed dataset: bad image size");
 }
 
-void PackedDatasetWriter::AddImage(const unsigned char* rgb,
-                                   const std::vector<std::array<float, 4>>& boxes,
+void PackedDatasetWriter::AddImage(const unsigned char* rgb, const std::vector<BoxF>& boxes,
                                    const std::vector<int>& instance_ids,
                                    const std::int16_t* instance_map) {
   if (boxes.size() != instance_ids.size())
@@ -24,7 +23,7 @@ void PackedDatasetWriter::AddImage(const unsigned char* rgb,
   if (instance_maps_)
     instance_map_.insert(instance_map_.end(), instance_map, instance_map + pixels);
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    boxes_.insert(boxes_.end(), boxes[k].begin(), boxes[k].end());
+    boxes_.insert(boxes_.end(), {boxes[k].x0, boxes[k].y0, boxes[k].x1, boxes[k].y1});
     box_image_.push_back(num_images_);
     box_instance_.push_back(instance_ids[k]);
   }

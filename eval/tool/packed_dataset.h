@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "common/box.h"
+
 namespace ffd::eval {
 
 class PackedDatasetWriter {
@@ -16,9 +18,10 @@ class PackedDatasetWriter {
   // Every image is width x height RGB; `instance_maps` adds the int16 instance_map tensor.
   PackedDatasetWriter(int width, int height, bool instance_maps);
 
-  // `rgb`: height x width x 3, row 0 at the top. `boxes` x0 y0 x1 y1 px with, per box, its value in
-  // `instance_map` (height x width, 0 background; required when instance maps are on, else null).
-  void AddImage(const unsigned char* rgb, const std::vector<std::array<float, 4>>& boxes,
+  // `rgb`: height x width x 3, row 0 at the top. `boxes` in the format's float with, per box, its
+  // value in `instance_map` (height x width, 0 background; required when instance maps are on,
+  // else null).
+  void AddImage(const unsigned char* rgb, const std::vector<BoxF>& boxes,
                 const std::vector<int>& instance_ids, const std::int16_t* instance_map);
 
   int num_images() const { return num_images_; }

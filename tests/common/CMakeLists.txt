@@ -1,5 +1,5 @@
 ffdtb_add_gtest(common_test
-  SOURCES file_io_test.cc parallel_for_test.cc quantile_test.cc machine_info_test.cc
+  SOURCES box_test.cc file_io_test.cc parallel_for_test.cc quantile_test.cc machine_info_test.cc
           safetensors_test.cc
   LIBS ffd_common
   LABELS unit)

@@ -75,10 +75,10 @@ struct OracleCamera {
         const double disc = b * b - 4 * a * cc;
         if (disc < 0) continue;
         depth[v * intrinsics.width + u] = static_cast<float>((-b - std::sqrt(disc)) / (2 * a));
-        box->x0 = std::min<double>(box->x0, u);
-        box->y0 = std::min<double>(box->y0, v);
-        box->x1 = std::max<double>(box->x1, u + 1);
-        box->y1 = std::max<double>(box->y1, v + 1);
+        box->box.x0 = std::min<double>(box->box.x0, u);
+        box->box.y0 = std::min<double>(box->box.y0, v);
+        box->box.x1 = std::max<double>(box->box.x1, u + 1);
+        box->box.y1 = std::max<double>(box->box.y1, v + 1);
         any = true;
       }
     }
@@ -135,10 +135,10 @@ TEST_P(PickSimTest, PicksOneFruitOffABreakableStemAndDropsItInTheBin) {
       Detection box;
       detections.clear();
       if (camera.Render(T_wb * params.T_body_camera, fruit, &box) && uniform(rng) >= c.dropout) {
-        box.x0 += c.box_jitter * jitter(rng);
-        box.y0 += c.box_jitter * jitter(rng);
-        box.x1 += c.box_jitter * jitter(rng);
-        box.y1 += c.box_jitter * jitter(rng);
+        box.box.x0 += c.box_jitter * jitter(rng);
+        box.box.y0 += c.box_jitter * jitter(rng);
+        box.box.x1 += c.box_jitter * jitter(rng);
+        box.box.y1 += c.box_jitter * jitter(rng);
         detections.push_back(box);
       }
       obs.camera.time = t;

@@ -43,10 +43,10 @@ struct SphereScene {
         float d = static_cast<float>(background);
         if (disc >= 0) {
           d = static_cast<float>((-b - std::sqrt(disc)) / (2 * a));
-          box.x0 = std::min<double>(box.x0, u);
-          box.y0 = std::min<double>(box.y0, v);
-          box.x1 = std::max<double>(box.x1, u + 1);
-          box.y1 = std::max<double>(box.y1, v + 1);
+          box.box.x0 = std::min<double>(box.box.x0, u);
+          box.box.y0 = std::min<double>(box.box.y0, v);
+          box.box.x1 = std::max<double>(box.box.x1, u + 1);
+          box.box.y1 = std::max<double>(box.box.y1, v + 1);
         }
         depth[v * kWidth + u] = d;
       }
@@ -57,7 +57,7 @@ struct SphereScene {
 TEST(TargetLocalisationTest, RecoversTheFruitCentreFromBoxAndDepth) {
   const Eigen::Vector3d fruit(1.0 + 1.2 * std::cos(0.7), 2.0 + 1.2 * std::sin(0.7), 1.2);
   const SphereScene scene(fruit, 0.035, 4.0);
-  ASSERT_LT(scene.box.x0, scene.box.x1) << "sphere not in view";
+  ASSERT_LT(scene.box.box.x0, scene.box.box.x1) << "sphere not in view";
   LocalisationParams params;
   params.centre_behind_surface = 0.035;
   const LocalisedTarget t = LocaliseDetection(scene.box, scene.camera, scene.odometry, params);
@@ -129,12 +129,12 @@ TEST(TargetLocalisationTest, RefusesBoxesWhoseDepthMixesAFruitAndALeafInFront) {
   LocalisationParams params;
   params.centre_behind_surface = 0.04;
   ASSERT_TRUE(LocaliseDetection(scene.box, scene.camera, scene.odometry, params).ok());
-  const int u_mid = static_cast<int>(0.5 * (scene.box.x0 + scene.box.x1));
+  const int u_mid = static_cast<int>(0.5 * (scene.box.box.x0 + scene.box.box.x1));
   const int cover_to[] = {u_mid - 2, u_mid + 3};  // the leaf reaches just short of, or past, half
   for (int to : cover_to) {
     SphereScene leafy(fruit, 0.04, 4.0);
-    for (int v = static_cast<int>(leafy.box.y0); v < static_cast<int>(leafy.box.y1); ++v) {
-      for (int u = static_cast<int>(leafy.box.x0); u < to; ++u) {
+    for (int v = static_cast<int>(leafy.box.box.y0); v < static_cast<int>(leafy.box.box.y1); ++v) {
+      for (int u = static_cast<int>(leafy.box.box.x0); u < to; ++u) {
         float& d = leafy.depth[v * SphereScene::kWidth + u];
         d = std::min(d, static_cast<float>(scene.depth[v * SphereScene::kWidth + u_mid] - 0.1));
       }

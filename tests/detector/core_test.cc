@@ -42,7 +42,7 @@ TEST(BoxCodecTest, RoundTripsRandomBoxesInEveryTileSize) {
     for (int k = 0; k < 500; ++k) {
       const float w = 1.f + 100.f * u(rng), h = 1.f + 100.f * u(rng);
       const float cx = 320.f * u(rng), cy = 256.f * u(rng);
-      const Box box{cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2};
+      const BoxF box{cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2};
       const int tile = layout.TileAt(cx, cy);
       const EncodedBox e = EncodeBox(box, layout, tile);
       // The centre lies in its own tile, so its offsets lie in [0, 1].
@@ -51,7 +51,7 @@ TEST(BoxCodecTest, RoundTripsRandomBoxesInEveryTileSize) {
       EXPECT_GE(e[1], 0.f);
       EXPECT_LE(e[1], 1.f);
       EXPECT_NEAR(e[2], std::log(box.Width() / 320.f), 1e-5);  // box.Width() holds w rounded
-      const Box back = DecodeBox(e, layout, tile);
+      const BoxF back = DecodeBox(e, layout, tile);
       // float32 exp/log round trip: a few ulps of coordinates up to ~400 px.
       EXPECT_NEAR(back.x0, box.x0, 1e-3);
       EXPECT_NEAR(back.y0, box.y0, 1e-3);

@@ -25,7 +25,7 @@ namespace {
 
 struct Disc {
   float cx, cy, r;  // px
-  Box Bounds() const { return {cx - r, cy - r, cx + r, cy + r}; }
+  BoxF Bounds() const { return {cx - r, cy - r, cx + r, cy + r}; }
 };
 
 // A synthetic frame: foliage green background, red discs (a pixel is inside when its centre is).
@@ -113,7 +113,8 @@ TEST(DetectorRegistryTest, EveryDetectorReturnsBoxesInsideTheImage) {
     EXPECT_EQ(detector->uses_ground_truth(), name == "oracle");
     EXPECT_EQ(detector->last_latency_ms(), 0.0);
     if (auto* oracle = dynamic_cast<OracleDetector*>(detector.get())) {
-      oracle->SetGroundTruth({{discs[0].Bounds(), 1.0f}, {discs[1].Bounds(), 1.0f}});
+      oracle->SetGroundTruth(
+          {{discs[0].Bounds().Cast<double>(), 1.0}, {discs[1].Bounds().Cast<double>(), 1.0}});
     }
     const std::vector<Detection> detections = detector->Detect(frame.View());
     EXPECT_FALSE(detections.empty());
@@ -323,7 +324,7 @@ TEST(ColorDetectorTest, FindsARedDiscOnGreen) {
   const std::vector<Detection> detections = detector.Detect(frame.View());
   ASSERT_EQ(detections.size(), 1u);
   // Pixel quantisation alone costs < 1 px per side, IoU ~0.96 for a 44 px disc.
-  EXPECT_GT(IoU(detections[0].box, disc.Bounds()), 0.8f);
+  EXPECT_GT(IoU(detections[0].box.Cast<float>(), disc.Bounds()), 0.8f);
   EXPECT_GT(detections[0].score, 0.8f);  // a full, saturated disc
 }
 
@@ -335,7 +336,8 @@ TEST(ColorDetectorTest, FindsEachDiscAndNoFoliage) {
   ASSERT_EQ(detections.size(), discs.size());
   for (const Disc& disc : discs) {
     float best = 0;
-    for (const Detection& d : detections) best = std::max(best, IoU(d.box, disc.Bounds()));
+    for (const Detection& d : detections)
+      best = std::max(best, IoU(d.box.Cast<float>(), disc.Bounds()));
     EXPECT_GT(best, 0.8f) << disc.cx << " " << disc.cy;
   }
   EXPECT_TRUE(detector.Detect(DrawFrame({}).View()).empty());

@@ -112,7 +112,7 @@ TEST(ModelTest, TensorDecodeAgreesWithTheScalarCodec) {
     for (int q = 0; q < layout.NumQueries(); q += 37) {
       const EncodedBox e{enc[b][q][0].item<float>(), enc[b][q][1].item<float>(),
                          enc[b][q][2].item<float>(), enc[b][q][3].item<float>()};
-      const Box box = DecodeBox(e, layout, layout.TileOfQuery(q));
+      const BoxF box = DecodeBox(e, layout, layout.TileOfQuery(q));
       EXPECT_NEAR(dec[b][q][0].item<float>(), box.x0, 1e-3);
       EXPECT_NEAR(dec[b][q][3].item<float>(), box.y1, 1e-3);
     }
@@ -123,7 +123,7 @@ TEST(ModelTest, TensorDecodeAgreesWithTheScalarCodec) {
 struct MatchFixture {
   QueryLayout layout;
   ModelOutput out;
-  std::vector<std::vector<Box>> gt;
+  std::vector<std::vector<BoxF>> gt;
 };
 
 MatchFixture MakeMatchFixture(int boxes_per_image, uint32_t seed) {
@@ -135,7 +135,7 @@ MatchFixture MakeMatchFixture(int boxes_per_image, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.f, 1.f);
   for (int b = 0; b < 2; ++b) {
-    std::vector<Box> boxes;
+    std::vector<BoxF> boxes;
     for (int k = 0; k < boxes_per_image; ++k) {
       // Half the boxes crowd into tile 0 to overflow it.
       const float cx = k % 2 ? 2.f + 28.f * u(rng) : 320.f * u(rng);
@@ -155,11 +155,11 @@ TEST(MatcherTest, EveryGroundTruthIsMatchedOnceWithinItsTile) {
   for (size_t b = 0; b < 2; ++b) {
     std::set<int64_t> queries, gts;
     std::map<int, int> per_tile, gt_per_tile;
-    for (const Box& box : f.gt[b]) ++gt_per_tile[f.layout.TileAt(box.CenterX(), box.CenterY())];
+    for (const BoxF& box : f.gt[b]) ++gt_per_tile[f.layout.TileAt(box.CenterX(), box.CenterY())];
     for (size_t k = 0; k < m[b].query.size(); ++k) {
       EXPECT_TRUE(queries.insert(m[b].query[k]).second) << "query used twice";
       EXPECT_TRUE(gts.insert(m[b].gt[k]).second) << "ground truth matched twice";
-      const Box& box = f.gt[b][m[b].gt[k]];
+      const BoxF& box = f.gt[b][m[b].gt[k]];
       const int tile = f.layout.TileAt(box.CenterX(), box.CenterY());
       EXPECT_EQ(f.layout.TileOfQuery(static_cast<int>(m[b].query[k])), tile);
       ++per_tile[tile];
@@ -407,7 +407,7 @@ TEST(DatasetTest, DiscMasksMatchBoxesAndPackingRoundTrips) {
     for (size_t k = 0; k < data.boxes[i].size(); ++k) {
       const torch::Tensor mask = data.instance_map[i].eq(data.instance_ids[i][k]);
       const torch::Tensor ys = mask.any(1).nonzero(), xs = mask.any(0).nonzero();
-      const Box& b = data.boxes[i][k];
+      const BoxF& b = data.boxes[i][k];
       EXPECT_EQ(xs.min().item<int64_t>(), static_cast<int64_t>(b.x0));
       EXPECT_EQ(xs.max().item<int64_t>() + 1, static_cast<int64_t>(b.x1));
       EXPECT_EQ(ys.min().item<int64_t>(), static_cast<int64_t>(b.y0));

@@ -30,14 +30,14 @@ GroundTruth TwoFruit() {
   a.visible_pixels = 4;
   a.unoccluded_pixels = 5;
   a.visible_fraction = 0.8;
-  a.box = Eigen::Vector4d(1, 1, 3, 3);
+  a.box = {1, 1, 3, 3};
   FruitLabel b;  // one pixel at (7, 5), on the ground, ignored
   b.fruit = 1;
   b.pixels = {5 * 8 + 7};
   b.visible_pixels = 1;
   b.unoccluded_pixels = 1;
   b.visible_fraction = 1;
-  b.box = Eigen::Vector4d(7, 5, 8, 6);
+  b.box = {7, 5, 8, 6};
   b.on_ground = true;
   b.ignore = true;
   FruitLabel hidden;  // fully occluded: counted, not annotated

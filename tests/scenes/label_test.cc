@@ -47,7 +47,7 @@ TEST(LabelTest, BoxIsTheExtentOfTheFruitsVisiblePixels) {
       }
     }
     EXPECT_EQ(count, l.visible_pixels);
-    EXPECT_EQ(l.box, Eigen::Vector4d(x0, y0, x1, y1));
+    EXPECT_EQ(l.box, (Box{1.0 * x0, 1.0 * y0, 1.0 * x1, 1.0 * y1}));
     EXPECT_GT(l.distance, 0.3);
     ++checked;
   }

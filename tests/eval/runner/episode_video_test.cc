@@ -33,7 +33,7 @@ TEST(FrameSamplerTest, KeepsCountFramesEvenlySpacedFromTheFirst) {
   const fs::path dir = fs::temp_directory_path() / ("ffdtb_sampler_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const sim::Frame frame = GreyFrame();
-  const std::vector<detector::Detection> boxes = {{{10, 10, 30, 30}, 0.9f}};
+  const std::vector<ffd::Detection> boxes = {{{10, 10, 30, 30}, 0.9f}};
   FrameSampler sampler(4);
   for (int i = 0; i < 100; ++i) sampler.Offer(i, i / 30.0, frame, boxes, nullptr);
   // Kept at the end: every 16th frame (0, 16, ..., 96), of which four evenly.

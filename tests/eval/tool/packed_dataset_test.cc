@@ -113,7 +113,7 @@ TEST(RenderDatasetPacked, BoxesMatchInstanceMapsAndCoco) {
             x0 = std::min(x0, x), y0 = std::min(y0, y);
             x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
           }
-      const detector::Box& b = data.boxes[i][k];
+      const ffd::BoxF& b = data.boxes[i][k];
       EXPECT_EQ(b.x0, x0);
       EXPECT_EQ(b.y0, y0);
       EXPECT_EQ(b.x1, x1);
