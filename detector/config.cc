@@ -368,7 +368,8 @@ void ApplyOverride(const std::string& key_equals_value, ModelConfig* model, Trai
 
 ModelConfig ModelConfigFromKeyValues(const KeyValues& kv, const std::string& source) {
   KeyValues model_kv;
-  for (const auto& [key, unused] : ToKeyValues(ModelConfig())) {
+  for (const auto& expected : ToKeyValues(ModelConfig())) {
+    const std::string& key = expected.first;
     const auto it =
         std::find_if(kv.rbegin(), kv.rend(), [&](const auto& p) { return p.first == key; });
     if (it != kv.rend())
