@@ -335,6 +335,19 @@ YAML::Node ParseYamlFile(const std::string& path) {
   }
 }
 
+void IntField(FieldVisitor& v, const char* key, int& x, int64_t lo, int64_t hi, const char* doc) {
+  int64_t wide = x;
+  v.Integer(key, wide, lo, hi, doc);
+  x = static_cast<int>(wide);
+}
+
+void IntListField(FieldVisitor& v, const char* key, std::vector<int>& x, int64_t lo, int64_t hi,
+                  const char* doc) {
+  std::vector<int64_t> wide(x.begin(), x.end());
+  v.IntegerList(key, wide, lo, hi, doc);
+  x.assign(wide.begin(), wide.end());
+}
+
 void LoadFields(const YAML::Node& map, const std::string& file, const std::string& prefix,
                 const VisitFn& visit) {
   if (!map.IsMap()) throw ConfigError(Where(file, map) + ": expected a YAML mapping");

@@ -43,6 +43,11 @@ struct FieldVisitor {
 
 using VisitFn = std::function<void(FieldVisitor&)>;
 
+// Fields of structs that hold int (the visitor reads and writes int64_t).
+void IntField(FieldVisitor& v, const char* key, int& x, int64_t lo, int64_t hi, const char* doc);
+void IntListField(FieldVisitor& v, const char* key, std::vector<int>& x, int64_t lo, int64_t hi,
+                  const char* doc);
+
 // "file:line" of a YAML node.
 std::string Where(const std::string& file, const YAML::Node& node);
 // %g formatting of a number; "[lo, hi] unit".

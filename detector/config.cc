@@ -34,19 +34,6 @@ std::string Format(const std::vector<int>& x) {
   return Format(std::vector<int64_t>(x.begin(), x.end()));
 }
 
-// The structs hold int; the base's visitor reads and writes int64_t.
-void Int(FieldVisitor& v, const char* key, int& x, int64_t lo, int64_t hi, const char* doc) {
-  int64_t wide = x;
-  v.Integer(key, wide, lo, hi, doc);
-  x = static_cast<int>(wide);
-}
-void Ints(FieldVisitor& v, const char* key, std::vector<int>& x, int64_t lo, int64_t hi,
-          const char* doc) {
-  std::vector<int64_t> wide(x.begin(), x.end());
-  v.IntegerList(key, wide, lo, hi, doc);
-  x.assign(wide.begin(), wide.end());
-}
-
 // Both structs as one tree: training keys at the root, model keys under `model`.
 VisitFn Both(ModelConfig* model, TrainConfig* train) {
   return [model, train](FieldVisitor& v) {
@@ -100,32 +87,17 @@ struct KeyValueWriter : FieldVisitor {
   }
 };
 
-// The dotted keys whose values are lists (a key/value pair "2,2,3" becomes [2, 2, 3]).
-struct ListKeys : FieldVisitor {
-  std::set<std::string>* out;
-  std::string prefix;
-  ListKeys(std::set<std::string>* o, std::string p) : out(o), prefix(std::move(p)) {}
-  void Number(const char*, double&, double, double, const char*, const char*) override {}
-  void OptNumber(const char*, std::optional<double>&, double, double, const char*,
-                 const char*) override {}
-  void Integer(const char*, int64_t&, int64_t, int64_t, const char*) override {}
-  void Boolean(const char*, bool&, const char*) override {}
-  void Text(const char*, std::string&, const std::vector<std::string>&, const char*) override {}
-  void Vec3(const char* key, std::array<double, 3>&, double, double, const char*,
-            const char*) override {
-    out->insert(prefix + key);
+// Whether the dotted `key` names a list in `fields` (FieldsToJson), so that a key/value pair
+// "2,2,3" becomes [2, 2, 3].
+bool IsListKey(const nlohmann::json& fields, const std::string& key) {
+  const nlohmann::json* j = &fields;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (!j->is_object() || !j->contains(part)) return false;
+    j = &j->at(part);
   }
-  void TextList(const char* key, std::vector<std::string>&, const char*) override {
-    out->insert(prefix + key);
-  }
-  void IntegerList(const char* key, std::vector<int64_t>&, int64_t, int64_t, const char*) override {
-    out->insert(prefix + key);
-  }
-  void Section(const char* key, const char*, const VisitFn& body) override {
-    ListKeys child(out, prefix + key + ".");
-    body(child);
-  }
-};
+  return j->is_array();
+}
 
 // The base reports bad input as ConfigError; this module's callers expect std::invalid_argument.
 template <class F>
@@ -155,41 +127,43 @@ void ValidateBoth(const std::string& source, ModelConfig* model, TrainConfig* tr
 }  // namespace
 
 void ModelConfig::Visit(FieldVisitor& v) {
-  Int(v, "version", version, 1, 1, "config format version");
-  Int(v, "image_width", image_width, 1, 8192, "network input width, px (a multiple of tile_size)");
-  Int(v, "image_height", image_height, 1, 8192,
-      "network input height, px (a multiple of tile_size)");
-  Ints(v, "backbone_layers", backbone_layers, 1, 64,
-       "3x3 conv+BN+ReLU layers per stage (1 to 8 stages)");
-  Ints(v, "backbone_channels", backbone_channels, 1, 4096,
-       "channels per stage (as many as backbone_layers)");
-  Int(v, "tile_size", tile_size, 8, 128, "px: 8, 16, 32, 64 or 128, the stages' total stride");
-  Int(v, "queries_per_tile", queries_per_tile, 1, 256, "N_g, queries per tile");
-  Int(v, "query_dim", query_dim, 4, 4096, "d, the query width");
-  Int(v, "lor_repeats", lor_repeats, 0, 64, "QT + CCGC blocks");
-  Int(v, "ccgc_expansion", ccgc_expansion, 1, 16, "r, the CCGC expansion");
+  IntField(v, "version", version, 1, 1, "config format version");
+  IntField(v, "image_width", image_width, 1, 8192,
+           "network input width, px (a multiple of tile_size)");
+  IntField(v, "image_height", image_height, 1, 8192,
+           "network input height, px (a multiple of tile_size)");
+  IntListField(v, "backbone_layers", backbone_layers, 1, 64,
+               "3x3 conv+BN+ReLU layers per stage (1 to 8 stages)");
+  IntListField(v, "backbone_channels", backbone_channels, 1, 4096,
+               "channels per stage (as many as backbone_layers)");
+  IntField(v, "tile_size", tile_size, 8, 128, "px: 8, 16, 32, 64 or 128, the stages' total stride");
+  IntField(v, "queries_per_tile", queries_per_tile, 1, 256, "N_g, queries per tile");
+  IntField(v, "query_dim", query_dim, 4, 4096, "d, the query width");
+  IntField(v, "lor_repeats", lor_repeats, 0, 64, "QT + CCGC blocks");
+  IntField(v, "ccgc_expansion", ccgc_expansion, 1, 16, "r, the CCGC expansion");
   v.Text("ccgc_gate", ccgc_gate, {"sigmoid", "softmax"}, "CCGC gate (softmax: the ablation)");
-  Int(v, "box_ffn_layers", box_ffn_layers, 1, 16, "FFN_b depth (FFN_c has one layer)");
+  IntField(v, "box_ffn_layers", box_ffn_layers, 1, 16, "FFN_b depth (FFN_c has one layer)");
   v.Text("downsample", downsample, {"conv", "pool"},
          "conv: each stage's first conv is strided; pool: max-pool after the stage (older files)");
 }
 
 void TrainConfig::Visit(FieldVisitor& v) {
-  Int(v, "version", version, 1, 1, "config format version");
+  IntField(v, "version", version, 1, 1, "config format version");
   v.Text("train_data", train_data, {}, "packed dataset(s), comma separated (docs/detector.md)");
   v.Text("val_data", val_data, {}, "validation packed dataset(s), comma separated; optional");
   v.Text("out_dir", out_dir, {}, "checkpoints, final weights and the log");
-  Int(v, "epochs", epochs, 1, kBig, "epochs to train");
-  Int(v, "max_iterations", max_iterations, 0, kBig, "> 0: stop after this many (overrides epochs)");
-  Int(v, "time_budget_s", time_budget_s, 0, kBig,
-      "> 0: after 30 iterations, fix the run's length to what fits this many seconds");
-  Int(v, "batch_size", batch_size, 1, 1 << 20, "images per iteration");
+  IntField(v, "epochs", epochs, 1, kBig, "epochs to train");
+  IntField(v, "max_iterations", max_iterations, 0, kBig,
+           "> 0: stop after this many (overrides epochs)");
+  IntField(v, "time_budget_s", time_budget_s, 0, kBig,
+           "> 0: after 30 iterations, fix the run's length to what fits this many seconds");
+  IntField(v, "batch_size", batch_size, 1, 1 << 20, "images per iteration");
   v.Number("lr", lr, 0, 100, "", "learning rate (> 0)");
   v.Number("min_lr", min_lr, 0, 100, "", "cosine annealing floor (at most lr)");
   v.Number("weight_decay", weight_decay, 0, 100, "", "AdamW weight decay");
   v.Number("adam_beta1", adam_beta1, 0, 1, "", "AdamW beta1 (< 1)");
   v.Number("adam_beta2", adam_beta2, 0, 1, "", "AdamW beta2 (< 1)");
-  Int(v, "seed", seed, 0, kBig, "initialisation, sample order and augmentation");
+  IntField(v, "seed", seed, 0, kBig, "initialisation, sample order and augmentation");
   v.Number("background_weight", background_weight, 0, 1e6, "",
            "CE weight of the background class (> 0; fruit has weight 1)");
   v.Number("box_weight", box_weight, 0, 1e6, "",
@@ -211,19 +185,19 @@ void TrainConfig::Visit(FieldVisitor& v) {
            "exposure change up to this");
   v.Number("augment_noise_dn", augment_noise_dn, 0, 64, "DN",
            "noise sigma at mid-grey up to this, of 255");
-  Int(v, "augment_jpeg_quality_min", augment_jpeg_quality_min, 1, 95, "lowest JPEG quality");
+  IntField(v, "augment_jpeg_quality_min", augment_jpeg_quality_min, 1, 95, "lowest JPEG quality");
   v.Text("synthesis_bases", synthesis_bases, {},
          "packed fruit-free images: on-the-fly scene synthesis when set");
   v.Number("synthesis_p", synthesis_p, 0, 1, "", "probability a sample is a synthesized scene");
-  Int(v, "synthesis_max_instances", synthesis_max_instances, 1, 1 << 20, "N_max");
-  Int(v, "val_every", val_every, 0, kBig, "epochs between validations (0: never)");
-  Int(v, "checkpoint_every", checkpoint_every, 0, kBig,
-      "epochs between checkpoints (0: only at the end)");
+  IntField(v, "synthesis_max_instances", synthesis_max_instances, 1, 1 << 20, "N_max");
+  IntField(v, "val_every", val_every, 0, kBig, "epochs between validations (0: never)");
+  IntField(v, "checkpoint_every", checkpoint_every, 0, kBig,
+           "epochs between checkpoints (0: only at the end)");
   v.Boolean("progress", progress, "progress bar on stderr");
   v.Text("device", device, {}, "cpu, cuda or cuda:N");
-  Int(v, "threads", threads, 0, 1024, "torch intra-op threads (0: torch's default)");
-  Int(v, "data_threads", data_threads, 0, 256,
-      "threads preparing samples (0: the cores, at most 8)");
+  IntField(v, "threads", threads, 0, 1024, "torch intra-op threads (0: torch's default)");
+  IntField(v, "data_threads", data_threads, 0, 256,
+           "threads preparing samples (0: the cores, at most 8)");
 }
 
 std::vector<int> ModelConfig::StageStrides() const {
@@ -335,18 +309,14 @@ void LoadConfigFile(const std::string& path, ModelConfig* model, TrainConfig* tr
 
 void ApplyKeyValues(const KeyValues& kv, const std::string& source, ModelConfig* model,
                     TrainConfig* train) {
-  std::set<std::string> lists;
-  {
-    ModelConfig m;
-    TrainConfig t;
-    ListKeys lister(&lists, "");
-    Both(model ? &m : nullptr, train ? &t : nullptr)(lister);
-  }
+  ModelConfig m;
+  TrainConfig t;
+  const nlohmann::json fields = FieldsToJson(Both(model ? &m : nullptr, train ? &t : nullptr));
   AsInvalidArgument(source, [&] {
     YAML::Node root(YAML::NodeType::Map);
     for (const auto& [key, value] : kv) {
       YAML::Node node(value);  // a scalar: the loader converts and range-checks it
-      if (lists.count(key)) {
+      if (IsListKey(fields, key)) {
         node = YAML::Node(YAML::NodeType::Sequence);
         std::stringstream ss(value);
         for (std::string item; std::getline(ss, item, ',');) node.push_back(Trim(item));

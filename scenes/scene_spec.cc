@@ -16,13 +16,6 @@
 namespace ffd::scenes {
 namespace {
 
-// The spec's counts are int; the base's visitor (common/config_fields.h) reads int64_t.
-void Int(FieldVisitor& v, const char* key, int& x, int lo, int hi, const char* doc) {
-  int64_t wide = x;
-  v.Integer(key, wide, lo, hi, doc);
-  x = static_cast<int>(wide);
-}
-
 std::vector<std::string> SceneTypeNames() {
   std::vector<std::string> names;
   for (const auto& t : SceneTypes()) names.push_back(t.name);
@@ -42,8 +35,8 @@ void Visit(FruitSpec& s, FieldVisitor& v) {
   v.Number("stem_break_torque", s.stem_break_torque, 0, 100, "N m",
            "torque that breaks a stem, 0 = unchecked");
   v.Number("stem_length", s.stem_length, 0, 0.2, "m", "visual stem length");
-  Int(v, "max_pickable", s.max_pickable, -1, 100000,
-      "hanging fruit nearest the spawn that hang on breakable stems (-1 all); others static");
+  IntField(v, "max_pickable", s.max_pickable, -1, 100000,
+           "hanging fruit nearest the spawn that hang on breakable stems (-1 all); others static");
 }
 
 void Visit(LightingSpec& s, FieldVisitor& v) {
@@ -62,15 +55,17 @@ void Visit(LightingSpec& s, FieldVisitor& v) {
 }
 
 void Visit(DistractorSpec& s, FieldVisitor& v) {
-  Int(v, "fallen_fruit_per_plant", s.fallen_fruit_per_plant, 0, 50,
-      "fruit on the ground per tree / section");
-  Int(v, "flowers_per_plant", s.flowers_per_plant, 0, 200, "red-pink flowers per tree / section");
-  Int(v, "spots_per_plant", s.spots_per_plant, 0, 200, "fruit-coloured spots per tree / section");
+  IntField(v, "fallen_fruit_per_plant", s.fallen_fruit_per_plant, 0, 50,
+           "fruit on the ground per tree / section");
+  IntField(v, "flowers_per_plant", s.flowers_per_plant, 0, 200,
+           "red-pink flowers per tree / section");
+  IntField(v, "spots_per_plant", s.spots_per_plant, 0, 200,
+           "fruit-coloured spots per tree / section");
 }
 
 void Visit(OrchardSpec& s, FieldVisitor& v) {
-  Int(v, "rows", s.rows, 1, 10, "tree rows along x");
-  Int(v, "trees_per_row", s.trees_per_row, 1, 30, "trees per row");
+  IntField(v, "rows", s.rows, 1, 10, "tree rows along x");
+  IntField(v, "trees_per_row", s.trees_per_row, 1, 30, "trees per row");
   v.Number("row_spacing", s.row_spacing, 2, 12, "m", "distance between rows");
   v.Number("tree_spacing", s.tree_spacing, 0.8, 10, "m", "distance between trees in a row");
   v.Number("position_jitter", s.position_jitter, 0, 1, "m", "random offset of each tree");
@@ -78,38 +73,39 @@ void Visit(OrchardSpec& s, FieldVisitor& v) {
   v.Number("trunk_radius", s.trunk_radius, 0.02, 0.3, "m", "trunk radius");
   v.Number("canopy_radius", s.canopy_radius, 0.2, 2.5, "m", "horizontal semi-axis of the canopy");
   v.Number("canopy_height", s.canopy_height, 0.3, 4, "m", "height of the canopy");
-  Int(v, "branches", s.branches, 0, 16, "main branches per tree");
-  Int(v, "fruit_per_tree", s.fruit_per_tree, 0, 200, "hanging fruit per tree (mean)");
+  IntField(v, "branches", s.branches, 0, 16, "main branches per tree");
+  IntField(v, "fruit_per_tree", s.fruit_per_tree, 0, 200, "hanging fruit per tree (mean)");
   v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per tree = 1500 x this");
   v.Number("ground_size", s.ground_size, 5, 200, "m", "half extent of the grass plane");
-  Int(v, "background_trees", s.background_trees, 0, 100, "far trees on the horizon");
-  Int(v, "background_rows", s.background_rows, 0, 6,
-      "fruitless tree rows beyond the scene's rows on each side (its rows also go on)");
+  IntField(v, "background_trees", s.background_trees, 0, 100, "far trees on the horizon");
+  IntField(v, "background_rows", s.background_rows, 0, 6,
+           "fruitless tree rows beyond the scene's rows on each side (its rows also go on)");
 }
 
 void Visit(FarmSpec& s, FieldVisitor& v) {
   v.Number("room_length", s.room_length, 3, 50, "m", "room extent along x");
   v.Number("room_width", s.room_width, 3, 50, "m", "room extent along y");
   v.Number("room_height", s.room_height, 2, 10, "m", "room height");
-  Int(v, "racks", s.racks, 1, 8, "rack rows along x");
+  IntField(v, "racks", s.racks, 1, 8, "rack rows along x");
   v.Number("rack_length", s.rack_length, 1, 40, "m", "rack length");
   v.Number("rack_depth", s.rack_depth, 0.3, 2, "m", "rack depth");
   v.Number("aisle_width", s.aisle_width, 1.2, 6, "m", "free width between rack faces");
-  Int(v, "tiers", s.tiers, 1, 8, "shelves per rack");
+  IntField(v, "tiers", s.tiers, 1, 8, "shelves per rack");
   v.Number("tier_height", s.tier_height, 0.4, 2, "m", "height between shelves");
   v.Number("first_tier_height", s.first_tier_height, 0.1, 2, "m", "lowest shelf height");
   v.Number("section_length", s.section_length, 0.3, 4, "m", "length of one trellis section");
-  Int(v, "fruit_per_section", s.fruit_per_section, 0, 100, "fruit per section and tier (mean)");
+  IntField(v, "fruit_per_section", s.fruit_per_section, 0, 100,
+           "fruit per section and tier (mean)");
   v.Number("leaf_density", s.leaf_density, 0, 4, "", "leaves per metre of canopy = 330 x this");
   v.Number("white_light", s.white_light, 0, 2, "", "intensity of the white LED bars");
   v.Number("pink_light", s.pink_light, 0, 2, "", "intensity of the pink/purple LED bars");
-  Int(v, "clutter", s.clutter, 0, 50, "trays and boxes on the floor");
+  IntField(v, "clutter", s.clutter, 0, 50, "trays and boxes on the floor");
 }
 
 void Visit(SceneSpec& s, FieldVisitor& v) {
   // `type` is also read before the visit, since it selects the defaults (see LoadInto).
   v.Text("type", s.type, SceneTypeNames(), "scene type; absent keys take that type's defaults");
-  Int(v, "version", s.version, 1, 1, "spec format version");
+  IntField(v, "version", s.version, 1, 1, "spec format version");
   v.Section("fruit", "the fruit", [&](FieldVisitor& c) { Visit(s.fruit, c); });
   v.Section("lighting", "sun, sky and lamps", [&](FieldVisitor& c) { Visit(s.lighting, c); });
   v.Section("distractors", "fruit-like things that are not fruit",
