@@ -12,7 +12,8 @@
 #                                          machine, with its test-set AP, into $OUT
 #   bash scripts/device_train.sh crossings the sim-only and real-only models of issue 14, into $OUT
 #                                          (crossings_start and crossings_finish split it over two
-#                                          device calls: the runs train in the background between)
+#                                          device calls: the runs train in the background between;
+#                                          crossings_quick fits them into one call)
 # The same runs work on a CPU machine through `ffdtb render-dataset --format packed` and
 # `ffdtb train` (device=cpu), only slower. Datasets, runs and logs live under $FFDTB_WORK.
 set -euo pipefail
@@ -69,13 +70,19 @@ RUNS=(
   "softmax $SMALL $SS model.ccgc_gate=softmax"
 )
 
-build() {
-  bash scripts/device_build.sh "$work/b" >"$work/build_ffdtb.log" 2>&1 || { tail -30 "$work/build_ffdtb.log"; exit 1; }
-  local tp
+build() {  # ffdtb and ffd_train side by side (ffd_train once device_build.sh unpacked the debs)
+  bash scripts/device_build.sh "$work/b" >"$work/build_ffdtb.log" 2>&1 &
+  local ffdtb_build=$! tp
   tp=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')
-  cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$tp;/tmp/ffdtb-deps/usr" \
-    >"$work/build_det.log" 2>&1 && ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1 ||
-    { tail -30 "$work/build_det.log"; exit 1; }
+  rm -f "$work/b.log"
+  while [ ! -f "$work/b.log" ] && kill -0 $ffdtb_build 2>/dev/null; do sleep 1; done  # debs unpacked
+  if ! { cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_PREFIX_PATH="$tp;/tmp/ffdtb-deps/usr" >"$work/build_det.log" 2>&1 &&
+    ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1; }; then
+    tail -30 "$work/build_det.log"
+    exit 1
+  fi
+  wait $ffdtb_build || { tail -30 "$work/build_ffdtb.log"; exit 1; }
   echo "built ffdtb and ffd_train"
 }
 
@@ -152,6 +159,8 @@ score_run() {
 
 # Issue 14's crossings (docs/results.md, "Real photos"): on one GPU at once, for $BUDGET seconds each
 #   sim   renders only (both families, synthesis, sensor augmentation): the sim-to-real model
+#   sim_fast  the same with the lighter backbone of $FAST_ARCH (issue 18: 9.1 ms a frame on the
+#         2-core CPU against 21.4 ms, `ffdtb bench detector`), a candidate to ship
 #   real  real_apples/train only (no render, no synthesis): the real-to-sim model and the paper's
 #         own setting
 # real_apples/train is the public AppleBBCH81 set (CC BY 4.0; ../shared/data/real_apples/README.md,
@@ -160,6 +169,7 @@ score_run() {
 # since the GPU machine has no OpenCV for C++. Both runs use the recipe in
 # assets/models/ffd_train.yaml; the real-photo AP is measured afterwards on the CPU with
 # `ffdtb detect` on assets/data/real_apples_val (JPEGs need OpenCV).
+FAST_ARCH="model.backbone_layers=1,2,2,3,3 model.backbone_channels=16,32,64,128,128"
 CROSS_COMMON="device=cuda threads=1 batch_size=32 val_every=0 checkpoint_every=0 time_budget_s=$budget model.tile_size=16"
 cross_launch() {  # name key=value...: one crossing run in the background, outliving the device call
   local name=$1
@@ -172,7 +182,7 @@ cross_launch() {  # name key=value...: one crossing run in the background, outli
 crossings_start() {
   [ -f "$data/real_train/data.safetensors" ] ||
     python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors"
-  cross_launch real data_threads=5 synthesis_p=0 train_data="$d/real_train/data.safetensors"
+  cross_launch real data_threads=4 synthesis_p=0 train_data="$d/real_train/data.safetensors"
   # Train shards domain-randomised, test sets as the scenes come (the shipped model's test sets);
   # --ideal as this machine has no OpenCV for the camera look: the trainer's sensor augmentation
   # stands in for it.
@@ -182,16 +192,21 @@ crossings_start() {
   local tests=$!
   ONLY="$shards_list" RENDER_ARGS="--randomize --ideal" render
   wait $tests
-  cross_launch sim data_threads=9 train_data="$(shards tree data),$(shards harvest data)" \
-    synthesis_bases="$(shards tree base),$(shards harvest base)"
-  echo "crossings: both runs training"
+  local sim_data
+  sim_data="train_data=$(shards tree data),$(shards harvest data) synthesis_bases=$(shards tree base),$(shards harvest base)"
+  # shellcheck disable=SC2086
+  cross_launch sim data_threads=6 $sim_data
+  # shellcheck disable=SC2086
+  cross_launch sim_fast data_threads=6 $sim_data $FAST_ARCH
+  echo "crossings: the three runs training"
 }
 crossings_finish() {
   local out="${OUT:-$work/out}" r="$work/results"
   mkdir -p "$out" "$r"
-  while pgrep -f "device_train.sh crossings_start" >/dev/null ||
-    pgrep -f "out_dir=$runs/(sim|real)( |$)" >/dev/null; do sleep 5; done
-  for name in sim real; do
+  local deadline=$((SECONDS + ${WAIT_S:-86400}))  # scores what has finished by then
+  while [ $SECONDS -lt $deadline ] && { pgrep -f "device_train.sh crossings_start" >/dev/null ||
+    pgrep -f "out_dir=$runs/(sim|sim_fast|real)( |$)" >/dev/null; }; do sleep 5; done
+  for name in sim sim_fast real; do
     [ -f "$runs/$name/ffd.safetensors" ] || { tail -5 "$runs/$name.log"; continue; }
     for t in tree_test harvest_test; do
       score_run "$name" "$t" "$r"
@@ -206,6 +221,41 @@ crossings_finish() {
 crossings() {
   crossings_start
   crossings_finish
+}
+# The three crossing runs inside one device call, for when device time is short: every run
+# trains until $DEADLINE seconds (default 560) after the script started, and their weights and
+# logs go to $OUT; they are scored afterwards on the CPU (docs/results.md, "Real photos"). Two
+# train shards a family (2000 images each) unless $SHARDS says otherwise.
+crossings_quick() {
+  local out="${OUT:-$work/out}" end="${DEADLINE:-560}"
+  mkdir -p "$out"
+  SHARDS="${SHARDS_QUICK:-0 1}"
+  left() { echo $((end - SECONDS - 20)); }  # s of training that still ends in time
+  build
+  [ -f "$data/real_train/data.safetensors" ] ||
+    python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors"
+  cross_launch real data_threads=4 synthesis_p=0 train_data="$d/real_train/data.safetensors" \
+    time_budget_s="$(left)"
+  local k shards_list=""
+  for k in $SHARDS; do shards_list+=" tree_train$k harvest_train$k"; done
+  ONLY="$shards_list" RENDER_ARGS="--randomize --ideal" render
+  local sim_data
+  sim_data="train_data=$(shards tree data),$(shards harvest data)"
+  sim_data+=" synthesis_bases=$(shards tree base),$(shards harvest base)"
+  # shellcheck disable=SC2086
+  cross_launch sim data_threads=6 $sim_data time_budget_s="$(left)"
+  # shellcheck disable=SC2086
+  cross_launch sim_fast data_threads=6 $sim_data $FAST_ARCH time_budget_s="$(left)"
+  echo "crossings_quick: training until ${end} s ($(left) s left)"
+  while [ $SECONDS -lt $((end + 15)) ] && pgrep -f "out_dir=$runs/(sim|sim_fast|real)( |$)" >/dev/null; do
+    sleep 5
+  done
+  for name in sim sim_fast real; do
+    tail -c 1500 "$runs/$name.log" | tr '\r' '\n' | grep -v '^$' | tail -3
+    [ -f "$runs/$name/ffd.safetensors" ] && cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
+    cp "$runs/$name/train_log.jsonl" "$out/$name.train_log.jsonl" 2>/dev/null || true
+  done
+  ls -la "$out"
 }
 
 # GPU inference speed of the shipped model (issue 6): LibTorch CUDA and PyTorch eager on the same
@@ -263,4 +313,4 @@ ship() {
   cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish|crossings_quick}" "${@:2}"

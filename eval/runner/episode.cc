@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -144,13 +146,23 @@ controller::ImuSample MeasureImu(ImuErrorModel* model, double t, const controlle
   return out;
 }
 
-// A frame the detector took, on its way to the controller: the boxes and the depth they go with,
-// and what its frames.jsonl line needs, written once the controller has used the boxes.
+// What the detector made of one frame, on the detection thread when pipelined.
+struct DetectorOutput {
+  std::vector<ffd::Detection> detections;
+  double latency_ms = 0;  // Detector::last_latency_ms
+};
+
+// A frame the detector took, on its way to the controller: the boxes (or, pipelined, the promise
+// of them) and the depth they go with, and what its frames.jsonl line needs, written once the
+// controller has used the boxes.
 struct DetectedFrame {
   std::vector<float> depth;
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::vector<ffd::Detection> detections;
+  std::shared_future<DetectorOutput> output;
+  std::vector<ffd::Detection> detections;  // `output`'s, once collected
   int index = 0;
+  double time = 0;        // s, capture
+  bool evaluate = false;  // kept for the in-loop AP
   std::optional<scenes::GroundTruth> truth;
   double latency_ms = 0;
   std::string phase;
@@ -173,9 +185,9 @@ const char* EpisodeEndName(EpisodeEnd end) {
 }
 
 std::vector<std::pair<const char*, double>> StageTimes::Named() const {
-  return {{"physics", physics}, {"render", render}, {"label", label},
-          {"effects", effects}, {"detect", detect}, {"control", control},
-          {"video", video},     {"log", log},       {"judge", judge}};
+  return {{"physics", physics}, {"render", render},          {"label", label}, {"effects", effects},
+          {"detect", detect},   {"control", control},        {"video", video}, {"log", log},
+          {"judge", judge},     {"detect_wait", detect_wait}};
 }
 
 double EpisodeResult::RealTimeFactor(double stage_seconds) const {
@@ -231,6 +243,10 @@ controller::VehicleParams BelievedParams(const controller::VehicleParams& params
 // Everything one episode owns, built in this order under the setup lock, and the loop's state.
 struct Episode::Impl {
   Impl(const EpisodeConfig& c, const EpisodeCallbacks* cb);
+  // A frame still on the detection thread uses the detector and `result`: it ends first.
+  ~Impl() {
+    if (in_flight.valid()) in_flight.wait();
+  }
 
   // The stages of one tick, in order (Step).
   controller::Observation Sense(double t);
@@ -238,6 +254,11 @@ struct Episode::Impl {
   void Control(double t, controller::Observation* obs);
   void Physics(double t);
   void Judge();  // the truth checks, finished attempts, snapshots, progress and the end
+  // The detector on the current frame: on a thread of its own when `pipelined`, else deferred
+  // to its Collect.
+  std::shared_future<DetectorOutput> StartDetection(bool pipelined);
+  // Frame `f`'s boxes, waited for if the detection thread is still at them, and its records.
+  void Collect(DetectedFrame* f);
 
   bool FrameDue(double t) const { return t >= result.frames / config.camera_hz - 1e-9; }
 
@@ -274,11 +295,12 @@ struct Episode::Impl {
   sim::Frame frame, chase;
   scenes::GroundTruth truth;
   std::vector<ffd::Detection> detections;
-  DetectedFrame delivered;                    // what the controller got last (obs.camera points in)
-  std::optional<Eigen::Matrix3d> believed_K;  // the calibration's intrinsics
-  double latency_sum = 0;                     // ms
-  std::optional<double> settle_until;         // s, sim time the episode ends once finished
-  double next_progress = 0;                   // s, sim time of the next progress report
+  DetectedFrame delivered;  // what the controller got last (obs.camera points in)
+  std::shared_future<DetectorOutput> in_flight;  // the detector's frame (it takes one at a time)
+  std::optional<Eigen::Matrix3d> believed_K;     // the calibration's intrinsics
+  double latency_sum = 0;                        // ms
+  std::optional<double> settle_until;            // s, sim time the episode ends once finished
+  double next_progress = 0;                      // s, sim time of the next progress report
   controller::MissionPhase last_phase = controller::MissionPhase::kIdle;
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
   bool ended = false;
@@ -364,24 +386,28 @@ void Episode::Impl::TakeFrame(double t) {
     StageTimer timer(&st.label);
     truth = labeler.Label(frame, state);
   }
+  // The camera's look on the RGB, then the detector starts (on its own thread when pipelined)
+  // while the stereo model makes the depth from the frame as rendered.
+  const auto index = static_cast<uint64_t>(result.frames);
+  std::vector<unsigned char> rendered_rgb;
   {
     StageTimer timer(&st.effects);
-    const auto index = static_cast<uint64_t>(result.frames);
-    frame.depth =
-        ApplyStereoDepth(frame.depth, frame.rgb, frame.width(), frame.height(), frame.intrinsics.fx,
-                         config.depth, scenes::DeriveSeed(config.seed, "stereo_depth", index));
+    rendered_rgb = frame.rgb;
     PerturbFrame(config.sensor, OnboardCameraMotion(vehicle, state, frame, 1.0 / config.camera_hz),
                  scenes::DeriveSeed(config.seed, "sensor_noise", index), &frame);
   }
-  if (callbacks && callbacks->frame) callbacks->frame(frame);
   // A frame the detector is still too busy for is dropped: no boxes, no AP, no log line.
-  const bool detect = delivery.Accepts(t);
-  if (detect) {
-    {
-      StageTimer timer(&st.detect);
-      if (oracle) oracle->SetGroundTruth(OracleBoxes(truth));
-      detections = detector->Detect({frame.rgb.data(), frame.width(), frame.height(), 0});
-    }
+  const bool pipelined = config.pipelined_detection && !sampler && !video;
+  std::shared_future<DetectorOutput> output;
+  if (delivery.Accepts(t)) output = StartDetection(pipelined);
+  {
+    StageTimer timer(&st.effects);
+    frame.depth = ApplyStereoDepth(frame.depth, rendered_rgb, frame.width(), frame.height(),
+                                   frame.intrinsics.fx, config.depth,
+                                   scenes::DeriveSeed(config.seed, "stereo_depth", index));
+  }
+  if (callbacks && callbacks->frame) callbacks->frame(frame);
+  if (output.valid()) {
     // Drawn once, at the first frame (when the true K is known). Same seed, same draws: the
     // believed mount and these believed intrinsics are one calibration.
     if (!believed_K)
@@ -389,19 +415,19 @@ void Episode::Impl::TakeFrame(double t) {
                                     config.seed)
                        .K;
     DetectedFrame taken;
+    taken.output = std::move(output);
     taken.depth = frame.depth;
     taken.K = *believed_K;
-    taken.detections = detections;
     taken.index = result.frames;
+    taken.time = t;
+    taken.evaluate = evaluate;
     if (label) taken.truth = truth;
-    taken.latency_ms = detector->last_latency_ms();
     taken.phase = controller::MissionPhaseName(controller.mission().phase());
+    if (!pipelined) {
+      Collect(&taken);
+      detections = taken.detections;
+    }
     delivery.Push(t, std::move(taken));
-    if (evaluate)
-      result.evaluated_frames.push_back(EvaluatedFrame(result.frames, t, truth, detections));
-    latency_sum += detector->last_latency_ms();
-    result.detector_latency_max_ms =
-        std::max(result.detector_latency_max_ms, detector->last_latency_ms());
   }
   if (sampler) {
     StageTimer timer(&st.video);
@@ -430,6 +456,7 @@ void Episode::Impl::Control(double t, controller::Observation* obs) {
   double capture_time = 0;
   const bool arrived = delivery.Pop(t, &capture_time, &delivered);
   if (arrived) {
+    Collect(&delivered);
     obs->camera.time = capture_time;
     obs->camera.width = frame.width();
     obs->camera.height = frame.height();
@@ -450,6 +477,45 @@ void Episode::Impl::Control(double t, controller::Observation* obs) {
               delivered.truth ? &*delivered.truth : nullptr, delivered.latency_ms, delivered.phase,
               &controller.last_boxes());
   }
+}
+
+std::shared_future<DetectorOutput> Episode::Impl::StartDetection(bool pipelined) {
+  // The detector's previous frame must be done: one detector, one frame at a time.
+  if (in_flight.valid()) {
+    StageTimer timer(&result.stages.detect_wait);
+    in_flight.wait();
+  }
+  std::vector<ffd::Detection> oracle_boxes;
+  if (oracle) oracle_boxes = OracleBoxes(truth);
+  in_flight = std::async(pipelined ? std::launch::async : std::launch::deferred,
+                         [this, rgb = frame.rgb, w = frame.width(), h = frame.height(),
+                          boxes = std::move(oracle_boxes)]() mutable {
+                           StageTimer timer(&result.stages.detect);
+                           if (oracle) oracle->SetGroundTruth(std::move(boxes));
+                           DetectorOutput out;
+                           out.detections = detector->Detect({rgb.data(), w, h, 0});
+                           out.latency_ms = detector->last_latency_ms();
+                           return out;
+                         })
+                  .share();
+  return in_flight;
+}
+
+void Episode::Impl::Collect(DetectedFrame* f) {
+  if (!f->output.valid()) return;  // collected already
+  // Serial (deferred): the detector runs here, timed as `detect`; pipelined, the wait is timed.
+  if (f->output.wait_for(std::chrono::seconds(0)) != std::future_status::deferred) {
+    StageTimer timer(&result.stages.detect_wait);
+    f->output.wait();
+  }
+  const DetectorOutput out = f->output.get();
+  f->detections = out.detections;
+  f->latency_ms = out.latency_ms;
+  f->output = {};
+  if (f->evaluate)
+    result.evaluated_frames.push_back(EvaluatedFrame(f->index, f->time, *f->truth, f->detections));
+  latency_sum += out.latency_ms;
+  result.detector_latency_max_ms = std::max(result.detector_latency_max_ms, out.latency_ms);
 }
 
 // Wind on the airframe, one physics step.
@@ -564,6 +630,10 @@ EpisodeResult Episode::Finish() {
     open.outcome = faulted ? controller::Outcome::kSimFault : controller::Outcome::kTimeout;
     e.judge.AddAttempt(open);
   }
+  // Frames still on their way at the end count for AP, as the serial loop counted them.
+  double capture_time = 0;
+  for (DetectedFrame f; e.delivery.Pop(std::numeric_limits<double>::infinity(), &capture_time, &f);)
+    e.Collect(&f);
   result.attempts = e.judge.Judge(e.state, !faulted);
   result.skipped_unreachable = static_cast<int>(mission.skipped().size());
   for (const controller::Attempt& a : mission.retried()) ++result.retried_outcomes[a.outcome];

@@ -79,6 +79,11 @@ struct EpisodeConfig {
   StereoDepthParams depth;
   ImuErrorParams imu;
   DetectionLatencyParams detection_latency;
+  // Run the detector on its own thread, overlapping the physics, control and rendering the
+  // detection latency leaves in between (issue 18): frame k's boxes are waited for only when the
+  // latency model delivers them, so the results are those of the serial loop, bit for bit. Off
+  // (serial) with the video or frame samples, which draw each frame's boxes as it is taken.
+  bool pipelined_detection = true;
   // What the vehicle believes of its camera (intrinsics, mount), and what its rotors and battery
   // make of the thrust commands; seeded from `seed`.
   CalibrationErrorParams calibration;
@@ -149,6 +154,9 @@ struct StageTimes {
   double video = 0;    // chase-camera render, drawing, encoding, sample frames
   double log = 0;      // JSON Lines
   double judge = 0;    // per-step truth checks (held, attachment)
+  // Pipelined detection: `detect` is then the detection thread's time, overlapped with the
+  // stages above, and this the loop's wait for boxes the latency model delivered (in the sum).
+  double detect_wait = 0;
   // Every stage by name, in the order above.
   std::vector<std::pair<const char*, double>> Named() const;
 };

@@ -32,9 +32,8 @@ void RunEpisodeBench(const EpisodeBenchArgs& args) {
               base.scene.c_str(), base.detector.name.c_str(), base.targets, base.time_limit,
               base.backend.c_str(), args.ideal_sensing ? "ideal" : "realistic");
   std::printf("%-6s %8s %8s %9s", "seed", "sim_s", "wall_s", "real-time");
-  const char* names[] = {"physics", "render", "label", "effects", "detect",
-                         "control", "video",  "log",   "judge"};
-  for (const char* n : names) std::printf(" %8s", n);
+  const auto stages = StageTimes().Named();
+  for (const auto& stage : stages) std::printf(" %8s", stage.first);
   std::printf("\n");
   double sim = 0, wall = 0;
   std::map<std::string, double> stage_total;
@@ -53,8 +52,14 @@ void RunEpisodeBench(const EpisodeBenchArgs& args) {
     wall += r.wall_time;
   }
   std::printf("%-6s %8.1f %8.1f %8.2fx", "all", sim, wall, wall > 0 ? sim / wall : 0.0);
-  for (const char* n : names) std::printf(" %7.1f%%", wall > 0 ? 100 * stage_total[n] / wall : 0.0);
-  std::printf("\n(stage shares of the loop's wall time; scene setup excluded)\n");
+  for (const auto& stage : stages)
+    std::printf(" %7.1f%%", wall > 0 ? 100 * stage_total[stage.first] / wall : 0.0);
+  std::printf(
+      "\n(stage shares of the loop's wall time; scene setup excluded; %s)\n",
+      base.pipelined_detection
+          ? "pipelined: detect runs on its own thread beside the others, detect_wait is the "
+            "loop's wait for it"
+          : "serial");
 }
 
 }  // namespace
@@ -82,6 +87,9 @@ void AddEpisodeBench(CLI::App& bench) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
       ->capture_default_str();
+  cmd->add_flag("!--serial", c.pipelined_detection,
+                "Detect on the loop's thread (default: pipelined, on a thread of its own; the "
+                "same results)");
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
                 "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "
                 "rotors");

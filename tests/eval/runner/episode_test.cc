@@ -161,6 +161,39 @@ TEST(EpisodeTest, InterleavedEpisodesGiveWhatEachGivesAlone) {
   EXPECT_NE(together[0].physics_steps, together[1].physics_steps);
 }
 
+// The detector on its own thread (the default) gives the serial loop's episode bit for bit: its
+// boxes are waited for when the latency model delivers them, not when they happen to be ready.
+TEST(EpisodeTest, PipelinedDetectionGivesTheSerialEpisode) {
+  for (const char* detector : {"color", "oracle"}) {
+    EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+    c.detector.name = detector;
+    c.time_limit = 8;
+    ASSERT_TRUE(c.pipelined_detection) << "the default";
+    const EpisodeResult pipelined = RunEpisode(c);
+    c.pipelined_detection = false;
+    const EpisodeResult serial = RunEpisode(c);
+    EXPECT_EQ(pipelined.physics_steps, serial.physics_steps) << detector;
+    EXPECT_EQ(pipelined.final_position, serial.final_position) << detector;
+    EXPECT_EQ(pipelined.attempts.size(), serial.attempts.size()) << detector;
+    EXPECT_EQ(pipelined.frames_dropped, serial.frames_dropped) << detector;
+    ASSERT_EQ(pipelined.evaluated_frames.size(), serial.evaluated_frames.size()) << detector;
+    ASSERT_GT(serial.evaluated_frames.size(), 50u);
+    size_t boxes = 0;
+    for (size_t i = 0; i < serial.evaluated_frames.size(); ++i) {
+      const FrameRecord &p = pipelined.evaluated_frames[i], &s = serial.evaluated_frames[i];
+      EXPECT_EQ(p.frame, s.frame);
+      ASSERT_EQ(p.detections.size(), s.detections.size()) << detector << " frame " << s.frame;
+      for (size_t k = 0; k < s.detections.size(); ++k) {
+        EXPECT_EQ(p.detections[k].bbox, s.detections[k].bbox);
+        EXPECT_EQ(p.detections[k].score, s.detections[k].score);
+      }
+      boxes += s.detections.size();
+    }
+    EXPECT_GT(boxes, 0u) << detector << ": the comparison saw boxes";
+    EXPECT_GT(pipelined.stages.detect_wait, 0.0) << "the loop waited for the detection thread";
+  }
+}
+
 // The onboard frames (RGB and depth) the detector got, from the frame callback.
 struct SeenFrames {
   std::vector<std::vector<std::uint8_t>> rgb;
