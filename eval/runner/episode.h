@@ -79,11 +79,13 @@ struct EpisodeConfig {
   StereoDepthParams depth;
   ImuErrorParams imu;
   DetectionLatencyParams detection_latency;
-  // Run the detector on its own thread, overlapping the physics, control and rendering the
-  // detection latency leaves in between (issue 18): frame k's boxes are waited for only when the
-  // latency model delivers them, so the results are those of the serial loop, bit for bit. Off
-  // (serial) with the video or frame samples, which draw each frame's boxes as it is taken.
-  bool pipelined_detection = true;
+  // Run the detector on its own thread, overlapping the stereo depth, physics and control the
+  // detection latency leaves before its boxes arrive (issue 18): frame k's boxes are waited for
+  // only when the latency model delivers them, so the results are those of the serial loop, bit
+  // for bit. Off by default: on 2 cores, where the detector already uses both, the third thread
+  // cost 7 % (docs/benchmarks.md, "Pipelined detection"). Ignored (serial) with the video or
+  // frame samples, which draw each frame's boxes as it is taken.
+  bool pipelined_detection = false;
   // What the vehicle believes of its camera (intrinsics, mount), and what its rotors and battery
   // make of the thrust commands; seeded from `seed`.
   CalibrationErrorParams calibration;

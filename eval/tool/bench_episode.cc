@@ -87,9 +87,9 @@ void AddEpisodeBench(CLI::App& bench) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
       ->capture_default_str();
-  cmd->add_flag("!--serial", c.pipelined_detection,
-                "Detect on the loop's thread (default: pipelined, on a thread of its own; the "
-                "same results)");
+  cmd->add_flag("--pipelined", c.pipelined_detection,
+                "Detect on a thread of its own beside the loop (the same results; "
+                "docs/benchmarks.md says when it pays)");
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
                 "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "
                 "rotors");

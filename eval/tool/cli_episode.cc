@@ -153,9 +153,9 @@ void AddEpisodeCommand(CLI::App& app) {
                   "oracle is labelled every frame regardless)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("!--serial", c.pipelined_detection,
-                "Detect on the loop's thread (default: pipelined, on a thread of its own; the "
-                "same results)");
+  cmd->add_flag("--pipelined", c.pipelined_detection,
+                "Detect on a thread of its own beside the loop (the same results; "
+                "docs/benchmarks.md says when it pays)");
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
                 "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "

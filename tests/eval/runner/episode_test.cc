@@ -161,14 +161,14 @@ TEST(EpisodeTest, InterleavedEpisodesGiveWhatEachGivesAlone) {
   EXPECT_NE(together[0].physics_steps, together[1].physics_steps);
 }
 
-// The detector on its own thread (the default) gives the serial loop's episode bit for bit: its
+// The detector on its own thread gives the serial loop's episode bit for bit: its
 // boxes are waited for when the latency model delivers them, not when they happen to be ready.
 TEST(EpisodeTest, PipelinedDetectionGivesTheSerialEpisode) {
   for (const char* detector : {"color", "oracle"}) {
     EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
     c.detector.name = detector;
     c.time_limit = 8;
-    ASSERT_TRUE(c.pipelined_detection) << "the default";
+    c.pipelined_detection = true;
     const EpisodeResult pipelined = RunEpisode(c);
     c.pipelined_detection = false;
     const EpisodeResult serial = RunEpisode(c);
