@@ -222,6 +222,34 @@ crossings() {
   crossings_start
   crossings_finish
 }
+# The real-only crossing alone, for the last minutes of device time: ffd_train built from
+# detector/ only while the photos are packed, trained until $DEADLINE s (default 300) after the
+# script started, its weights and log into $OUT (scored on the CPU afterwards).
+crossing_real_quick() {
+  local out="${OUT:-$work/out}" end="${DEADLINE:-300}" tp pack
+  mkdir -p "$out" /tmp/ffdtb-deps "$data/real_train"
+  python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors" \
+    >"$work/pack.log" 2>&1 &
+  pack=$!
+  for f in .devdeps/debs/*.deb; do dpkg -x "$f" /tmp/ffdtb-deps; done
+  tp=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')
+  if ! { cmake -S detector -B "$work/det" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_PREFIX_PATH="$tp;/tmp/ffdtb-deps/usr" >"$work/build_det.log" 2>&1 &&
+    ninja -C "$work/det" ffd_train >>"$work/build_det.log" 2>&1; }; then
+    tail -30 "$work/build_det.log"
+    exit 1
+  fi
+  wait $pack || { cat "$work/pack.log"; exit 1; }
+  echo "built and packed at $SECONDS s"
+  # shellcheck disable=SC2086
+  ffd_train train assets/models/ffd_train.yaml $CROSS_COMMON out_dir="$runs/real" data_threads=15 \
+    synthesis_p=0 train_data="$data/real_train/data.safetensors" time_budget_s=$((end - SECONDS - 15)) \
+    >"$runs/real.log" 2>&1 || { tail -c 1500 "$runs/real.log"; exit 1; }
+  tail -c 1500 "$runs/real.log" | tr '\r' '\n' | grep -v '^$' | tail -3
+  cp "$runs/real/ffd.safetensors" "$out/ffd_real.safetensors"
+  cp "$runs/real/train_log.jsonl" "$out/real.train_log.jsonl" 2>/dev/null || true
+}
+
 # The three crossing runs inside one device call, for when device time is short: every run
 # trains until $DEADLINE seconds (default 560) after the script started, and their weights and
 # logs go to $OUT; they are scored afterwards on the CPU (docs/results.md, "Real photos"). Two
@@ -313,4 +341,4 @@ ship() {
   cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish|crossings_quick}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish|crossings_quick|crossing_real_quick}" "${@:2}"
