@@ -113,4 +113,15 @@ Viewpoint DatasetViewpoint(const SceneInfo& info, const DatasetPreset& preset,
   return SampleViewpoint(info, preset.viewpoints, rng);
 }
 
+double DatasetZoom(std::uint64_t scene_seed, int view) {
+  Rng rng(DeriveSeed(scene_seed, "dataset_zoom", static_cast<std::uint64_t>(view)));
+  if (!rng.Bernoulli(0.5)) return 1.0;
+  return std::exp(rng.Uniform(0, std::log(kMaxDatasetZoom)));
+}
+
+double ZoomedFovy(double fovy_deg, double zoom) {
+  const double half = 0.5 * fovy_deg * M_PI / 180;
+  return 2 * std::atan(std::tan(half) / zoom) * 180 / M_PI;
+}
+
 }  // namespace ffd::scenes

@@ -137,6 +137,18 @@ void SetBodyForce(WorldState* state, int body, const Eigen::Vector3d& force) {
   for (int i = 0; i < 3; ++i) applied[i] = force[i];
 }
 
+void SetCameraFovy(WorldState* state, int camera, double fovy_deg) {
+  const mjModel* m = state->mj_model();
+  if (camera < 0 || camera >= m->ncam)
+    throw std::invalid_argument("camera id " + std::to_string(camera) + " is not in [0, " +
+                                std::to_string(m->ncam) + ")");
+  if (!(fovy_deg > 0 && fovy_deg < 180))
+    throw std::invalid_argument("camera fovy " + std::to_string(fovy_deg) +
+                                " deg is not in (0, 180)");
+  // The state's model is its own copy (mj_model); the renderer reads cam_fovy per frame.
+  const_cast<mjModel*>(m)->cam_fovy[camera] = fovy_deg;
+}
+
 Twist CameraVelocity(const WorldState& state, int camera) {
   mjtNum v[6];  // rotation then translation
   mj_objectVelocity(state.mj_model(), state.mj_data(), mjOBJ_CAMERA, camera, v, 0);

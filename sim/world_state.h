@@ -80,6 +80,11 @@ void Forward(WorldState* state);
 // the external torque is left as it is.
 void SetBodyForce(WorldState* state, int body, const Eigen::Vector3d& force);
 
+// Sets model camera `camera`'s (its id) vertical field of view in `state`'s own model (deg, in
+// (0, 180); else std::invalid_argument): what the camera sees, not the physics. For zoomed
+// dataset views (render-dataset --randomize).
+void SetCameraFovy(WorldState* state, int camera, double fovy_deg);
+
 // A rigid velocity: angular (rad/s) and linear (m/s), both in world orientation.
 struct Twist {
   Eigen::Vector3d angular = Eigen::Vector3d::Zero();

@@ -201,6 +201,8 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     const scenes::SceneBundle bundle =
         scenes::Generate(args.randomize ? scenes::RandomizeSpec(spec, seed) : spec, seed);
     const sim::WorldModel model = scenes::Compile(bundle);
+    const int onboard = model.CameraId("onboard");
+    const double fovy = model.mj()->cam_fovy[onboard];
     sim::WorldState state(model);
     sim::Renderer renderer(model, options);
     const scenes::Labeler labeler(model, bundle.info);
@@ -208,6 +210,9 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     for (int view = 0; view < views && done < args.images; ++view) {
       const scenes::Viewpoint v = scenes::DatasetViewpoint(bundle.info, preset, seed, view);
       scenes::SetVehiclePose(model, &state, v.position, v.yaw, v.pitch);
+      if (args.randomize)
+        sim::SetCameraFovy(&state, onboard,
+                           scenes::ZoomedFovy(fovy, scenes::DatasetZoom(seed, view)));
       renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb | sim::kSegmentation,
                       &frame);
       const scenes::GroundTruth gt = labeler.Label(frame, state);
@@ -314,7 +319,8 @@ void AddRenderDatasetCommand(CLI::App& app) {
                 "Frames exactly as rendered, without the camera look (eval/sensor_effects.h)");
   cmd->add_flag("--randomize", args->randomize,
                 "Domain randomisation: a random scene spec per scene (lighting, sky, fruit, "
-                "foliage, distractors) and a random camera look per image, seeded");
+                "foliage, distractors), a random camera look and zoom per image (half the views "
+                "zoomed 1x to 2.2x), seeded");
   cmd->callback([args] { RunRenderDataset(*args); });
 }
 

@@ -82,6 +82,28 @@ TEST(AppleSkinTest, BlushFacesPlusXAndTheStemCavityIsDark) {
   EXPECT_GT(Red(faces[0], 16, 16), 100);
 }
 
+// Half the randomised views zoomed, log-uniformly up to kMaxDatasetZoom; seeded.
+TEST(DatasetZoomTest, HalfTheViewsZoomedWithinRangeAndSeeded) {
+  int zoomed = 0;
+  double log_sum = 0;
+  for (int view = 0; view < 2000; ++view) {
+    const double z = DatasetZoom(99, view);
+    EXPECT_EQ(z, DatasetZoom(99, view));
+    ASSERT_GE(z, 1.0);
+    ASSERT_LE(z, kMaxDatasetZoom);
+    if (z > 1.0) {
+      ++zoomed;
+      log_sum += std::log(z);
+    }
+  }
+  EXPECT_NEAR(zoomed / 2000.0, 0.5, 0.04);
+  EXPECT_NEAR(log_sum / zoomed, 0.5 * std::log(kMaxDatasetZoom), 0.03);
+  // A zoom of z shrinks tan(fovy / 2) by z: the focal length grows by z.
+  EXPECT_NEAR(std::tan(0.5 * ZoomedFovy(57.6, 2) * M_PI / 180),
+              0.5 * std::tan(0.5 * 57.6 * M_PI / 180), 1e-12);
+  EXPECT_NEAR(ZoomedFovy(57.6, 1), 57.6, 1e-12);
+}
+
 TEST(RandomizeSpecTest, DeterministicValidAndVaried) {
   for (const char* type : {"orchard", "farm"}) {
     const SceneSpec base = DefaultSpec(type);

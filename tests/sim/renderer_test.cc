@@ -69,6 +69,28 @@ TEST_P(RendererTest, IntrinsicsFollowFovyAndResolution) {
   EXPECT_NEAR(frame.T_world_camera.linear().col(2).z(), -1.0, 1e-6);
 }
 
+// A zoomed camera (render-dataset --randomize): the state's fovy reaches the frame's K and the
+// picture, and the shared model keeps its own.
+TEST_P(RendererTest, SetCameraFovyZoomsTheStatesCamera) {
+  const Frame wide = RenderTop(kRgb);
+  SetCameraFovy(&state_, model_.CameraId("top"), 25);
+  const Frame zoomed = RenderTop(kRgb | kSegmentation);
+  const double fy = 0.5 * kHeight / std::tan(0.5 * 25 * M_PI / 180);
+  EXPECT_NEAR(zoomed.intrinsics.fy, fy, 1e-3);
+  EXPECT_NEAR(zoomed.intrinsics.fy / wide.intrinsics.fy,
+              std::tan(0.5 * 50 * M_PI / 180) / std::tan(0.5 * 25 * M_PI / 180), 1e-6);
+  EXPECT_DOUBLE_EQ(model_.mj()->cam_fovy[model_.CameraId("top")], 50);
+  // The ball's centre lands where the zoomed K puts it, drawn by the ball.
+  const Eigen::Vector2d px = ProjectWorld(zoomed, {0.4, -0.3, 1.0});
+  ASSERT_GE(px.x(), 0);
+  ASSERT_LT(px.x(), kWidth);
+  ASSERT_GE(px.y(), 0);
+  ASSERT_LT(px.y(), kHeight);
+  EXPECT_EQ(zoomed.geom_id[Index(zoomed, px)], model_.GeomId("ball"));
+  EXPECT_THROW(SetCameraFovy(&state_, model_.CameraId("top"), 180), std::invalid_argument);
+  EXPECT_THROW(SetCameraFovy(&state_, 7, 40), std::invalid_argument);
+}
+
 TEST_P(RendererTest, DepthOfPlaneWithinOnePercent) {
   const Frame frame = RenderTop(kDepth);
   // Every plane pixel is 3 m along the optical axis (the plane is perpendicular to it).
