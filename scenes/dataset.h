@@ -45,7 +45,7 @@ std::uint64_t DatasetSceneSeed(const std::string& split, std::uint64_t scene_ind
 Viewpoint DatasetViewpoint(const SceneInfo& info, const DatasetPreset& preset,
                            std::uint64_t scene_seed, int view);
 
-// The zoom of a domain-randomised view (issue 14, "scales"): the factor its focal length is
+// The zoom of a view of render-dataset --zoom (issue 14, "scales"): the factor its focal length is
 // multiplied by. 1 for half the views; log-uniform in [1, kMaxDatasetZoom] for the others, so that
 // fruit also appear at the 20-40 px of the real close-up photos (real_apples/val: median 29 px;
 // tree renders 19 px, farm renders 12 px). Seeded by scene seed and view.

@@ -82,7 +82,7 @@ void SetBodyForce(WorldState* state, int body, const Eigen::Vector3d& force);
 
 // Sets model camera `camera`'s (its id) vertical field of view in `state`'s own model (deg, in
 // (0, 180); else std::invalid_argument): what the camera sees, not the physics. For zoomed
-// dataset views (render-dataset --randomize).
+// dataset views (render-dataset --zoom).
 void SetCameraFovy(WorldState* state, int camera, double fovy_deg);
 
 // A rigid velocity: angular (rad/s) and linear (m/s), both in world orientation.

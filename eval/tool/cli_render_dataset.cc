@@ -51,6 +51,7 @@ struct RenderDatasetArgs {
   int previews = 0;
   bool ideal = false;      // frames as rendered, without the camera look
   bool randomize = false;  // domain randomisation: scene specs per scene, camera looks per image
+  bool zoom = false;       // half the views zoomed (scenes::DatasetZoom)
 };
 
 // One line on stderr, redrawn: images done, rate, time left.
@@ -182,6 +183,7 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
                                 : args.randomize ? "randomized per image"
                                                  : "default (eval/sensor_effects.h)"},
                 {"domain_randomization", args.randomize},
+                {"zoom", args.zoom},
                 {"spec", nlohmann::json::parse(scenes::SceneSpecToJson(spec))},
                 {"machine", Describe(ToolMachine())},
                 {"segmentation", "uncompressed RLE, column-major (COCO)"},
@@ -210,7 +212,7 @@ void RunRenderDataset(const RenderDatasetArgs& args) {
     for (int view = 0; view < views && done < args.images; ++view) {
       const scenes::Viewpoint v = scenes::DatasetViewpoint(bundle.info, preset, seed, view);
       scenes::SetVehiclePose(model, &state, v.position, v.yaw, v.pitch);
-      if (args.randomize)
+      if (args.zoom)
         sim::SetCameraFovy(&state, onboard,
                            scenes::ZoomedFovy(fovy, scenes::DatasetZoom(seed, view)));
       renderer.Render(state, sim::CameraSpec::Named("onboard"), sim::kRgb | sim::kSegmentation,
@@ -319,8 +321,10 @@ void AddRenderDatasetCommand(CLI::App& app) {
                 "Frames exactly as rendered, without the camera look (eval/sensor_effects.h)");
   cmd->add_flag("--randomize", args->randomize,
                 "Domain randomisation: a random scene spec per scene (lighting, sky, fruit, "
-                "foliage, distractors), a random camera look and zoom per image (half the views "
-                "zoomed 1x to 2.2x), seeded");
+                "foliage, distractors) and a random camera look per image, seeded");
+  cmd->add_flag("--zoom", args->zoom,
+                "Zoom half the views 1x to 2.2x (seeded): fruit at the size of real close-ups; "
+                "it cost in-sim AP (docs/results.md)");
   cmd->callback([args] { RunRenderDataset(*args); });
 }
 

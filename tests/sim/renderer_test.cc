@@ -69,7 +69,7 @@ TEST_P(RendererTest, IntrinsicsFollowFovyAndResolution) {
   EXPECT_NEAR(frame.T_world_camera.linear().col(2).z(), -1.0, 1e-6);
 }
 
-// A zoomed camera (render-dataset --randomize): the state's fovy reaches the frame's K and the
+// A zoomed camera (render-dataset --zoom): the state's fovy reaches the frame's K and the
 // picture, and the shared model keeps its own.
 TEST_P(RendererTest, SetCameraFovyZoomsTheStatesCamera) {
   const Frame wide = RenderTop(kRgb);
