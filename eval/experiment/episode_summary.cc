@@ -170,7 +170,7 @@ std::string FormatSummaryTable(const EpisodeAggregate& a) {
   if (a.time_per_pick >= 0) {
     line("time per pick  %.2f s\n", a.time_per_pick);
   } else {
-    line("time per pick  n/a (no successful attempt)\n");
+    out += "time per pick  n/a (no successful attempt)\n";
   }
   line("AP (paper)     %.3f   AP_S %.3f   AP50 %.3f   over %lld frames\n", a.ap_paper.ap,
        a.ap_paper.ap_s, a.ap_paper.ap50, static_cast<long long>(a.frames));
