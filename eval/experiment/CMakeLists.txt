@@ -23,7 +23,7 @@ add_library(ffd_eval_experiment STATIC
 target_include_directories(ffd_eval_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ffd_eval_experiment PUBLIC FFDTB_HAVE_SCENARIOS
                                                PRIVATE FFDTB_VERSION="${PROJECT_VERSION}")
-# controller/: only its Outcome names; scenes/: scene specs, seeds and dataset presets.
+# controller/: its Outcome names and odometry error parameters; scenes/: scene specs, seeds and dataset presets.
 target_link_libraries(ffd_eval_experiment PUBLIC ffd_eval_metrics ffd_eval_effects ffd_scenes
                                                  ffd_controller ffd_common yaml-cpp
                                           PRIVATE ffdtb_warnings)

@@ -79,7 +79,7 @@ void Visit(SensorEffectParams& s, FieldVisitor& v) {
   s.jpeg_quality = static_cast<int>(quality);
 }
 
-void Visit(OdometrySection& s, FieldVisitor& v) {
+void Visit(controller::OdometryErrorParams& s, FieldVisitor& v) {
   v.Number("latency", s.latency, 0, 0.5, "s", "odometry delay");
   v.Number("position_noise", s.position_noise, 0, 0.5, "m", "white noise per axis");
   v.Number("position_bias", s.position_bias, 0, 0.5, "m", "per-seed constant offset (std)");
@@ -88,6 +88,13 @@ void Visit(OdometrySection& s, FieldVisitor& v) {
   v.Number("attitude_noise", s.attitude_noise, 0, 0.2, "rad", "white noise per axis");
   v.Number("yaw_drift_rate", s.yaw_drift_rate, 0, 0.2, "rad/sqrt(s)", "yaw random walk");
   v.Number("rate_noise", s.rate_noise, 0, 1, "rad/s", "gyro-rate white noise per axis");
+  v.Boolean("foliage_degradation", s.foliage_degradation,
+            "errors grow as foliage leaves fewer trackable pixels (docs/sensing.md)");
+  v.Number("feature_near", s.feature_near, 0, 5, "m", "nearer pixels are not trackable");
+  v.Number("feature_far", s.feature_far, 0.1, 1000, "m", "farther pixels are not trackable");
+  v.Number("nominal_feature_share", s.nominal_feature_share, 0.01, 1, "",
+           "trackable share the noise figures assume");
+  v.Number("max_degradation", s.max_degradation, 1, 100, "", "cap on the error scale");
 }
 
 void Visit(StereoDepthParams& s, FieldVisitor& v) {

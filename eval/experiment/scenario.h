@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/config_fields.h"
+#include "controller/odometry_error_model.h"
 #include "eval/effects/calibration_error.h"
 #include "eval/effects/detection_latency.h"
 #include "eval/effects/imu_model.h"
@@ -44,18 +45,6 @@ struct DetectorSection {
   std::string weights;           // safetensors file for ffd; "" = the shipped default
   double score_threshold = 0.3;  // detections below are dropped before the controller
   std::string config;            // detector config YAML; "" = the detector's defaults
-};
-
-// controller::OdometryErrorParams, field for field (the adapter copies them).
-struct OdometrySection {
-  double latency = 0.010;         // s
-  double position_noise = 0.002;  // m
-  double position_bias = 0.005;   // m
-  double drift_rate = 0.002;      // m / sqrt(s)
-  double velocity_noise = 0.01;   // m/s
-  double attitude_noise = 0.002;  // rad
-  double yaw_drift_rate = 0.001;  // rad / sqrt(s)
-  double rate_noise = 0.005;      // rad/s
 };
 
 // Realistic sensing (docs/sensing.md), on by default: `ideal: true` switches every part to ideal,
@@ -110,7 +99,7 @@ struct Scenario {
   VehicleStart vehicle;
   DetectorSection detector;
   SensorEffectParams sensor;
-  OdometrySection odometry;
+  controller::OdometryErrorParams odometry;
   SensingSection sensing;
   WindParams wind;
   ControllerSection controller;

@@ -299,6 +299,7 @@ struct Episode::Impl {
   std::shared_future<DetectorOutput> in_flight;  // the detector's frame (it takes one at a time)
   std::optional<Eigen::Matrix3d> believed_K;     // the calibration's intrinsics
   double latency_sum = 0;                        // ms
+  double degradation_sum = 0;                    // of the odometry's error scale, over frames
   std::optional<double> settle_until;            // s, sim time the episode ends once finished
   double next_progress = 0;                      // s, sim time of the next progress report
   controller::MissionPhase last_phase = controller::MissionPhase::kIdle;
@@ -385,6 +386,16 @@ void Episode::Impl::TakeFrame(double t) {
   if (label) {
     StageTimer timer(&st.label);
     truth = labeler.Label(frame, state);
+  }
+  if (config.odometry.foliage_degradation) {
+    // The VIO's view: foliage close to the camera leaves it fewer features to track.
+    StageTimer timer(&st.effects);
+    odometry.SetFeatureShare(controller::TrackableShare(frame.depth, config.odometry.feature_near,
+                                                        config.odometry.feature_far));
+    degradation_sum += odometry.degradation();
+    if (odometry.degradation() > 1) ++result.odometry_degraded_frames;
+    result.odometry_degradation_max =
+        std::max(result.odometry_degradation_max, odometry.degradation());
   }
   // The camera's look on the RGB, then the detector starts (on its own thread when pipelined)
   // while the stereo model makes the depth from the frame as rendered.
@@ -647,6 +658,8 @@ EpisodeResult Episode::Finish() {
   result.frames_dropped = static_cast<int>(e.delivery.dropped());
   const int detected = result.frames - result.frames_dropped;
   result.detector_latency_ms = detected > 0 ? e.latency_sum / detected : 0;
+  if (result.frames > 0 && e.config.odometry.foliage_degradation)
+    result.odometry_degradation_mean = e.degradation_sum / result.frames;
   result.detection_delay_ms = 1000 * e.delivery.mean_latency();
   for (const AttemptRecord& a : result.attempts) {
     result.successes += a.success;

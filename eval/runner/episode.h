@@ -203,8 +203,12 @@ struct EpisodeResult {
   std::vector<FrameRecord> evaluated_frames;
   double detector_latency_ms = 0;  // mean of Detector::last_latency_ms over frames
   double detector_latency_max_ms = 0;
-  int frames_dropped = 0;         // camera frames the busy detector could not take
-  double detection_delay_ms = 0;  // mean capture-to-controller delay of the detections
+  // The odometry's error scale near foliage (OdometryErrorModel::degradation), over frames.
+  double odometry_degradation_mean = 1;
+  double odometry_degradation_max = 1;
+  int odometry_degraded_frames = 0;  // frames whose trackable share was below the nominal one
+  int frames_dropped = 0;            // camera frames the busy detector could not take
+  double detection_delay_ms = 0;     // mean capture-to-controller delay of the detections
   // Real-time factor of the stage: sim_time / stage wall time (> 1: faster than real time).
   double RealTimeFactor(double stage_seconds) const;
 };

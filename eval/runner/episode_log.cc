@@ -93,6 +93,10 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
           {"detector_latency_ms",
            {{"mean", Rounded(r.detector_latency_ms)}, {"max", Rounded(r.detector_latency_max_ms)}}},
           {"detection_delay_ms", Rounded(r.detection_delay_ms)},
+          {"odometry_degradation",
+           {{"mean", Rounded(r.odometry_degradation_mean, 100)},
+            {"max", Rounded(r.odometry_degradation_max, 100)},
+            {"frames_degraded", r.odometry_degraded_frames}}},
           {"frames_dropped", r.frames_dropped},
           {"stages", stages}};
 }

@@ -28,9 +28,7 @@ EpisodeConfig ConfigFor(const ResolvedScenario& r, uint64_t seed,
   c.start_yaw_offset = s.vehicle.yaw_offset_deg * M_PI / 180;
   c.detector = {s.detector.name, DetectorWeightsFile(s.detector),
                 static_cast<float>(s.detector.score_threshold), s.detector.config};
-  c.odometry = {s.odometry.latency,        s.odometry.position_noise, s.odometry.position_bias,
-                s.odometry.drift_rate,     s.odometry.velocity_noise, s.odometry.attitude_noise,
-                s.odometry.yaw_drift_rate, s.odometry.rate_noise};
+  c.odometry = s.odometry;
   c.controller.servo_speed = s.controller.approach_speed;
   c.controller.max_pull_force = s.controller.max_pull_force;
   c.controller.pull_timeout = s.controller.pull_timeout;

@@ -57,5 +57,67 @@ TEST(OdometryErrorModelTest, NoiseHasTheDocumentedSpread) {
   EXPECT_NEAR(std::sqrt(sum2 / (3 * n)), 0.003, 0.0001);
 }
 
+TEST(OdometryErrorModelTest, TrackableShareCountsDepthsInsideTheRange) {
+  // 0 is "nothing hit" (sky), 0.3 m is foliage in the downwash, 11 m is beyond parallax.
+  EXPECT_DOUBLE_EQ(TrackableShare({0, 0.3f, 0.5f, 2, 10, 11}, 0.5, 10), 0.5);
+  EXPECT_DOUBLE_EQ(TrackableShare({}, 0.5, 10), 1.0);
+}
+
+TEST(OdometryErrorModelTest, DegradationIsTheSquareRootOfTheLostShareCapped) {
+  OdometryErrorParams params;  // nominal share 0.5, cap 4
+  OdometryErrorModel model(params, 1);
+  EXPECT_DOUBLE_EQ(model.degradation(), 1.0);
+  model.SetFeatureShare(0.9);  // more than the nominal share: the nominal figures
+  EXPECT_DOUBLE_EQ(model.degradation(), 1.0);
+  model.SetFeatureShare(0.5 / 9);
+  EXPECT_NEAR(model.degradation(), 3.0, 1e-12);
+  model.SetFeatureShare(0);  // foliage fills the view
+  EXPECT_DOUBLE_EQ(model.degradation(), 4.0);
+  params.foliage_degradation = false;
+  OdometryErrorModel off(params, 1);
+  off.SetFeatureShare(0);
+  EXPECT_DOUBLE_EQ(off.degradation(), 1.0);
+}
+
+TEST(OdometryErrorModelTest, ANominalShareGivesTheUndegradedEstimates) {
+  OdometryErrorParams params;
+  OdometryErrorModel degraded(params, 7);
+  params.foliage_degradation = false;
+  OdometryErrorModel plain(params, 7);
+  degraded.SetFeatureShare(0.6);
+  for (double t = 0; t < 1; t += 0.002) {
+    EXPECT_EQ(degraded.Apply(t, MovingTruth(t)).position, plain.Apply(t, MovingTruth(t)).position);
+  }
+}
+
+// A quarter of the nominal features: k = 2, so the white noise's spread doubles and the drift's
+// variance after T seconds is k^2 drift_rate^2 T.
+TEST(OdometryErrorModelTest, AQuarterOfTheFeaturesDoublesNoiseAndDrift) {
+  OdometryErrorParams params = OdometryErrorParams::Perfect();
+  params.foliage_degradation = true;
+  params.position_noise = 0.003;
+  OdometryErrorModel noisy(params, 9);
+  noisy.SetFeatureShare(params.nominal_feature_share / 4);
+  double sum2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) sum2 += noisy.Apply(i * 0.002, RigidState{}).position.squaredNorm();
+  EXPECT_NEAR(std::sqrt(sum2 / (3 * n)), 2 * 0.003, 0.0002);
+
+  params.position_noise = 0;
+  params.drift_rate = 0.002;
+  const int seeds = 400;
+  const double duration = 2;
+  double drift2 = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    OdometryErrorModel drifting(params, seed);
+    drifting.SetFeatureShare(params.nominal_feature_share / 4);
+    for (double t = 0; t <= duration + 1e-9; t += 0.002) drifting.Apply(t, RigidState{});
+    drift2 += drifting.drift().squaredNorm();
+  }
+  // 1200 squared Gaussians: the variance estimate is within 12 % (3 standard errors).
+  const double expected = 4 * 0.002 * 0.002 * duration;
+  EXPECT_NEAR(drift2 / (3 * seeds), expected, 0.12 * expected);
+}
+
 }  // namespace
 }  // namespace ffd::controller

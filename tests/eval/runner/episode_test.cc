@@ -278,6 +278,31 @@ TEST(EpisodeTest, RealisticSensingMeasuresDepthAndDelaysDetections) {
   EXPECT_NEAR(slow.frames_dropped, slow.frames / 2.0, 2.0);
 }
 
+// The odometry's errors scale with each frame's trackable share (docs/sensing.md, "Odometry near
+// foliage"): with every pixel nearer than feature_near each frame is at the cap, and with the
+// share at or above the nominal one the episode is the one without the model.
+TEST(EpisodeTest, OdometryDegradesWithTheTrackableShareOfEachFrame) {
+  EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
+  c.time_limit = 0.5;  // 15 frames
+  const EpisodeResult nominal = RunEpisode(c);
+  c.odometry.foliage_degradation = false;
+  const EpisodeResult off = RunEpisode(c);
+  EXPECT_EQ(off.odometry_degraded_frames, 0);
+  EXPECT_EQ(off.odometry_degradation_max, 1.0);
+  if (nominal.odometry_degraded_frames == 0) {
+    EXPECT_EQ(off.final_position, nominal.final_position);
+  }
+
+  c.odometry.foliage_degradation = true;
+  c.odometry.feature_near = 900;  // nothing in view is trackable
+  c.odometry.feature_far = 1000;
+  const EpisodeResult blind = RunEpisode(c);
+  EXPECT_EQ(blind.odometry_degraded_frames, blind.frames);
+  EXPECT_EQ(blind.odometry_degradation_max, c.odometry.max_degradation);
+  EXPECT_EQ(blind.odometry_degradation_mean, c.odometry.max_degradation);
+  EXPECT_NE(blind.final_position, off.final_position) << "the controller flies on the estimate";
+}
+
 TEST(EpisodeTest, VehicleStartOffsetMovesTheFirstFrame) {
   EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
   c.time_limit = 0.01;
