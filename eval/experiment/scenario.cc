@@ -316,6 +316,11 @@ ResolvedScenario ScenarioFromNode(const YAML::Node& root, const std::string& fil
   if (!s.episodes.seeds.empty() && episodes && (episodes["first"] || episodes["count"]))
     throw ConfigError(Where(file, episodes) +
                       ": episodes: give either seeds or first + count, not both");
+  if (s.odometry.feature_near >= s.odometry.feature_far)
+    throw ConfigError(WhereKey(root, file, {"odometry"}) + ": odometry.feature_near (" +
+                      FormatNumber(s.odometry.feature_near) +
+                      " m) must be below odometry.feature_far (" +
+                      FormatNumber(s.odometry.feature_far) + " m)");
   s.scene.spec = ResolvePath(s.scene.spec, base_dir);
   s.detector.weights = ResolvePath(s.detector.weights, base_dir);
   if (!detector::IsInlineDetectorConfig(s.detector.config))

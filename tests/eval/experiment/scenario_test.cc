@@ -217,6 +217,16 @@ TEST(ScenarioTest, InlineDetectorConfigIsKeptAndAConfigFileIsResolved) {
 }
 
 // yaml-cpp keeps both entries of a repeated key and a lookup sees one: refused, with the line.
+TEST(ScenarioTest, AnOdometryFeatureRangeThatIsEmptyIsRefused) {
+  try {
+    ScenarioFromYaml("version: 1\nodometry:\n  feature_near: 2\n  feature_far: 1\n", "odo.yaml");
+    FAIL() << "accepted feature_near above feature_far";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "odo.yaml:3: odometry.feature_near (2 m) must be below odometry.feature_far (1 m)");
+  }
+}
+
 TEST(ScenarioTest, ADuplicateKeyIsRefusedWithItsLine) {
   try {
     ScenarioFromYaml("version: 1\ntask:\n  time_limit: 5\n  time_limit: 500\n", "dup.yaml");
