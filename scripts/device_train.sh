@@ -286,6 +286,69 @@ crossings_quick() {
   ls -la "$out"
 }
 
+# The three crossing runs over several back-to-back device calls (the machine stays warm 30 s
+# between them; the runs outlive each call through setsid). All three start together once the
+# renders are done, so the rate each fixes its length from (time_budget_s) holds to the end; they
+# finish $END s (default 1350) after the first call started. Each call ends after $CALL_S s
+# (default 570) with the newest weights (final, else the last epoch's checkpoint) and logs in $OUT.
+#   call 1: END=1350 bash scripts/device_train.sh crossings_long
+#   call 2..: bash scripts/device_train.sh crossings_watch    (BENCH=1: GPU figures once done)
+CROSS_NAMES="sim sim_fast real"
+crossings_long() {
+  date +%s >"$work/t0"
+  local end="${END:-1350}" k shards_list="" pack
+  mkdir -p "$data/real_train"
+  python3 scripts/coco_pack.py "${REAL_TRAIN:-.devdata/real_train}" "$data/real_train/data.safetensors" \
+    >"$work/pack.log" 2>&1 &
+  pack=$!
+  build
+  wait $pack || { cat "$work/pack.log"; exit 1; }
+  for k in $SHARDS; do shards_list+=" tree_train$k harvest_train$k"; done
+  ONLY="$shards_list" RENDER_ARGS="--randomize --ideal" render
+  local budget_s=$((end - $(elapsed) - 30)) sim_data
+  echo "rendered at $(elapsed) s; each run trains $budget_s s"
+  sim_data="train_data=$(shards tree data),$(shards harvest data)"
+  sim_data+=" synthesis_bases=$(shards tree base),$(shards harvest base)"
+  local every="checkpoint_every=1 time_budget_s=$budget_s"
+  # shellcheck disable=SC2086
+  cross_launch real data_threads=4 synthesis_p=0 train_data="$d/real_train/data.safetensors" $every
+  # shellcheck disable=SC2086
+  cross_launch sim data_threads=6 $sim_data $every
+  # shellcheck disable=SC2086
+  cross_launch sim_fast data_threads=6 $sim_data $FAST_ARCH $every
+  sleep 5
+  crossings_watch
+}
+elapsed() { echo $(($(date +%s) - $(cat "$work/t0"))); }
+crossings_watch() {
+  local out="${OUT:-$work/out}" stop=${CALL_S:-570} name  # s since this call began
+  mkdir -p "$out"
+  while [ $SECONDS -lt "$stop" ] && pgrep -f "out_dir=$runs/(sim|sim_fast|real)( |$)" >/dev/null; do
+    sleep 10
+  done
+  for name in $CROSS_NAMES; do
+    printf '%-9s %s\n' "$name" "$(tail -c 600 "$runs/$name.log" | tr '\r' '\n' | grep -v '^$' | tail -2 | tr '\n' ' ')"
+    if [ -f "$runs/$name/ffd.safetensors" ]; then
+      cp "$runs/$name/ffd.safetensors" "$out/ffd_$name.safetensors"
+    elif [ -f "$runs/$name/checkpoint.safetensors" ]; then
+      cp "$runs/$name/checkpoint.safetensors" "$out/checkpoint_$name.safetensors"
+    fi
+  done
+  (cd "$runs" && tar -czf "$out/crossings_logs.tgz" ./*.log ./*/train_log.jsonl "$data"/*.log 2>/dev/null) || true
+  echo "at $(elapsed) s since the first call"
+  if [ "${BENCH:-0}" = 1 ] && [ -f "$runs/sim_fast/ffd.safetensors" ]; then
+    local w="$runs/sim_fast/ffd.safetensors"
+    ffd_train reference "$w" "$work/reference.safetensors" batch=4 >/dev/null
+    { ffd_train bench-infer weights="$w" device=cuda batches=1,64 iterations=200
+      python3 scripts/ffd_pytorch_eager.py --weights "$w" --reference "$work/reference.safetensors" \
+        --device cuda --batches 1,64 --iterations 200; } 2>&1 | tee "$out/bench_gpu.txt"
+    for scene in orchard farm; do
+      ffdtb bench render --scene $scene --backend egl 2>&1 | tail -8 | tee -a "$out/bench_gpu.txt"
+    done
+  fi
+  nvidia-smi --query-gpu=utilization.gpu,memory.used --format=csv,noheader || true
+}
+
 # GPU inference speed of the shipped model (issue 6): LibTorch CUDA and PyTorch eager on the same
 # weights and GPU, after the training runs have stopped.
 bench_gpu() {
@@ -341,4 +404,4 @@ ship() {
   cp "$runs/both16.log" "$r/train_log.jsonl" "$out/"
 }
 
-"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish|crossings_quick|crossing_real_quick}" "${@:2}"
+"${1:?usage: device_train.sh prepare|launch|status|wait_all [SECONDS]|bench_gpu|finish|ship|build|render|crossings|crossings_start|crossings_finish|crossings_quick|crossing_real_quick|crossings_long|crossings_watch}" "${@:2}"
