@@ -222,7 +222,25 @@ cv::Mat ApplyCameraLook(const cv::Mat& rgb, const CameraLook& look, const Camera
       to_linear[c][v] =
           static_cast<float>(std::pow(v / 255.0, kGamma) * gain * look.white_balance[c]);
   }
-  const cv::Mat vignette = VignetteMap(rgb.rows, rgb.cols, look.vignetting);
+  // The vignette and the tone table change only with the look: kept per thread between frames
+  // (rebuilding them cost about 1 ms of every in-loop frame).
+  thread_local struct {
+    int rows = -1, cols = -1;
+    double strength = 0, contrast = 0;
+    cv::Mat vignette;
+    std::vector<float> tone;
+  } cache;
+  if (cache.rows != rgb.rows || cache.cols != rgb.cols || cache.strength != look.vignetting) {
+    cache.vignette = VignetteMap(rgb.rows, rgb.cols, look.vignetting);
+    cache.rows = rgb.rows;
+    cache.cols = rgb.cols;
+    cache.strength = look.vignetting;
+  }
+  if (cache.tone.empty() || cache.contrast != look.contrast) {
+    cache.tone = ToneTable(look.contrast);
+    cache.contrast = look.contrast;
+  }
+  const cv::Mat& vignette = cache.vignette;
   cv::Mat lin(rgb.rows, rgb.cols, CV_32FC3);
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* in = rgb.ptr<uint8_t>(y);
@@ -253,7 +271,7 @@ cv::Mat ApplyCameraLook(const cv::Mat& rgb, const CameraLook& look, const Camera
     }
   }
   // Tone curve and saturation back to 8 bits.
-  const std::vector<float> tone = ToneTable(look.contrast);
+  const std::vector<float>& tone = cache.tone;
   cv::Mat img(rgb.rows, rgb.cols, CV_8UC3);
   for (int y = 0; y < lin.rows; ++y) {
     const float* in = lin.ptr<float>(y);
@@ -267,7 +285,8 @@ cv::Mat ApplyCameraLook(const cv::Mat& rgb, const CameraLook& look, const Camera
       const float luma = 0.299f * d[0] + 0.587f * d[1] + 0.114f * d[2];
       for (int c = 0; c < 3; ++c) {
         const float v = luma + static_cast<float>(look.saturation) * (d[c] - luma);
-        out[3 * x + c] = cv::saturate_cast<uint8_t>(std::lround(255.0f * v));
+        // Rounded half away from zero, as std::lround, without its library call.
+        out[3 * x + c] = static_cast<uint8_t>(std::clamp(255.0f * v, 0.0f, 255.0f) + 0.5f);
       }
     }
   }

@@ -292,7 +292,7 @@ struct Episode::Impl {
   EpisodeResult result;
   const double dt;
   long step = 0;  // physics steps taken
-  sim::Frame frame, chase;
+  sim::Frame frame, chase, segmentation;
   scenes::GroundTruth truth;
   std::vector<ffd::Detection> detections;
   DetectedFrame delivered;  // what the controller got last (obs.camera points in)
@@ -378,12 +378,16 @@ void Episode::Impl::TakeFrame(double t) {
   const bool evaluate =
       config.ground_truth_every > 0 && result.frames % config.ground_truth_every == 0;
   const bool label = evaluate || oracle != nullptr;
+  // The oracle detects from the ground truth, so it is labelled first; otherwise the
+  // segmentation is rendered and labelled while the detector runs, off the loop's critical path.
+  const bool label_first = oracle != nullptr;
+  const sim::CameraSpec onboard = sim::CameraSpec::Named("onboard");
   {
     StageTimer timer(&st.render);
-    renderer.Render(state, sim::CameraSpec::Named("onboard"),
-                    sim::kRgb | sim::kDepth | (label ? sim::kSegmentation : 0u), &frame);
+    renderer.Render(state, onboard,
+                    sim::kRgb | sim::kDepth | (label_first ? sim::kSegmentation : 0u), &frame);
   }
-  if (label) {
+  if (label_first) {
     StageTimer timer(&st.label);
     truth = labeler.Label(frame, state);
   }
@@ -411,6 +415,16 @@ void Episode::Impl::TakeFrame(double t) {
   const bool pipelined = config.pipelined_detection && !sampler && !video;
   std::shared_future<DetectorOutput> output;
   if (delivery.Accepts(t)) output = StartDetection(pipelined);
+  if (label && !label_first) {
+    {
+      StageTimer timer(&st.render);
+      renderer.Render(state, onboard, sim::kSegmentation, &segmentation);
+      frame.geom_id.swap(segmentation.geom_id);
+      frame.body_id.swap(segmentation.body_id);
+    }
+    StageTimer timer(&st.label);
+    truth = labeler.Label(frame, state);
+  }
   {
     StageTimer timer(&st.effects);
     frame.depth = ApplyStereoDepth(frame.depth, rendered_rgb, frame.width(), frame.height(),

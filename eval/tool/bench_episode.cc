@@ -20,10 +20,12 @@ struct EpisodeBenchArgs {
   EpisodeConfig config;
   std::vector<std::uint64_t> seeds = {0};
   bool ideal_sensing = false;
+  PipelineChoice pipeline;
 };
 
 void RunEpisodeBench(const EpisodeBenchArgs& args) {
   EpisodeConfig base = args.config;
+  base.pipelined_detection = args.pipeline.For(1);
   if (base.detector.name == "ffd" && base.detector.weights.empty())
     base.detector.weights = ResolveAssetPath("assets/models/ffd_default.safetensors");
   if (args.ideal_sensing) SetIdealSensing(&base);
@@ -87,9 +89,7 @@ void AddEpisodeBench(CLI::App& bench) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
       ->capture_default_str();
-  cmd->add_flag("--pipelined", c.pipelined_detection,
-                "Detect on a thread of its own beside the loop (the same results; "
-                "docs/benchmarks.md says when it pays)");
+  AddPipelineOptions(cmd, &args->pipeline);
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
                 "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "
                 "rotors");

@@ -63,6 +63,16 @@ void AddImageSizeOptions(CLI::App* cmd, int* width, int* height) {
       ->check(CLI::Range(1, 8192));
 }
 
+void AddPipelineOptions(CLI::App* cmd, PipelineChoice* choice) {
+  CLI::Option* on =
+      cmd->add_flag("--pipelined", choice->on,
+                    "Detect on a thread of its own beside the loop (the same results; "
+                    "the default when one episode runs at a time)");
+  cmd->add_flag("--serial", choice->off,
+                "Detect inside the loop (the default with more than one job)")
+      ->excludes(on);
+}
+
 MachineInfo ToolMachine() { return CurrentMachine({{"MuJoCo", sim::MujocoVersion()}}); }
 
 namespace {

@@ -73,6 +73,15 @@ void AddWhyCommand(CLI::App& app);
 // --width and --height (pixels, 1 to 8192), shared by the rendering subcommands.
 void AddImageSizeOptions(CLI::App* cmd, int* width, int* height);
 
+// --pipelined / --serial: whether the detector runs on a thread of its own beside the episode's
+// loop (the same results either way). Unset, it does when one episode runs at a time: then a core
+// is free for it (docs/benchmarks.md, "Pipelined by default").
+struct PipelineChoice {
+  bool on = false, off = false;
+  bool For(int jobs) const { return on || (!off && jobs == 1); }
+};
+void AddPipelineOptions(CLI::App* cmd, PipelineChoice* choice);
+
 // The machine line every ffdtb benchmark prints: the base's CurrentMachine() with MuJoCo's version.
 MachineInfo ToolMachine();
 

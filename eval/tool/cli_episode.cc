@@ -22,6 +22,7 @@ struct EpisodeArgs {
   std::vector<std::uint64_t> seeds = {0};
   bool quiet = false;
   bool ideal_sensing = false;
+  PipelineChoice pipeline;
 };
 
 void PrintEpisode(const EpisodeResult& r) {
@@ -66,6 +67,7 @@ void RunEpisodes(const EpisodeArgs& args) {
   for (const std::uint64_t seed : args.seeds) {
     EpisodeConfig config = args.config;
     config.seed = seed;
+    config.pipelined_detection = args.pipeline.For(1);  // one episode at a time
     if (!config.out_dir.empty() && args.seeds.size() > 1) {
       const std::string stem = std::filesystem::path(config.scene).stem().string();
       config.out_dir =
@@ -153,9 +155,7 @@ void AddEpisodeCommand(CLI::App& app) {
                   "oracle is labelled every frame regardless)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--pipelined", c.pipelined_detection,
-                "Detect on a thread of its own beside the loop (the same results; "
-                "docs/benchmarks.md says when it pays)");
+  AddPipelineOptions(cmd, &args->pipeline);
   cmd->add_flag("--quiet", args->quiet, "No progress line");
   cmd->add_flag("--ideal-sensing", args->ideal_sensing,
                 "Perfect depth, no detection latency, an exact IMU, a true calibration and ideal "

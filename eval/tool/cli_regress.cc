@@ -22,6 +22,7 @@ struct RegressArgs {
   std::string out;  // "" = out/gate/<suite name>
   bool update = false, no_report = false;
   int jobs = 1;
+  PipelineChoice pipeline;
 };
 
 // A detector over a dataset folder, scored as `ffdtb eval-detections` scores it by default.
@@ -52,10 +53,11 @@ void RunRegress(const RegressArgs& args) {
                                         : args.baseline;
   nlohmann::json baseline;
   if (!args.update) baseline = ReadBaseline(baseline_path);  // fail before running anything
-  const auto results = RunSuite(
-      suite, MakeEpisodeFn(), args.jobs, [](const std::string& scenario, const EpisodeRecord& r) {
-        PrintEpisodeFailure(scenario, EpisodeId(r.seed), r.status, r.message);
-      });
+  const auto results =
+      RunSuite(suite, MakeEpisodeFn("", nullptr, args.pipeline.For(args.jobs)), args.jobs,
+               [](const std::string& scenario, const EpisodeRecord& r) {
+                 PrintEpisodeFailure(scenario, EpisodeId(r.seed), r.status, r.message);
+               });
   const DatasetScores datasets = ScoreDatasets(suite.datasets, ScoreDataset);
   if (args.update) {
     nlohmann::json out = BaselineJson(suite, results);
@@ -89,6 +91,7 @@ void AddRegressCommand(CLI::App& app) {
   cmd->add_option("--baseline", args->baseline,
                   "Baseline JSON (default assets/baselines/<suite name>.json)");
   cmd->add_flag("--update", args->update, "Rewrite the baseline from this run");
+  AddPipelineOptions(cmd, &args->pipeline);
   cmd->add_option("--out", args->out,
                   "Folder for gate.json and report.html (default out/gate/<suite>)");
   cmd->add_flag("--no-report", args->no_report, "Do not write report.html");

@@ -21,6 +21,7 @@ struct RunArgs {
   std::string out = "out/runs";
   int jobs = 1;
   bool no_report = false;
+  PipelineChoice pipeline;
 };
 
 void RunRun(const RunArgs& args) {
@@ -33,7 +34,8 @@ void RunRun(const RunArgs& args) {
   EpisodeProgressBar bar(scenario.name, static_cast<int64_t>(scenario.seeds.size()),
                          scenario.scenario.task.time_limit);
   const EpisodeFn run_episode = MakeEpisodeFn(
-      options.out_dir, [&](uint64_t seed, double sim_time) { bar.Running(seed, sim_time); });
+      options.out_dir, [&](uint64_t seed, double sim_time) { bar.Running(seed, sim_time); },
+      args.pipeline.For(args.jobs));
   const EpisodeFn fn = [&](const ResolvedScenario& s, uint64_t seed) {
     struct Finish {  // also when the episode throws (RunScenario records it as an exception)
       EpisodeProgressBar& bar;
@@ -92,6 +94,7 @@ void AddRunCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--no-report", args->no_report, "Do not write OUT/<name>/report.html");
+  AddPipelineOptions(cmd, &args->pipeline);
   cmd->callback([args] { RunRun(*args); });
 }
 

@@ -22,6 +22,7 @@ struct SweepArgs {
   std::string out;  // "" = out/sweeps/<name>
   std::string shard = "0/1";
   int jobs = 1;
+  PipelineChoice pipeline;
   bool merge_only = false, no_merge = false, partial = false, no_plots = false;
   bool emit_slurm = false, no_report = false;
   int slurm_shards = 4;
@@ -77,9 +78,10 @@ void RunSweepCommand(const SweepArgs& args) {
       if (line.contains("detectors"))
         for (const auto& [label, r] : line["detectors"].items()) print(plan.name + " " + label, r);
     };
-    const SweepRunStats stats = plan.DetectorOnly()
-                                    ? RunDetectorSweep(plan, MakeDetectorSetFn(), options)
-                                    : RunSweep(plan, MakeEpisodeFn(), options);
+    const SweepRunStats stats =
+        plan.DetectorOnly()
+            ? RunDetectorSweep(plan, MakeDetectorSetFn(), options)
+            : RunSweep(plan, MakeEpisodeFn("", nullptr, args.pipeline.For(args.jobs)), options);
     std::printf("shard %s       %s\n", args.shard.c_str(), DescribeResume(stats, "runs").c_str());
     std::fflush(stdout);
     if (StopRequested())
@@ -117,6 +119,7 @@ void AddSweepCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--merge-only", args->merge_only, "Only merge existing results");
+  AddPipelineOptions(cmd, &args->pipeline);
   cmd->add_flag("--no-merge", args->no_merge, "Only run (a shard); merge later");
   cmd->add_flag("--partial", args->partial, "Merge even when some runs have no results");
   cmd->add_flag("--no-plots", args->no_plots, "Write sweep.csv only");

@@ -90,9 +90,10 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
 
 }  // namespace
 
-EpisodeFn MakeEpisodeFn(const std::string& recordings_dir, EpisodeTimeFn progress) {
-  return [recordings_dir, progress](const ResolvedScenario& scenario, uint64_t seed) {
-    const EpisodeConfig config = ConfigFor(scenario, seed, recordings_dir);
+EpisodeFn MakeEpisodeFn(const std::string& recordings_dir, EpisodeTimeFn progress, bool pipelined) {
+  return [recordings_dir, progress, pipelined](const ResolvedScenario& scenario, uint64_t seed) {
+    EpisodeConfig config = ConfigFor(scenario, seed, recordings_dir);
+    config.pipelined_detection = pipelined;
     EpisodeCallbacks callbacks;
     if (progress)
       callbacks.progress = [&](const EpisodeProgress& p) { progress(seed, p.sim_time); };

@@ -18,9 +18,12 @@ namespace ffd::eval {
 // `record.sample_frames` go to `recordings_dir`/episode_<seed>/ (episode.mp4,
 // snapshots/, sample_*.png, attempts.jsonl, episode.json); empty: nothing is recorded (sweeps
 // and the gate).
+// `pipelined`: the detector on a thread of its own (EpisodeConfig::pipelined_detection; the same
+// results), for when a core is free for it.
 // `progress`, when set, hears each running episode about once per simulated second: its seed and
 // simulated time so far (called from the episode's worker thread; it never changes results).
 using EpisodeTimeFn = std::function<void(uint64_t episode_seed, double sim_time_s)>;
-EpisodeFn MakeEpisodeFn(const std::string& recordings_dir = "", EpisodeTimeFn progress = nullptr);
+EpisodeFn MakeEpisodeFn(const std::string& recordings_dir = "", EpisodeTimeFn progress = nullptr,
+                        bool pipelined = false);
 
 }  // namespace ffd::eval

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "eval/metrics/coco_io.h"
+#include "eval/tool/cli.h"
 #include "tests/eval/tool/run_tool.h"
 
 namespace {
@@ -115,3 +116,18 @@ TEST_F(CliTest, BadOptionValueIsRejected) {
 }
 
 }  // namespace
+
+// Pipelined detection is the default for one episode at a time and off with several jobs (the
+// cores are taken); --pipelined and --serial force it and exclude each other.
+TEST(PipelineChoiceTest, PipelinesOneEpisodeAtATimeUnlessTold) {
+  ffd::eval::PipelineChoice automatic, on, off;
+  on.on = true;
+  off.off = true;
+  EXPECT_TRUE(automatic.For(1));
+  EXPECT_FALSE(automatic.For(2));
+  EXPECT_TRUE(on.For(2));
+  EXPECT_FALSE(off.For(1));
+  const Result r = RunTool("run --pipelined --serial");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("excludes"), std::string::npos) << r.output;
+}
