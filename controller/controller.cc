@@ -31,10 +31,15 @@ Command Controller::Update(const Observation& obs) {
     TrackerFrame frame;
     std::vector<int> box_of_measurement, box_of_bearing;
     last_boxes_.assign(obs.detections.size(), {});
+    const std::vector<bool> duplicate = DuplicateBoxes(obs.detections, config_.duplicate_iou);
     for (size_t k = 0; k < obs.detections.size(); ++k) {
       const Detection& d = obs.detections[k];
       if (d.score < config_.min_detection_score) {
         last_boxes_[k].status = "below_score";
+        continue;
+      }
+      if (duplicate[k]) {
+        last_boxes_[k].status = "duplicate";
         continue;
       }
       const LocalisedTarget t = LocaliseDetection(d, obs.camera, pose, config_.localisation);

@@ -28,6 +28,9 @@ struct ControllerConfig {
   TrackerParams tracker;
   MissionParams mission;
   double min_detection_score = 0.3;  // detections below this are not localised
+  // A box overlapping a higher-scored one of its frame by this IoU or more is a duplicate of it
+  // and is dropped before localisation (DuplicateBoxes); 0 keeps every box.
+  double duplicate_iou = 0.5;
   // Boxes refused for their depth still update the tracks as bearings (target_tracker.h), and a
   // track is missed only in frames where its fruit should have been seen (ShouldSee). Off: on 48
   // fresh-seed farm attempts they did not pay (44 of 48 with them, 47 of 48 without;

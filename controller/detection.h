@@ -7,9 +7,11 @@
 namespace ffd::controller {
 
 struct BoxDiagnostic {
-  const char* status = "";  // "accepted", "below_score", or the LocalisationStatus that refused it
-  int track_id = -1;        // the track it fed; -1 when none
-  bool bearing = false;     // refused for its depth, it fed track_id as a bearing only
+  // "accepted", "below_score", "duplicate" (of a higher-scored box, DuplicateBoxes), or the
+  // LocalisationStatus that refused it
+  const char* status = "";
+  int track_id = -1;     // the track it fed; -1 when none
+  bool bearing = false;  // refused for its depth, it fed track_id as a bearing only
 };
 
 }  // namespace ffd::controller

@@ -161,4 +161,31 @@ void BoxRay(const Detection& detection, const CameraView& camera, const RigidSta
   *direction = (T_world_camera.linear() * ray).normalized();
 }
 
+std::vector<bool> DuplicateBoxes(const std::vector<Detection>& detections, double iou) {
+  std::vector<bool> duplicate(detections.size(), false);
+  if (!(iou > 0)) return duplicate;
+  std::vector<size_t> order(detections.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return detections[a].score > detections[b].score; });
+  auto overlap = [](const Box& a, const Box& b) {
+    const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
+    const double h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+    if (w <= 0 || h <= 0) return 0.0;
+    const double both = w * h;
+    return both / (a.Area() + b.Area() - both);
+  };
+  std::vector<size_t> kept;
+  for (const size_t k : order) {
+    for (const size_t j : kept) {
+      if (overlap(detections[k].box, detections[j].box) >= iou) {
+        duplicate[k] = true;
+        break;
+      }
+    }
+    if (!duplicate[k]) kept.push_back(k);
+  }
+  return duplicate;
+}
+
 }  // namespace ffd::controller

@@ -69,20 +69,26 @@ void BoxRay(const Detection& detection, const CameraView& camera, const RigidSta
 double SizeRange(const Detection& detection, const CameraView& camera,
                  const LocalisationParams& params);
 
+// Which boxes repeat a higher-scored box of the same frame: IoU with it at least `iou` (0: none
+// do). FFD has no NMS and may put a second, lower-scored box on a fruit at a tile border; as a
+// measurement of its own it starts a track beside the fruit's and starves it (issue 17). Ties in
+// score keep the earlier box.
+std::vector<bool> DuplicateBoxes(const std::vector<Detection>& detections, double iou);
+
 // Whether a fruit centred at `p_world` should have been detected in this frame: in front of the
 // camera within [min_depth, max_depth], its whole disc inside the image, and not behind something
 // nearer in the depth image (a hole there says nothing, so it counts as seen).
 bool ShouldSee(const Eigen::Vector3d& p_world, const CameraView& camera, const RigidState& odometry,
                const LocalisationParams& params);
 
-// Median of the valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0,
-// v1), clipped to the image; 0 when fewer than `min_valid` are valid. `count` gets the number of
-// valid.
 // The valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0, v1), clipped
 // to the image.
 std::vector<float> ValidDepths(const CameraView& camera, int u0, int v0, int u1, int v1,
                                double min_depth, double max_depth);
 
+// Median of the valid depths (within [min_depth, max_depth]) in pixel rectangle [u0, u1) x [v0,
+// v1), clipped to the image; 0 when fewer than `min_valid` are valid. `count` gets the number of
+// valid.
 double MedianDepth(const CameraView& camera, int u0, int v0, int u1, int v1, double min_depth,
                    double max_depth, int min_valid, int* count);
 

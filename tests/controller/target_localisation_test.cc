@@ -144,5 +144,22 @@ TEST(TargetLocalisationTest, RefusesBoxesWhoseDepthMixesAFruitAndALeafInFront) {
   }
 }
 
+// FFD's second box on a fruit (no NMS) is a duplicate of the higher-scored one; a neighbour's
+// box that only touches it is not; 0 turns the merging off.
+TEST(DuplicateBoxesTest, DropsTheLowerScoredOfTwoBoxesOnOneFruit) {
+  const std::vector<Detection> boxes = {
+      {{100, 100, 120, 120}, 0.6},  // the fruit, a lower-scored copy of box 1
+      {{101, 101, 121, 121}, 0.9},  // the fruit
+      {{118, 100, 138, 120}, 0.8},  // its neighbour: IoU 2/38 with box 1
+      {{300, 50, 310, 60}, 0.4},    // alone
+  };
+  const std::vector<bool> duplicate = DuplicateBoxes(boxes, 0.5);
+  EXPECT_EQ(duplicate, (std::vector<bool>{true, false, false, false}));
+  EXPECT_EQ(DuplicateBoxes(boxes, 0), std::vector<bool>(4, false));
+  // Equal scores: the earlier box is kept.
+  const std::vector<Detection> tie = {{{0, 0, 10, 10}, 0.5}, {{0, 0, 10, 10}, 0.5}};
+  EXPECT_EQ(DuplicateBoxes(tie, 0.5), (std::vector<bool>{false, true}));
+}
+
 }  // namespace
 }  // namespace ffd::controller

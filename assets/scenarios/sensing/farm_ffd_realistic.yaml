@@ -1,0 +1,11 @@
+# Issue 17's count: the shipped FFD with realistic sensing (the defaults), 4 fruit an episode
+# (controller/README.md, "100 attempts with the shipped FFD").
+version: 1
+name: farm_ffd_realistic
+scene:
+  type: farm
+  overrides: ["farm.tiers=3"]
+vehicle: {spawn: 0}
+detector: {name: ffd, score_threshold: 0.3}
+task: {target_fruit: 4, time_limit: 120}
+episodes: {first: 753570, count: 13}
