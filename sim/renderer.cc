@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 #include "sim/mujoco_errors.h"
 
@@ -13,6 +14,21 @@ constexpr unsigned kGlReadFramebuffer = 0x8CA8, kGlDepthStencil = 0x84F9,
                    kGlUnsignedInt248 = 0x84FA;
 using ReadPixelsFn = void (*)(int, int, int, int, unsigned, unsigned, void*);
 using BindFramebufferFn = void (*)(unsigned, unsigned);
+
+// Mesa 22.3's llvmpipe (Debian 12) walks the scenes of every context of the process when one
+// context maps a resource (llvmpipe_flush_resource), without those scenes' locks (Mesa 25.0 takes
+// them): two episode threads rendering at once segfaulted in lp_scene_is_resource_referenced, the
+// gate's exit 139. So GL work on a software renderer takes turns across the process; a GPU
+// driver's contexts do not need to.
+std::unique_lock<std::mutex> GlTurn(bool software) {
+  static std::mutex software_gl;
+  return software ? std::unique_lock<std::mutex>(software_gl) : std::unique_lock<std::mutex>();
+}
+
+bool IsSoftwareRenderer(const std::string& gl_renderer) {
+  return gl_renderer.find("llvmpipe") != std::string::npos ||
+         gl_renderer.find("softpipe") != std::string::npos;
+}
 
 }  // namespace
 
@@ -68,6 +84,7 @@ struct Renderer::Impl {
   // float conversion, which on NVIDIA costs more than the render itself (docs/benchmarks.md).
   ReadPixelsFn read_pixels = nullptr;
   BindFramebufferFn bind_framebuffer = nullptr;
+  bool software = true;  // GL work takes turns with the process's other contexts (GlTurn)
 
   explicit Impl(const WorldModel& m) : model(m) {}
   ~Impl() {
@@ -97,10 +114,13 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
   mjv_defaultScene(&impl_->scene);
   mjr_defaultContext(&impl_->context);
   mjv_defaultOption(&impl_->option);
+  // Whether the renderer is software is known only once its context exists: creation takes a turn.
+  const std::unique_lock<std::mutex> turn = GlTurn(true);
   impl_->gl = GlContext::Create(options.backend);
   impl_->backend = impl_->gl->backend();
   impl_->gl_renderer = impl_->gl->Renderer();
   impl_->gl_version = impl_->gl->Version();
+  impl_->software = IsSoftwareRenderer(impl_->gl_renderer);
 
   // The off-screen buffer's size and multisampling are render settings, not part of the world:
   // a shallow copy of the model carries ours into mjr_makeContext.
@@ -127,7 +147,10 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
       reinterpret_cast<BindFramebufferFn>(impl_->gl->GetProcAddress("glBindFramebuffer"));
 }
 
-Renderer::~Renderer() = default;
+Renderer::~Renderer() {
+  const std::unique_lock<std::mutex> turn = GlTurn(impl_->software);
+  impl_.reset();
+}
 
 void Renderer::SetGeomGroupVisible(int group, bool visible) {
   if (group < 0 || group >= mjNGROUP) {
@@ -157,7 +180,6 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   }
   const int w = options_.width, h = options_.height;
   const size_t pixels = static_cast<size_t>(w) * h;
-  im.gl->MakeCurrent();
 
   mjvCamera cam;
   mjv_defaultCamera(&cam);
@@ -211,6 +233,8 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
   // Without multisampling the off-screen FBO holds the depth directly and can be read packed.
   const bool packed_depth = want_depth && options_.multisamples == 0 &&
                             !options_.float_depth_readback && im.read_pixels && im.bind_framebuffer;
+  std::unique_lock<std::mutex> turn = GlTurn(im.software);
+  im.gl->MakeCurrent();
   if (want_rgb || want_depth) {
     mjr_render(viewport, &im.scene, &im.context);
     mjr_readPixels(want_rgb ? im.rgb_raw.data() : nullptr,
@@ -228,6 +252,9 @@ void Renderer::Render(const WorldState& state, const CameraSpec& camera, unsigne
     mjr_readPixels(im.seg_raw.data(), nullptr, viewport, &im.context);
     im.scene.flags[mjRND_SEGMENT] = 0;
     im.scene.flags[mjRND_IDCOLOR] = 0;
+  }
+  if (turn) turn.unlock();  // the rest works on the CPU copies
+  if (want_seg) {
     // segid + 1 is packed in the colour; map it to the geom it came from.
     im.segid_to_geom.assign(im.scene.ngeom + 1, -1);
     for (int i = 0; i < im.scene.ngeom; ++i) {
