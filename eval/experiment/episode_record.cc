@@ -41,6 +41,9 @@ void ValidateEpisodeRecord(const EpisodeRecord& r) {
     if (!(a.duration >= 0) || !(a.start_time >= 0))
       throw std::invalid_argument(where + ": times must be >= 0");
   }
+  if (r.skipped_unreachable < 0)
+    throw std::invalid_argument("episode " + std::to_string(r.seed) +
+                                ": skipped_unreachable must be >= 0");
   if (!(r.sim_time >= 0) || !std::isfinite(r.sim_time))
     throw std::invalid_argument("episode sim_time must be finite and >= 0");
   // JSON has no NaN or infinity (nlohmann writes null, which no resume reads back): a record
@@ -117,6 +120,7 @@ json EpisodeRecordToJson(const EpisodeRecord& r) {
           {"image_width", r.image_width},
           {"image_height", r.image_height},
           {"attempts", attempts},
+          {"skipped_unreachable", r.skipped_unreachable},
           {"frames", frames},
           {"detector_latency_ms", r.detector_latency_ms},
           {"stage_seconds", r.stage_seconds}};
@@ -137,6 +141,7 @@ EpisodeRecord EpisodeRecordFromJson(const json& j, const std::string& where) {
       r.attempts.push_back({a.at("outcome").get<std::string>(), a.at("success").get<bool>(),
                             a.at("picked").get<bool>(), a.at("start_time").get<double>(),
                             a.at("duration").get<double>()});
+    r.skipped_unreachable = j.value("skipped_unreachable", int64_t{0});  // absent before 2026-12-18
     for (const auto& f : j.at("frames")) {
       FrameRecord frame;
       frame.frame = f.at("frame").get<int64_t>();

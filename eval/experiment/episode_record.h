@@ -41,6 +41,9 @@ struct EpisodeRecord {
   double sim_time = 0;                        // s simulated
   int64_t image_width = 0, image_height = 0;  // pixels of the onboard camera
   std::vector<AttemptSummary> attempts;
+  // Fruit the mission selected but passed over, as out of the arm's reach, before any attempt
+  // (issue 17 reports them beside the success rate).
+  int64_t skipped_unreachable = 0;
   std::vector<FrameRecord> frames;
   std::vector<double> detector_latency_ms;      // per detector call
   std::map<std::string, double> stage_seconds;  // wall s per loop stage (step, render, ...)

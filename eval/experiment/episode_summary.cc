@@ -68,6 +68,7 @@ EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes) {
     a.target_fruit += r->target_fruit;
     a.frames += static_cast<int64_t>(r->frames.size());
     a.sim_time += r->sim_time;
+    a.skipped_unreachable += r->skipped_unreachable;
     for (const AttemptSummary& at : r->attempts) {
       ++a.attempts;
       ++a.outcomes[at.outcome];
@@ -84,6 +85,8 @@ EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes) {
   a.picked_rate = a.target_fruit ? static_cast<double>(picked_capped) / a.target_fruit : 0;
   a.success_ci = WilsonInterval(a.successes, a.attempts);
   a.picked_ci = WilsonInterval(picked_capped, a.target_fruit);
+  if (const int64_t selected = a.attempts + a.skipped_unreachable; selected > 0)
+    a.skipped_share = static_cast<double>(a.skipped_unreachable) / selected;
   if (!pick_times.empty()) {
     double sum = 0;
     for (double t : pick_times) sum += t;
@@ -124,6 +127,7 @@ json AggregateToJson(const EpisodeAggregate& a) {
       {"success_rate", {{"value", a.success_rate}, {"ci95", {a.success_ci.lo, a.success_ci.hi}}}},
       {"picked_rate", {{"value", a.picked_rate}, {"ci95", {a.picked_ci.lo, a.picked_ci.hi}}}},
       {"time_per_pick_s", a.time_per_pick},
+      {"skipped_unreachable", {{"count", a.skipped_unreachable}, {"share", a.skipped_share}}},
       {"outcomes", a.outcomes},
       {"ap", {{"paper", ApJson(a.ap_paper)}, {"coco", ApJson(a.ap_coco)}}},
       {"frames", a.frames},
@@ -167,6 +171,8 @@ std::string FormatSummaryTable(const EpisodeAggregate& a) {
   line("picked         %lld / %lld target fruit = %.3f  [%.3f, %.3f]\n",
        static_cast<long long>(std::min(a.picked, a.target_fruit)),
        static_cast<long long>(a.target_fruit), a.picked_rate, a.picked_ci.lo, a.picked_ci.hi);
+  line("unreachable    %lld passed over = %.3f of the fruit selected\n",
+       static_cast<long long>(a.skipped_unreachable), a.skipped_share);
   if (a.time_per_pick >= 0) {
     line("time per pick  %.2f s\n", a.time_per_pick);
   } else {

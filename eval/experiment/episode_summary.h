@@ -29,6 +29,9 @@ struct EpisodeAggregate {
   double success_rate = 0, picked_rate = 0;  // successes / attempts, picked / target fruit
   Interval success_ci, picked_ci;
   double time_per_pick = -1;  // s, mean duration of successful attempts; -1 none
+  // Fruit passed over as unreachable, and their share of the fruit selected (attempts + them).
+  int64_t skipped_unreachable = 0;
+  double skipped_share = 0;
   ApValues ap_paper, ap_coco;
   int64_t frames = 0;
   double latency_mean_ms = -1, latency_median_ms = -1, latency_p95_ms = -1;

@@ -154,6 +154,10 @@ std::string SummarySection(const EpisodeAggregate& a) {
                     std::to_string(std::min(a.picked, a.target_fruit)) + " / " +
                         std::to_string(a.target_fruit) + " target fruit = " + Fixed(a.picked_rate),
                     "[" + Fixed(a.picked_ci.lo) + ", " + Fixed(a.picked_ci.hi) + "] Wilson"});
+  t.rows.push_back({"passed over as unreachable",
+                    std::to_string(a.skipped_unreachable) + " = " + Fixed(a.skipped_share) +
+                        " of the fruit selected",
+                    ""});
   t.rows.push_back({"time per pick", a.time_per_pick >= 0 ? Seconds(a.time_per_pick) : "n/a", ""});
   t.rows.push_back({"AP (paper sizes)",
                     Fixed(a.ap_paper.ap) + "  AP50 " + Fixed(a.ap_paper.ap50) + "  AP_S " +

@@ -79,6 +79,7 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
     s.duration = a.end_time - a.start_time;
     record.attempts.push_back(s);
   }
+  record.skipped_unreachable = result.skipped_unreachable;
   record.frames = result.evaluated_frames;
   if (result.frames > 0)
     record.detector_latency_ms.assign(static_cast<size_t>(result.frames),

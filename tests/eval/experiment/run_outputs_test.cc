@@ -305,5 +305,29 @@ TEST(EpisodeSummaryTest, AnEmptyGroupHasUndefinedMetricsNotAnError) {
   EXPECT_FALSE(FormatSummaryTable(a).empty());
 }
 
+// Issue 17 reports the fruit passed over as unreachable beside the rate, as a share of the fruit
+// selected (attempted or passed over); records from before the field read as none passed over.
+TEST(EpisodeSummaryTest, CountsFruitPassedOverAsUnreachableBesideTheAttempts) {
+  EpisodeRecord a, b;
+  a.seed = 1;
+  a.attempts = {{"success", true, true, 0, 10}, {"lost_track", false, false, 12, 3}};
+  a.skipped_unreachable = 1;
+  b.seed = 2;
+  b.attempts = {{"success", true, true, 0, 10}};
+  const EpisodeAggregate agg = Aggregate(std::vector<EpisodeRecord>{a, b});
+  EXPECT_EQ(agg.skipped_unreachable, 1);
+  EXPECT_DOUBLE_EQ(agg.skipped_share, 0.25);
+  EXPECT_NE(FormatSummaryTable(agg).find("unreachable    1 passed over = 0.250"),
+            std::string::npos);
+  EXPECT_EQ(AggregateToJson(agg)["skipped_unreachable"]["count"], 1);
+
+  nlohmann::json j = EpisodeRecordToJson(a);
+  EXPECT_EQ(EpisodeRecordFromJson(j, "t").skipped_unreachable, 1);
+  j.erase("skipped_unreachable");
+  EXPECT_EQ(EpisodeRecordFromJson(j, "t").skipped_unreachable, 0);
+  j["skipped_unreachable"] = -1;
+  EXPECT_THROW(EpisodeRecordFromJson(j, "t"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ffd::eval
