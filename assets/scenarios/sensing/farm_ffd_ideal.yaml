@@ -1,0 +1,12 @@
+# The ideal-sensing twin of farm_ffd_realistic.yaml (only sensing.ideal differs): the shipped
+# FFD, 4 fruit an episode (controller/README.md, "100 attempts with the shipped FFD").
+version: 1
+name: farm_ffd_ideal
+scene:
+  type: farm
+  overrides: ["farm.tiers=3"]
+vehicle: {spawn: 0}
+detector: {name: ffd, score_threshold: 0.3}
+sensing: {ideal: true}
+task: {target_fruit: 4, time_limit: 120}
+episodes: {first: 753570, count: 13}
