@@ -1,0 +1,12 @@
+# The ideal-sensing twin of orchard_oracle_100.yaml (only sensing.ideal differs): the oracle, 4 fruit
+# an episode (controller/README.md, "100 attempts with the oracle").
+version: 1
+name: orchard_oracle_100_ideal
+scene:
+  type: orchard
+  overrides: ["fruit.max_pickable=40"]
+vehicle: {spawn: 0}
+detector: {name: oracle}
+sensing: {ideal: true}
+task: {target_fruit: 4, time_limit: 120}
+episodes: {first: 224996, count: 12}
