@@ -87,7 +87,10 @@ struct Renderer::Impl {
   bool software = true;  // GL work takes turns with the process's other contexts (GlTurn)
 
   explicit Impl(const WorldModel& m) : model(m) {}
+  // The GL teardown takes its turn here, so a renderer whose constructor threw frees its context
+  // in turn too; the context itself is destroyed inside the turn, not after with the members.
   ~Impl() {
+    const std::unique_lock<std::mutex> turn = GlTurn(software);
     if (gl) {
       try {
         gl->MakeCurrent();
@@ -95,6 +98,7 @@ struct Renderer::Impl {
       } catch (const std::exception&) {
         // The context is already gone; its GL objects went with it.
       }
+      gl.reset();
     }
     mjv_freeScene(&scene);
   }
@@ -147,10 +151,7 @@ Renderer::Renderer(const WorldModel& model, const RendererOptions& options)
       reinterpret_cast<BindFramebufferFn>(impl_->gl->GetProcAddress("glBindFramebuffer"));
 }
 
-Renderer::~Renderer() {
-  const std::unique_lock<std::mutex> turn = GlTurn(impl_->software);
-  impl_.reset();
-}
+Renderer::~Renderer() = default;
 
 void Renderer::SetGeomGroupVisible(int group, bool visible) {
   if (group < 0 || group >= mjNGROUP) {
