@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -68,11 +69,11 @@ std::string SafeJoin(const std::string& dir, const std::string& name) {
   return joined.string();
 }
 
-FolderLock::FolderLock(const std::string& dir) {
+FolderLock::FolderLock(const std::string& dir)
+    : dir_(dir), path_((fs::path(dir) / ".ffdtb.lock").string()) {
   EnsureDirectory(dir);
-  const std::string path = (fs::path(dir) / ".ffdtb.lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(path + ": cannot open the lock file");
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open the lock file");
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     throw std::runtime_error(dir +
@@ -80,6 +81,16 @@ FolderLock::FolderLock(const std::string& dir) {
                              "or use another --out");
   }
   RemoveStaleTemporaries(dir);  // the lock's holder is the folder's only writer
+}
+
+void FolderLock::CheckHeld() const {
+  struct stat locked = {}, there = {};
+  if (::fstat(fd_, &locked) == 0 && ::stat(path_.c_str(), &there) == 0 &&
+      locked.st_dev == there.st_dev && locked.st_ino == there.st_ino)
+    return;
+  throw std::runtime_error(dir_ +
+                           ": the folder was removed or replaced while this run wrote it; nothing "
+                           "more is written there (its episodes since went with the old folder)");
 }
 
 FolderLock::~FolderLock() {

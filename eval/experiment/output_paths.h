@@ -36,7 +36,13 @@ class FolderLock {
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
+  // Throws std::runtime_error naming the folder when its lock file is no longer the one locked:
+  // the folder was removed (and perhaps made again by another run) while this one wrote it, so
+  // whatever this run writes now would land among another run's files.
+  void CheckHeld() const;
+
  private:
+  std::string dir_, path_;
   int fd_ = -1;
 };
 

@@ -52,6 +52,7 @@ void RunRun(const RunArgs& args) {
   ResumeStats stats;
   const std::vector<EpisodeRecord> episodes = RunScenario(scenario, fn, options, &stats);
   std::printf("episodes       %s\n", DescribeResume(stats).c_str());
+  lock.CheckHeld();
   for (const std::string& path : WriteRunOutputs(options.out_dir, scenario, episodes))
     std::printf("wrote          %s\n", path.c_str());
   const RecordSection& record = scenario.scenario.record;

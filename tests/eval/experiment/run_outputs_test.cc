@@ -290,6 +290,18 @@ TEST_F(RunOutputsTest, OneWriterPerOutputFolderAndResultsLog) {
   EXPECT_NO_THROW(FolderLock again(dir_.string())) << "released with its holder";
 }
 
+// A run whose folder was removed and made again (by hand, or by another run now holding it)
+// must not write its summaries among the new folder's files.
+TEST_F(RunOutputsTest, ALockKnowsWhenItsFolderWasRemovedAndMadeAgain) {
+  const FolderLock lock(dir_.string());
+  EXPECT_NO_THROW(lock.CheckHeld());
+  fs::remove_all(dir_);
+  EXPECT_THROW(lock.CheckHeld(), std::runtime_error) << "removed";
+  const FolderLock other(dir_.string());  // the folder's new owner
+  EXPECT_THROW(lock.CheckHeld(), std::runtime_error) << "made again";
+  EXPECT_NO_THROW(other.CheckHeld());
+}
+
 TEST(ScenarioSeedsTest, ASeedListedTwiceIsRefusedAtLoad) {
   EXPECT_THROW(ScenarioFromYaml("version: 1\nepisodes: {seeds: [1, 2, 1]}\n", "d.yaml"),
                ConfigError);
