@@ -44,6 +44,7 @@ Command Controller::Update(const Observation& obs) {
       }
       const LocalisedTarget t = LocaliseDetection(d, obs.camera, pose, config_.localisation);
       last_boxes_[k].status = t.ok() ? "accepted" : LocalisationStatusName(t.status);
+      last_boxes_[k].layered = t.layered && t.ok();
       if (t.ok()) {
         frame.measurements.push_back({t.p_world, t.depth, t.score});
         box_of_measurement.push_back(static_cast<int>(k));

@@ -12,6 +12,7 @@ struct BoxDiagnostic {
   const char* status = "";
   int track_id = -1;     // the track it fed; -1 when none
   bool bearing = false;  // refused for its depth, it fed track_id as a bearing only
+  bool layered = false;  // accepted at the depth of its farthest layer (a leaf across its centre)
 };
 
 }  // namespace ffd::controller

@@ -57,6 +57,76 @@ Eigen::Vector3d CentreRay(const Detection& detection, const CameraView& camera) 
                                               0.5 * (detection.box.y0 + detection.box.y1), 1);
 }
 
+// The median of the farthest layer of `sorted` (ascending) depths: the window of width
+// max_depth_spread holding the most readings among those that start within a window's width of
+// the farthest start still holding min_layer_fraction of them; 0 when no window does, or when
+// more than noise lies beyond it.
+double FarthestLayerDepth(const std::vector<float>& sorted, const LocalisationParams& params) {
+  if (!(params.min_layer_fraction > 0) || params.min_layer_fraction > 1) return 0;
+  const size_t n = sorted.size();
+  const size_t need = std::max<size_t>(
+      std::max(params.min_valid_pixels, 1),
+      static_cast<size_t>(std::ceil(params.min_layer_fraction * static_cast<double>(n))));
+  std::vector<size_t> end(n);  // end[i]: one past the last reading within the window from i
+  for (size_t i = 0, j = 0; i < n; ++i) {
+    j = std::max(j, i);
+    while (j < n && sorted[j] <= sorted[i] + params.max_depth_spread) ++j;
+    end[i] = j;
+  }
+  size_t farthest = n;
+  for (size_t i = n; i-- > 0;) {
+    if (end[i] - i >= need) {
+      farthest = i;
+      break;
+    }
+  }
+  if (farthest == n) return 0;
+  size_t best = farthest;
+  for (size_t i = farthest; i-- > 0 && sorted[i] >= sorted[farthest] - params.max_depth_spread;) {
+    if (end[i] - i > end[best] - best) best = i;
+  }
+  // More readings beyond it than noise gives: a farther surface too small to trust (the fruit
+  // mostly hidden), and the layer found is what hides it.
+  constexpr double kFarNoiseShare = 0.1;
+  if (static_cast<double>(n - end[best]) > kFarNoiseShare * static_cast<double>(n)) return 0;
+  return sorted[best + (end[best] - best) / 2];
+}
+
+// Whether the strip [u0, u1) x [v0, v1) just past a box edge says that edge cuts the fruit: it
+// lies wholly outside the image, or its valid depths' median is nearer than `surface` by the
+// occlusion margin (no valid depth there says nothing: not cut).
+bool EdgeCut(const CameraView& camera, int u0, int v0, int u1, int v1, double surface,
+             const LocalisationParams& params) {
+  if (u1 <= 0 || v1 <= 0 || u0 >= camera.width || v0 >= camera.height) return true;
+  std::vector<float> d = ValidDepths(camera, u0, v0, u1, v1, params.min_depth, params.max_depth);
+  if (d.empty()) return false;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] < surface - params.occlusion_margin;
+}
+
+// The image point of the centre of the round fruit whose visible part `box` bounds, its surface
+// at depth `surface` (LocalisationParams::recentre_cut_boxes).
+Eigen::Vector2d FruitCentreInImage(const Box& box, const CameraView& camera, double surface,
+                                   const LocalisationParams& params) {
+  Eigen::Vector2d c(0.5 * (box.x0 + box.x1), 0.5 * (box.y0 + box.y1));
+  if (!params.recentre_cut_boxes) return c;
+  const double w = box.x1 - box.x0, h = box.y1 - box.y0, diameter = std::max(w, h);
+  constexpr int kStrip = 2;  // px looked at past each edge
+  const int x0 = static_cast<int>(std::floor(box.x0)), x1 = static_cast<int>(std::ceil(box.x1));
+  const int y0 = static_cast<int>(std::floor(box.y0)), y1 = static_cast<int>(std::ceil(box.y1));
+  if (w < diameter) {
+    const bool left = EdgeCut(camera, x0 - kStrip, y0, x0, y1, surface, params);
+    const bool right = EdgeCut(camera, x1, y0, x1 + kStrip, y1, surface, params);
+    if (left != right) c.x() = left ? box.x1 - 0.5 * diameter : box.x0 + 0.5 * diameter;
+  }
+  if (h < diameter) {
+    const bool top = EdgeCut(camera, x0, y0 - kStrip, x1, y0, surface, params);
+    const bool bottom = EdgeCut(camera, x0, y1, x1, y1 + kStrip, surface, params);
+    if (top != bottom) c.y() = top ? box.y1 - 0.5 * diameter : box.y0 + 0.5 * diameter;
+  }
+  return c;
+}
+
 Eigen::Isometry3d WorldFromCamera(const CameraView& camera, const RigidState& odometry) {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.linear() = odometry.orientation.toRotationMatrix();
@@ -104,8 +174,12 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
   };
   out.depth = depths[depths.size() / 2];  // the median, as MedianDepth
   if (quantile(0.9) - quantile(0.1) > params.max_depth_spread) {
-    out.status = LocalisationStatus::kMixedDepth;
-    return out;
+    out.depth = FarthestLayerDepth(depths, params);
+    if (!(out.depth > 0)) {
+      out.status = LocalisationStatus::kMixedDepth;
+      return out;
+    }
+    out.layered = true;
   }
   const double expected = 2 * params.centre_behind_surface * camera.K(0, 0) /
                           (out.depth + params.centre_behind_surface);
@@ -114,7 +188,8 @@ LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& 
     return out;
   }
   // Depth is along the optical axis: the ray's point with z = depth, then on to the centre.
-  const Eigen::Vector3d ray = CentreRay(detection, camera);
+  const Eigen::Vector2d centre = FruitCentreInImage(detection.box, camera, out.depth, params);
+  const Eigen::Vector3d ray = camera.K.inverse() * Eigen::Vector3d(centre.x(), centre.y(), 1);
   out.p_camera = out.depth * ray + params.centre_behind_surface * ray.normalized();
   out.p_world = WorldFromCamera(camera, odometry) * out.p_camera;
   out.status = LocalisationStatus::kOk;

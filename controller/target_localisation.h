@@ -30,9 +30,22 @@ struct LocalisationParams {
   // surface there spans a few millimetres, so more is a leaf or branch across part of it, and the
   // median mixed the two (orchard fruit seen through leaves were placed 5-15 cm off).
   double max_depth_spread = 0.03;
+  // A region whose depths spread wider is not refused outright when its farthest layer (readings
+  // within max_depth_spread of each other) holds at least this share of them: in the central half
+  // of a round fruit's box anything nearer than the fruit is in front of it, so the farthest layer
+  // is the fruit's surface (orchard fruit 40 % behind a leaf had every box refused and their
+  // tracks were lost on approach). 0 or more than 1: refuse every mixed region, as before.
+  double min_layer_fraction = 0.25;
   // m, a fruit is hidden (ShouldSee) when the depth at its projection is this much nearer than
   // its visible surface: a leaf or branch in front.
   double occlusion_margin = 0.05;
+  // A box narrower one way than the other whose short side is cut on one end (the image border,
+  // or something occlusion_margin nearer than the fruit just past that edge: the vehicle's own
+  // open gripper at the stop, a leaf) is of a round fruit whose hidden part lies beyond that
+  // edge: its centre is put a half-diameter (the longer side) from the opposite, uncut edge. The
+  // box centre itself put fruit at the stop 1 cm too high, the gripper hiding their lower part,
+  // and the pads pushed them off their stems as the arm reached (issue 17's knock-offs).
+  bool recentre_cut_boxes = true;
 };
 
 enum class LocalisationStatus {
@@ -50,12 +63,16 @@ struct LocalisedTarget {
   Eigen::Vector3d p_camera = Eigen::Vector3d::Zero();  // m, fruit centre, camera (OpenCV) frame
   Eigen::Vector3d p_world = Eigen::Vector3d::Zero();   // m, fruit centre, world
   double depth = 0;  // m, median depth of the central region (the visible surface)
+  // The depth is that of the region's farthest layer, something nearer covered part of it
+  // (LocalisationParams::min_layer_fraction).
+  bool layered = false;
   double score = 0;  // the detection's
   bool ok() const { return status == LocalisationStatus::kOk; }
 };
 
 // The fruit centre behind `detection`: the ray through the box centre, at the median depth of the
-// box's central region plus `centre_behind_surface` along the ray.
+// box's central region (of its farthest layer when the region mixes depths) plus
+// `centre_behind_surface` along the ray.
 LocalisedTarget LocaliseDetection(const Detection& detection, const CameraView& camera,
                                   const RigidState& odometry, const LocalisationParams& params);
 

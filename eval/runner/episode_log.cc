@@ -127,6 +127,7 @@ void EpisodeLog::Frame(int index, double time, double delivered,
     for (const controller::BoxDiagnostic& d : *boxes) {
       b.push_back({{"status", d.status}, {"track", d.track_id}});
       if (d.bearing) b.back()["bearing"] = true;
+      if (d.layered) b.back()["layered"] = true;
     }
     line["boxes"] = b;
   }

@@ -122,16 +122,19 @@ TEST(TargetLocalisationTest, RefusesFlatBoxesOfPartlyHiddenFruit) {
 }
 
 // A leaf 10 cm in front of the fruit across part of the box: the median alone would take the
-// leaf's depth (or split the two), so the detection is refused rather than placed 5-10 cm off.
-TEST(TargetLocalisationTest, RefusesBoxesWhoseDepthMixesAFruitAndALeafInFront) {
+// leaf's depth (or split the two). The fruit's own surface is the region's farthest layer, so
+// the fruit is placed by it while it holds a quarter of the central region's readings, and
+// refused once the leaf covers more (or with layers turned off, as before).
+TEST(TargetLocalisationTest, PlacesAFruitBehindALeafByItsFarthestDepthLayer) {
   const Eigen::Vector3d fruit(1.0 + 1.2 * std::cos(0.7), 2.0 + 1.2 * std::sin(0.7), 1.3);
   SphereScene scene(fruit, 0.04, 4.0);
   LocalisationParams params;
   params.centre_behind_surface = 0.04;
-  ASSERT_TRUE(LocaliseDetection(scene.box, scene.camera, scene.odometry, params).ok());
+  const LocalisedTarget clear = LocaliseDetection(scene.box, scene.camera, scene.odometry, params);
+  ASSERT_TRUE(clear.ok());
+  EXPECT_FALSE(clear.layered);
   const int u_mid = static_cast<int>(0.5 * (scene.box.box.x0 + scene.box.box.x1));
-  const int cover_to[] = {u_mid - 2, u_mid + 3};  // the leaf reaches just short of, or past, half
-  for (int to : cover_to) {
+  const auto behind_leaf = [&](int to) {
     SphereScene leafy(fruit, 0.04, 4.0);
     for (int v = static_cast<int>(leafy.box.box.y0); v < static_cast<int>(leafy.box.box.y1); ++v) {
       for (int u = static_cast<int>(leafy.box.box.x0); u < to; ++u) {
@@ -139,9 +142,56 @@ TEST(TargetLocalisationTest, RefusesBoxesWhoseDepthMixesAFruitAndALeafInFront) {
         d = std::min(d, static_cast<float>(scene.depth[v * SphereScene::kWidth + u_mid] - 0.1));
       }
     }
+    return leafy;
+  };
+  // The leaf over a quarter, then half of the box's central region (its middle half).
+  for (int to : {u_mid - 2, u_mid}) {
+    const SphereScene leafy = behind_leaf(to);
     const LocalisedTarget t = LocaliseDetection(leafy.box, leafy.camera, leafy.odometry, params);
-    EXPECT_EQ(t.status, LocalisationStatus::kMixedDepth) << "leaf to u = " << to;
+    ASSERT_TRUE(t.ok()) << "leaf to u = " << to;
+    EXPECT_TRUE(t.layered);
+    EXPECT_NEAR(t.depth, clear.depth, 0.004) << "leaf to u = " << to;
+    EXPECT_LT((t.p_world - fruit).norm(), 0.01) << "leaf to u = " << to;
+    LocalisationParams old = params;
+    old.min_layer_fraction = 0;
+    EXPECT_EQ(LocaliseDetection(leafy.box, leafy.camera, leafy.odometry, old).status,
+              LocalisationStatus::kMixedDepth);
   }
+  // The leaf over all but an eighth of the central region: the fruit's layer is too small to
+  // trust and the leaf's is not the farthest, so the box is refused as before.
+  const SphereScene hidden = behind_leaf(u_mid + 3);
+  EXPECT_EQ(LocaliseDetection(hidden.box, hidden.camera, hidden.odometry, params).status,
+            LocalisationStatus::kMixedDepth);
+}
+
+// The vehicle's own gripper, near the camera, hides the bottom third of a fruit at the stop: the
+// box of what is seen is cut at the bottom, and its centre lies above the fruit's. The edge past
+// which something nearer lies is the cut one, so the centre goes a half-width above the top edge.
+TEST(TargetLocalisationTest, RecentresABoxCutBySomethingNearerAtOneEdge) {
+  const Eigen::Vector3d fruit(1.0 + 0.5 * std::cos(0.7), 2.0 + 0.5 * std::sin(0.7), 1.4);
+  SphereScene scene(fruit, 0.04, 4.0);
+  LocalisationParams params;
+  params.centre_behind_surface = 0.04;
+  const double height = scene.box.box.y1 - scene.box.box.y0;
+  const int cut = static_cast<int>(scene.box.box.y1 - height / 3);
+  for (int v = cut; v < SphereScene::kHeight; ++v)
+    for (int u = 0; u < SphereScene::kWidth; ++u) scene.depth[v * SphereScene::kWidth + u] = 0.3f;
+  Detection seen = scene.box;
+  seen.box.y1 = cut;
+  const LocalisedTarget t = LocaliseDetection(seen, scene.camera, scene.odometry, params);
+  ASSERT_TRUE(t.ok()) << LocalisationStatusName(t.status);
+  EXPECT_LT((t.p_world - fruit).norm(), 0.004);
+  params.recentre_cut_boxes = false;
+  const LocalisedTarget centred = LocaliseDetection(seen, scene.camera, scene.odometry, params);
+  ASSERT_TRUE(centred.ok());
+  EXPECT_GT((centred.p_world - fruit).norm(), 0.01) << "the box centre alone is a sixth of D off";
+  // Cut the same way with nothing nearer past the edge (the fruit's own dark side, say): no
+  // edge is known to be cut, so the box centre stands.
+  SphereScene plain(fruit, 0.04, 4.0);
+  params.recentre_cut_boxes = true;
+  const LocalisedTarget unknown = LocaliseDetection(seen, plain.camera, plain.odometry, params);
+  ASSERT_TRUE(unknown.ok());
+  EXPECT_NEAR((unknown.p_world - centred.p_world).norm(), 0, 1e-9);
 }
 
 // FFD's second box on a fruit (no NMS) is a duplicate of the higher-scored one; a neighbour's
