@@ -38,11 +38,20 @@ Mission::Mission(const VehicleParams& vehicle, const MissionParams& params,
                  const CollisionWorld* world)
     : vehicle_(vehicle), params_(params), world_(world), arm_(vehicle) {
   arm_targets_ = vehicle_.home_arm;
-  const GraspPoses poses =
-      PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z}, params_.grasp_pose.pitch,
-                     params_.pre_grasp_standoff, params_.pre_grasp_standoff);
+  standoff_ = params_.pre_grasp_standoff;
+  const GraspPoses poses = PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z},
+                                          params_.grasp_pose.pitch, standoff_, standoff_);
   pre_grasp_angles_ = ArmFor(poses.pre_grasp);
   grasp_angles_ = ArmFor(poses.grasp);
+}
+
+double Mission::StandoffFor(const Track& track, double yaw) const {
+  const Eigen::Vector3d heading = YawRotation(yaw).col(0);
+  const double sigma = std::max(params_.target_sigma,
+                                std::sqrt(std::max(0.0, heading.dot(track.covariance * heading))));
+  return std::clamp(params_.finger_reach + params_.fruit_radius + 3 * sigma,
+                    params_.pre_grasp_standoff,
+                    std::max(params_.pre_grasp_standoff, params_.max_pre_grasp_standoff));
 }
 
 void Mission::Enter(MissionPhase phase, double t) {
@@ -93,18 +102,20 @@ bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3
   // episodes). The arm still follows the vehicle's own motion through the odometry.
   // In the heading frame (yaw only), not the body frame: an arm that chased the body's pitch
   // would push the body further with its reaction torque (a loop that oscillates at ~3 Hz).
-  const Eigen::Vector3d p =
-      YawRotation(YawOf(in.state.orientation.toRotationMatrix())).transpose() *
-      (target_ - in.state.position);
+  const Eigen::Vector3d p = TargetInHeadingFrame(in);
   if (fruit_body) *fruit_body = p;
-  const GraspPoses poses =
-      PlanGraspPoses({p.x(), p.z()}, params_.grasp_pose.pitch, params_.pre_grasp_standoff, 0);
+  const GraspPoses poses = PlanGraspPoses({p.x(), p.z()}, params_.grasp_pose.pitch, standoff_, 0);
   ArmPose pose = poses.pre_grasp;
   pose.x += s * (poses.grasp.x - pose.x);
   pose.z += s * (poses.grasp.z - pose.z);
   const IkResult ik = arm_.Inverse(pose, arm_targets_);
   if (ik.ok()) arm_targets_ = ik.angles;
   return ik.ok();
+}
+
+Eigen::Vector3d Mission::TargetInHeadingFrame(const MissionInput& in) const {
+  return YawRotation(YawOf(in.state.orientation.toRotationMatrix())).transpose() *
+         (target_ - in.state.position);
 }
 
 Eigen::Vector3d Mission::GraspCentreWorld(const MissionInput& in) const {
@@ -230,8 +241,14 @@ bool Mission::SelectTarget(const MissionInput& in) {
     target_id_ = track->id;
     target_ = track->position;
     plan_ = plan;
+    standoff_ = StandoffFor(*track, plan_.yaw);
+    sideways_trim_.setZero();
+    pre_grasp_angles_ = ArmFor(PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z},
+                                              params_.grasp_pose.pitch, standoff_, 0)
+                                   .pre_grasp);
     unseen_since_.reset();
     at_stop_since_.reset();
+    set_at_stop_since_.reset();
     retries_ = 0;
     retry_pending_ = false;
     attempt_open_ = true;
@@ -289,7 +306,7 @@ MissionOutput Mission::Step(const MissionInput& in) {
       Approach(in, dt);
       break;
     case MissionPhase::kReach:
-      Reach(in);
+      Reach(in, dt);
       break;
     case MissionPhase::kGrasp:
       Grasp(in, dt);
@@ -395,27 +412,54 @@ void Mission::Approach(const MissionInput& in, double dt) {
     servoing_ = true;
   }
   if (!servoing_) return;
-  const Eigen::Vector3d to_stop = StopFor(target_) - servo_.position;
-  const double step = params_.servo_speed * dt;
-  servo_.velocity.setZero();
-  if (to_stop.norm() > step) {
-    servo_.velocity = params_.servo_speed * to_stop.normalized();
-    servo_.position += step * to_stop.normalized();
+  if (!ServoTowardStop(in, dt)) return;
+  // Held off the stop (pressed against a branch the plan did not know): on to the next fruit,
+  // where waiting out the attempt's timeout spent a minute of the episode.
+  if (!set_at_stop_since_) set_at_stop_since_ = in.time;
+  if (in.time - *set_at_stop_since_ > params_.stop_timeout) {
+    Abort(Outcome::kTimeout, in);
     return;
   }
-  servo_.position += to_stop;
   // At the stop: dwell there while the close-range detections refine the target.
   UpdateSince((in.state.position - servo_.position).norm() < params_.stop_tolerance, in.time,
               &at_stop_since_);
   if (at_stop_since_ && in.time - *at_stop_since_ >= params_.stop_dwell) {
     at_stop_since_.reset();
+    set_at_stop_since_.reset();
+    reach_progress_ = 0;
     Enter(MissionPhase::kReach, in.time);
   }
 }
 
-void Mission::Reach(const MissionInput& in) {
-  // The arm slides from pre-grasp onto the fruit as seen now (PBVS for the arm).
-  const double u = std::clamp((in.time - phase_start_) / params_.reach_time, 0.0, 1.0);
+bool Mission::ServoTowardStop(const MissionInput& in, double dt) {
+  const Eigen::Vector3d to_stop = StopFor(target_) + sideways_trim_ - servo_.position;
+  const double step = params_.servo_speed * dt;
+  servo_.velocity.setZero();
+  if (to_stop.norm() > step) {
+    servo_.velocity = params_.servo_speed * to_stop.normalized();
+    servo_.position += step * to_stop.normalized();
+    return false;
+  }
+  servo_.position += to_stop;
+  // At the stop the grasp centre's sideways miss (a degree of yaw error is 1 cm at the grasp
+  // centre, and the position loop holds a centimetre's offset) is trimmed out of the set point.
+  // Only while the vehicle keeps to its set point: one held back (by a branch) would wind the
+  // trim up without moving.
+  const Eigen::Vector3d side = YawRotation(YawOf(in.state.orientation.toRotationMatrix())).col(1);
+  if ((in.state.position - servo_.position).norm() < params_.stop_tolerance)
+    sideways_trim_ += params_.sideways_trim_rate * dt * TargetInHeadingFrame(in).y() * side;
+  if (sideways_trim_.norm() > params_.max_sideways_trim)
+    sideways_trim_ *= params_.max_sideways_trim / sideways_trim_.norm();
+  return true;
+}
+
+void Mission::Reach(const MissionInput& in, double dt) {
+  // The arm slides from pre-grasp onto the fruit as seen now (PBVS for the arm), pausing while
+  // the vehicle is sideways of it (the trimmed set point brings it back).
+  ServoTowardStop(in, dt);
+  if (std::abs(TargetInHeadingFrame(in).y()) < params_.reach_lateral_clearance)
+    reach_progress_ = std::min(1.0, reach_progress_ + dt / params_.reach_time);
+  const double u = reach_progress_;
   const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk: no servo kick
   Eigen::Vector3d fruit_body;
   if (!ServoArmOntoFruit(in, s, &fruit_body)) {
@@ -511,6 +555,8 @@ void Mission::Retreat(const MissionInput& in) {
     retry_pending_ = false;
     unseen_since_.reset();
     at_stop_since_.reset();
+    set_at_stop_since_.reset();
+    sideways_trim_.setZero();
     Enter(MissionPhase::kApproach, in.time);
   } else if (retreat_with_fruit_) {
     // Grasp centre (the fruit) over the bin's opening, by way of a via point when the straight

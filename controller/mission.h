@@ -68,34 +68,57 @@ struct MissionParams {
   // on close-range measurements (the nearest and most accurate) before the target is frozen.
   // The reach starts after it whether or not the fruit was seen there.
   double stop_dwell = 0.5;
+  // s, the vehicle is given this long from the set point reaching the stop to settle there;
+  // then the attempt ends as a timeout.
+  double stop_timeout = 5.0;
   // m, set point this near the stop: the fruit may go unseen (the open fingers hide part of it)
   // without ending the attempt as lost_track; the target stays as last seen.
   double gripper_hides_within = 0.15;
   double lost_track_timeout = 1.0;          // s without re-detection once at the corridor
   double reacquire_distance = 0.08;         // m, a new track this near the target is the target
   ArmPose grasp_pose = {0.55, -0.10, 0.0};  // body frame grasp centre at the stop (fruit there)
-  double pre_grasp_standoff = 0.10;         // m, arm held this short of the fruit on approach
-  double reach_time = 1.0;                  // s, arm from pre-grasp to grasp
-  double arm_tolerance = 0.03;              // rad, arm settled
-  double grasp_tolerance = 0.012;           // m, grasp centre on the fruit before closing
-  double level_tolerance = 0.03;            // rad, vehicle tilt allowed when closing
-  double settle_timeout = 3.0;              // s, after reach_time, to settle on the fruit
-  double touch_threshold = 0.3;             // N, on each pad
-  double grasp_timeout = 2.0;               // s, gripper closing
-  double gripper_close_speed = 0.08;        // m/s, finger travel rate while closing (no slam)
-  double squeeze_time = 0.3;                // s, both pads touching this long before pulling
-  double slip_debounce = 0.1;               // s, touch lost this long while holding: slipped
-  double pull_speed = 0.05;                 // m/s, backing off with the fruit
-  double stem_break_travel = 0.05;          // m, backed off this far still holding: stem broke
-  double pull_setpoint_beyond = 0.10;       // m, how far past the break travel the set point goes
-  double pull_force_rate = 10.0;            // N/s, ramp of the feedforward pull force
-  double max_pull_force = 18.0;             // N, sustained pull above this aborts
-  double pull_force_time = 0.5;             // s, how long above the limit before aborting
-  double pull_timeout = 5.0;                // s
-  double release_time = 1.0;                // s, gripper open over the bin
-  double held_fruit_radius = 0.04;          // m, swept with the arm on the flight to the bin
-  double fruit_mass = 0.2;                  // kg, assumed payload once held
-  double attempt_timeout = 60.0;            // s, select to drop
+  // m, the arm is held this short of the fruit on approach: the fingers' reach past the grasp
+  // centre, the fruit's radius and 3 sigma of the target's error along the approach, so open
+  // fingers stop clear of a fruit placed 3 sigma too far (at a fixed 10 cm, 1.4 cm clear of an
+  // average fruit, the fingers knocked fruit off at the stop: issue 17). Sigma is the target
+  // track's own along the approach, at least target_sigma; the standoff is at least
+  // pre_grasp_standoff and at most max_pre_grasp_standoff.
+  double pre_grasp_standoff = 0.10;
+  double max_pre_grasp_standoff = 0.16;
+  double finger_reach = 0.046;  // m, open fingertips past the grasp centre
+  double fruit_radius = 0.04;   // m, the largest common fruit (the scene's mean plus a spread)
+  // m, the target's error along the approach at the stop, at least: the oracle's measured errors
+  // at attempt end (controller/README.md) are about this where the track claims less.
+  double target_sigma = 0.012;
+  double reach_time = 1.0;  // s, arm from pre-grasp to grasp
+  // m, the reach advances only while the fruit's sideways offset from the grasp centre is under
+  // this: the open pads clear an average fruit by 1.3 cm a side, and a vehicle drifted sideways
+  // at the stop made a pad push the fruit off its stem (issue 17's knock-offs).
+  double reach_lateral_clearance = 0.008;
+  // 1/s and m: at the stop the set point moves sideways at this rate times the grasp centre's
+  // sideways miss of the target, up to this far from the planned stop.
+  double sideways_trim_rate = 1.5;
+  double max_sideways_trim = 0.05;
+  double arm_tolerance = 0.03;         // rad, arm settled
+  double grasp_tolerance = 0.012;      // m, grasp centre on the fruit before closing
+  double level_tolerance = 0.03;       // rad, vehicle tilt allowed when closing
+  double settle_timeout = 3.0;         // s, after reach_time, to settle on the fruit
+  double touch_threshold = 0.3;        // N, on each pad
+  double grasp_timeout = 2.0;          // s, gripper closing
+  double gripper_close_speed = 0.08;   // m/s, finger travel rate while closing (no slam)
+  double squeeze_time = 0.3;           // s, both pads touching this long before pulling
+  double slip_debounce = 0.1;          // s, touch lost this long while holding: slipped
+  double pull_speed = 0.05;            // m/s, backing off with the fruit
+  double stem_break_travel = 0.05;     // m, backed off this far still holding: stem broke
+  double pull_setpoint_beyond = 0.10;  // m, how far past the break travel the set point goes
+  double pull_force_rate = 10.0;       // N/s, ramp of the feedforward pull force
+  double max_pull_force = 18.0;        // N, sustained pull above this aborts
+  double pull_force_time = 0.5;        // s, how long above the limit before aborting
+  double pull_timeout = 5.0;           // s
+  double release_time = 1.0;           // s, gripper open over the bin
+  double held_fruit_radius = 0.04;     // m, swept with the arm on the flight to the bin
+  double fruit_mass = 0.2;             // kg, assumed payload once held
+  double attempt_timeout = 60.0;       // s, select to drop
   // A missed grasp, a slip or a reach that did not settle backs off to the corridor's start and
   // approaches again (the fruit re-detected, the target unfrozen), this many times per attempt.
   int max_retries = 1;
@@ -170,11 +193,15 @@ class Mission {
   // position (the fruit left the view in transit, and its old track was deleted); may be null.
   const Track* FindTarget(const MissionInput& in);
   Eigen::Vector3d StopFor(const Eigen::Vector3d& fruit) const;
+  // The pre-grasp standoff for a target tracked as `track`, approached at heading `yaw`.
+  double StandoffFor(const Track& track, double yaw) const;
   Eigen::Vector3d GraspCentreWorld(const MissionInput& in) const;  // m, from odometry + encoders
   // Arm targets putting the grasp centre a fraction `s` of the way from pre-grasp onto the
   // target as last seen on approach (in the body frame now, returned in `fruit_body`); false when
   // IK fails.
   bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
+  // The target as last seen on approach, from the body origin, in the heading frame (yaw only).
+  Eigen::Vector3d TargetInHeadingFrame(const MissionInput& in) const;
   MissionOutput Output(const MissionInput& in) const;
   // The checks that end an attempt whatever the phase (crash, collision, timeout, slip); true
   // when one did.
@@ -183,7 +210,10 @@ class Mission {
   void TakeOff(const MissionInput& in);
   void Search(const MissionInput& in);
   void Approach(const MissionInput& in, double dt);
-  void Reach(const MissionInput& in);
+  void Reach(const MissionInput& in, double dt);
+  // Moves the servo set point toward the stop (plus the sideways trim) at the servo speed; once
+  // there, trims the sideways miss and returns true.
+  bool ServoTowardStop(const MissionInput& in, double dt);
   void Grasp(const MissionInput& in, double dt);
   void Pull(const MissionInput& in, double dt);
   void Retreat(const MissionInput& in);
@@ -218,14 +248,18 @@ class Mission {
   std::vector<Attempt> attempts_;
   std::vector<Attempt> skipped_;
   std::vector<Attempt> retried_;
-  int retries_ = 0;                      // of the attempt under way
-  bool retry_pending_ = false;           // backing off to approach again
-  std::optional<double> at_stop_since_;  // s, set point at the stop since (approach)
+  int retries_ = 0;                          // of the attempt under way
+  bool retry_pending_ = false;               // backing off to approach again
+  std::optional<double> at_stop_since_;      // s, set point at the stop since (approach)
+  std::optional<double> set_at_stop_since_;  // s, the set point reached the stop (approach)
   bool attempt_open_ = false;
   double attempt_start_ = 0;
 
   ArmAngles arm_targets_{};
   ArmAngles pre_grasp_angles_{}, grasp_angles_{};
+  double standoff_ = 0;        // m, this attempt's pre-grasp standoff (StandoffFor)
+  double reach_progress_ = 0;  // of the reach's stroke, 0 to 1 (Reach)
+  Eigen::Vector3d sideways_trim_ = Eigen::Vector3d::Zero();  // m, world (ServoTowardStop)
   double gripper_ = 0;
   bool holding_ = false;
   Eigen::Vector3d pull_start_ = Eigen::Vector3d::Zero();

@@ -125,6 +125,7 @@ controller::ControllerConfig ControllerConfigForScene(const scenes::SceneInfo& i
   c.localisation.max_depth = 2.5;  // m: farther, 320x256 boxes of 5-8 px give no usable depth
   const double r = spec.fruit.radius_mean;
   c.mission.fruit_mass = spec.fruit.density * 4.0 / 3.0 * M_PI * r * r * r;
+  c.mission.fruit_radius = r + 2 * spec.fruit.radius_std;
   // The vehicle starts hovering at the spawn pose: no climb, and a crash is the body origin
   // below 0.3 m above the ground (the skids hang 0.25 m below it), not below the start.
   c.mission.takeoff_height = 0;

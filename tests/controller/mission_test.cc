@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "controller/arm_kinematics.h"
 #include "controller/flight_controller.h"
 #include "controller/scan_pattern.h"
 
@@ -51,7 +53,8 @@ class MissionTest : public ::testing::Test {
       if (observer_) observer_(out);
       if (follow_) {
         in_.state.position = out.setpoint.position;
-        in_.state.orientation = Eigen::AngleAxisd(out.setpoint.yaw, Eigen::Vector3d::UnitZ());
+        in_.state.orientation =
+            Eigen::AngleAxisd(out.setpoint.yaw + yaw_error_, Eigen::Vector3d::UnitZ());
       }
       in_.arm = out.arm_targets;
       const double travel_goal = fruit_in_gripper_ ? std::min(out.gripper, 0.03) : out.gripper;
@@ -79,6 +82,7 @@ class MissionTest : public ::testing::Test {
   std::vector<Eigen::Vector3d> others_;                 // more fruit, always visible
   std::function<void(const MissionOutput&)> observer_;  // every tick's output
   bool fruit_visible_ = true, fruit_in_gripper_ = true, slip_ = false, follow_ = true;
+  double yaw_error_ = 0;  // rad, the vehicle's yaw off its set point's
   double t_ = 0;
   std::vector<std::string> phases_;
 };
@@ -197,6 +201,48 @@ TEST_F(MissionTest, ASlipIsRetriedAndTheSecondTryCanSucceed) {
 
 // Far views place the fruit 2 cm off; the dwell at the stop lets the close-range detections
 // correct the target before the arm reaches (and the target is frozen).
+// The open fingers stop short of the fruit by its radius and 3 sigma beyond their reach.
+TEST_F(MissionTest, ThePreGraspStandoffClearsTheFruitByThreeSigmaPastTheFingers) {
+  Mission mission(vehicle_, params_);
+  std::vector<ArmAngles> approach_arm;
+  observer_ = [&](const MissionOutput& out) {
+    if (out.phase == MissionPhase::kApproach) approach_arm.push_back(out.arm_targets);
+  };
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kReach; });
+  ASSERT_FALSE(approach_arm.empty());
+  const ArmPose pre = ArmKinematics(vehicle_).Forward(approach_arm.back());
+  const double standoff = std::hypot(params_.grasp_pose.x - pre.x, params_.grasp_pose.z - pre.z);
+  EXPECT_GE(standoff,
+            params_.finger_reach + params_.fruit_radius + 3 * params_.target_sigma - 1e-3);
+  EXPECT_LE(standoff, params_.max_pre_grasp_standoff + 1e-3);
+}
+
+// A vehicle holding its yaw 2 degrees off the set point puts the grasp centre 2 cm sideways of
+// the fruit at the stop: the set point is trimmed sideways until the fruit is between the pads.
+// Without the trim the arm never reaches, as a pad would push the fruit off its stem.
+TEST_F(MissionTest, ASidewaysMissAtTheStopIsTrimmedOutBeforeTheArmReaches) {
+  yaw_error_ = 0.035;
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kGrasp; });
+  ASSERT_EQ(mission.phase(), MissionPhase::kGrasp);
+  const Eigen::Vector3d in_body =
+      in_.state.orientation.toRotationMatrix().transpose() * (fruit_ - in_.state.position);
+  EXPECT_LT(std::abs(in_body.y()), 0.004);
+
+  MissionParams untrimmed = params_;
+  untrimmed.sideways_trim_rate = 0;
+  Mission stuck(vehicle_, untrimmed);
+  t_ = 0;
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  phases_.clear();
+  Run(&stuck, 60, [&](MissionPhase) { return !stuck.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(stuck), Outcome::kTimeout);
+  EXPECT_EQ(std::count(phases_.begin(), phases_.end(), "grasp"), 0);
+}
+
 TEST_F(MissionTest, TheDwellAtTheStopRefinesTheTargetFromCloseRangeDetections) {
   far_bias_ = {0, 0.02, 0.0};
   near_range_ = 0.6;  // the stop is 0.56 m from the fruit: only the last few centimetres are near
