@@ -39,10 +39,13 @@ Mission::Mission(const VehicleParams& vehicle, const MissionParams& params,
     : vehicle_(vehicle), params_(params), world_(world), arm_(vehicle) {
   arm_targets_ = vehicle_.home_arm;
   standoff_ = params_.pre_grasp_standoff;
-  const GraspPoses poses = PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z},
-                                          params_.grasp_pose.pitch, standoff_, standoff_);
-  pre_grasp_angles_ = ArmFor(poses.pre_grasp);
-  grasp_angles_ = ArmFor(poses.grasp);
+  pre_grasp_angles_ = PreGraspAngles();
+}
+
+ArmAngles Mission::PreGraspAngles() const {
+  return ArmFor(PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z},
+                               params_.grasp_pose.pitch, standoff_, 0)
+                    .pre_grasp);
 }
 
 double Mission::StandoffFor(const Track& track, double yaw) const {
@@ -243,9 +246,7 @@ bool Mission::SelectTarget(const MissionInput& in) {
     plan_ = plan;
     standoff_ = StandoffFor(*track, plan_.yaw);
     sideways_trim_.setZero();
-    pre_grasp_angles_ = ArmFor(PlanGraspPoses({params_.grasp_pose.x, params_.grasp_pose.z},
-                                              params_.grasp_pose.pitch, standoff_, 0)
-                                   .pre_grasp);
+    pre_grasp_angles_ = PreGraspAngles();
     unseen_since_.reset();
     at_stop_since_.reset();
     set_at_stop_since_.reset();

@@ -86,9 +86,10 @@ struct MissionParams {
   double pre_grasp_standoff = 0.10;
   double max_pre_grasp_standoff = 0.16;
   double finger_reach = 0.046;  // m, open fingertips past the grasp centre
-  double fruit_radius = 0.04;   // m, the largest common fruit (the scene's mean plus a spread)
-  // m, the target's error along the approach at the stop, at least: the oracle's measured errors
-  // at attempt end (controller/README.md) are about this where the track claims less.
+  double fruit_radius = 0.04;   // m, the largest common fruit (the scene's mean plus two spreads)
+  // m, the target's error along the approach at the stop, at least: the track's covariance claims
+  // less, while replayed orchard episodes ended their attempts with target errors of 1.1 to 1.8 cm
+  // (the judge's err_mm; controller/README.md, "Partly hidden fruit and the grasp stop").
   double target_sigma = 0.012;
   double reach_time = 1.0;  // s, arm from pre-grasp to grasp
   // m, the reach advances only while the fruit's sideways offset from the grasp centre is under
@@ -185,7 +186,9 @@ class Mission {
   void Abort(Outcome outcome, const MissionInput& in);
   void ResumeSearch(const MissionInput& in);
   bool SegmentArrived(const MissionInput& in) const;
-  ArmAngles ArmFor(const ArmPose& pose) const;  // IK, or the last good targets when infeasible
+  ArmAngles ArmFor(const ArmPose& pose) const;
+  // The arm's targets holding the grasp centre standoff_ short of the grasp pose.
+  ArmAngles PreGraspAngles() const;  // IK, or the last good targets when infeasible
   bool SelectTarget(const MissionInput& in);
   // Confident, seen often and lately, untried, inside the work area.
   bool Pickable(const Track& track, double t) const;
@@ -256,9 +259,9 @@ class Mission {
   double attempt_start_ = 0;
 
   ArmAngles arm_targets_{};
-  ArmAngles pre_grasp_angles_{}, grasp_angles_{};
-  double standoff_ = 0;        // m, this attempt's pre-grasp standoff (StandoffFor)
-  double reach_progress_ = 0;  // of the reach's stroke, 0 to 1 (Reach)
+  ArmAngles pre_grasp_angles_{};  // the arm at standoff_ short of the grasp pose (PreGraspAngles)
+  double standoff_ = 0;           // m, this attempt's pre-grasp standoff (StandoffFor)
+  double reach_progress_ = 0;     // of the reach's stroke, 0 to 1 (Reach)
   Eigen::Vector3d sideways_trim_ = Eigen::Vector3d::Zero();  // m, world (ServoTowardStop)
   double gripper_ = 0;
   bool holding_ = false;
