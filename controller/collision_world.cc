@@ -18,6 +18,32 @@ btTransform ToBt(const Eigen::Isometry3d& T) {
   return btTransform(basis, ToBt(T.translation()));
 }
 
+// Bullet collision filter groups: a query's mask selects what it sees.
+constexpr int kStructureGroup = 1, kFoliageGroup = 2;
+int MaskOf(Obstacles against) {
+  return against == Obstacles::kStructure ? kStructureGroup : kStructureGroup | kFoliageGroup;
+}
+
+// An ellipsoid as the convex hull of points on a latitude-longitude grid, pushed out so the hull
+// contains the ellipsoid (the planner must not see less than is there).
+std::unique_ptr<btCollisionShape> EllipsoidHull(const Eigen::Vector3d& semi_axes) {
+  constexpr int kRings = 8, kSegments = 16;
+  const double out = 1 / (std::cos(M_PI / (2 * kRings)) * std::cos(M_PI / kSegments));
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (int i = 0; i <= kRings; ++i) {
+    const double lat = M_PI * (static_cast<double>(i) / kRings - 0.5);
+    for (int j = 0; j < (i == 0 || i == kRings ? 1 : kSegments); ++j) {
+      const double lon = 2 * M_PI * j / kSegments;
+      const Eigen::Vector3d d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
+                              std::sin(lat));
+      hull->addPoint(ToBt(out * semi_axes.cwiseProduct(d)), false);
+    }
+  }
+  hull->setMargin(0);  // Bullet's default 4 cm would lie outside the points
+  hull->recalcLocalAabb();
+  return hull;
+}
+
 std::unique_ptr<btCollisionShape> MakeShape(const StaticObstacle& o) {
   switch (o.shape) {
     case StaticObstacle::Shape::kBox:
@@ -28,6 +54,8 @@ std::unique_ptr<btCollisionShape> MakeShape(const StaticObstacle& o) {
       return std::make_unique<btCylinderShapeZ>(btVector3(o.size.x(), o.size.x(), o.size.y()));
     case StaticObstacle::Shape::kSphere:
       return std::make_unique<btSphereShape>(o.size.x());
+    case StaticObstacle::Shape::kEllipsoid:
+      return EllipsoidHull(o.size);
   }
   return nullptr;
 }
@@ -81,7 +109,8 @@ struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<btCollisionObject>> objects;
   btCollisionWorld world{&dispatcher, &broadphase, &config};
 
-  SweepHit Sweep(btConvexShape* shape, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  SweepHit Sweep(btConvexShape* shape, const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
+                 Obstacles against) {
     SweepHit out;
     for (const Eigen::Isometry3d* end : {&from, &to}) {
       btCollisionObject probe;
@@ -89,6 +118,7 @@ struct CollisionWorld::Impl {
       probe.setWorldTransform(ToBt(*end));
       probe.setUserIndex(-2);
       OverlapCallback overlap;
+      overlap.m_collisionFilterMask = MaskOf(against);
       world.contactTest(&probe, overlap);
       if (overlap.hit) {
         out.hit = true;
@@ -100,6 +130,7 @@ struct CollisionWorld::Impl {
     const btTransform a = ToBt(from), b = ToBt(to);
     if ((from.translation() - to.translation()).norm() < 1e-9) return out;
     btCollisionWorld::ClosestConvexResultCallback cb(a.getOrigin(), b.getOrigin());
+    cb.m_collisionFilterMask = MaskOf(against);
     world.convexSweepTest(shape, a, b, cb);
     if (cb.hasHit() && cb.m_closestHitFraction < out.fraction) {
       out.hit = true;
@@ -118,7 +149,8 @@ CollisionWorld::CollisionWorld(const std::vector<StaticObstacle>& obstacles)
     object->setCollisionShape(shape.get());
     object->setWorldTransform(ToBt(o.pose));
     object->setUserIndex(o.id);
-    impl_->world.addCollisionObject(object.get());
+    impl_->world.addCollisionObject(object.get(), o.foliage ? kFoliageGroup : kStructureGroup,
+                                    kStructureGroup | kFoliageGroup);
     impl_->shapes.push_back(std::move(shape));
     impl_->objects.push_back(std::move(object));
   }
@@ -133,6 +165,7 @@ int CollisionWorld::num_obstacles() const { return static_cast<int>(impl_->objec
 
 RayHit CollisionWorld::Ray(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
   btCollisionWorld::ClosestRayResultCallback cb(ToBt(from), ToBt(to));
+  cb.m_collisionFilterMask = kStructureGroup;
   impl_->world.rayTest(ToBt(from), ToBt(to), cb);
   RayHit hit;
   if (cb.hasHit()) {
@@ -153,22 +186,22 @@ bool CollisionWorld::LineOfSight(const Eigen::Vector3d& from, const Eigen::Vecto
 }
 
 SweepHit CollisionWorld::SweepBox(const Eigen::Vector3d& half_extents,
-                                  const Eigen::Isometry3d& from,
-                                  const Eigen::Isometry3d& to) const {
+                                  const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
+                                  Obstacles against) const {
   btBoxShape box(ToBt(half_extents));
-  return impl_->Sweep(&box, from, to);
+  return impl_->Sweep(&box, from, to, against);
 }
 
 SweepHit CollisionWorld::SweepCapsule(double radius, double half_length,
-                                      const Eigen::Isometry3d& from,
-                                      const Eigen::Isometry3d& to) const {
+                                      const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
+                                      Obstacles against) const {
   btCapsuleShapeZ capsule(radius, 2 * half_length);
-  return impl_->Sweep(&capsule, from, to);
+  return impl_->Sweep(&capsule, from, to, against);
 }
 
 SweepHit CollisionWorld::SweepVehicle(const VehicleEnvelope& envelope, const ApproachQuery& query,
                                       double yaw, const Eigen::Vector3d& from,
-                                      const Eigen::Vector3d& to) const {
+                                      const Eigen::Vector3d& to, Obstacles against) const {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   auto body_pose = [&](const Eigen::Vector3d& origin) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -177,7 +210,8 @@ SweepHit CollisionWorld::SweepVehicle(const VehicleEnvelope& envelope, const App
     return T;
   };
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(envelope.margin);
-  SweepHit body = SweepBox(envelope.body_half_extents + margin, body_pose(from), body_pose(to));
+  SweepHit body =
+      SweepBox(envelope.body_half_extents + margin, body_pose(from), body_pose(to), against);
 
   // The arm: a capsule from the shoulder toward the fruit, stopping short of it.
   const Eigen::Vector3d reach = query.fruit_in_body - query.shoulder_in_body;
@@ -191,7 +225,7 @@ SweepHit CollisionWorld::SweepVehicle(const VehicleEnvelope& envelope, const App
     return T;
   };
   const SweepHit arm = SweepCapsule(envelope.arm_radius + envelope.margin, 0.5 * length,
-                                    arm_pose(from), arm_pose(to));
+                                    arm_pose(from), arm_pose(to), against);
   return arm.fraction < body.fraction ? arm : body;
 }
 
@@ -203,7 +237,7 @@ ApproachPlan CollisionWorld::ChooseApproach(const ApproachQuery& query,
   std::stable_sort(offsets.begin(), offsets.end(),
                    [](double a, double b) { return std::abs(a) < std::abs(b); });
   ApproachPlan best;
-  bool found = false;
+  bool found = false, start_in_foliage = false;
   for (double offset : offsets) {
     const double yaw = std::remainder(query.preferred_yaw + offset, 2 * M_PI);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -211,9 +245,15 @@ ApproachPlan CollisionWorld::ChooseApproach(const ApproachQuery& query,
     const Eigen::Vector3d start = stop - query.corridor_length * R.col(0);
     if (SweepVehicle(envelope, query, yaw, start, stop).hit) continue;
     best.free_headings += 1;
-    if (found) continue;
+    if (found && !start_in_foliage) continue;
     if (!LineOfSight(stop + R * query.camera_in_body, query.fruit, query.fruit_radius)) continue;
+    // A corridor starting out of the foliage is preferred: the flight to a start inside a crown
+    // has to cut through it.
+    const bool in_foliage =
+        SweepVehicle(envelope, query, yaw, start, start, Obstacles::kStructureAndFoliage).hit;
+    if (found && in_foliage) continue;
     found = true;
+    start_in_foliage = in_foliage;
     best.status = ApproachStatus::kFound;
     best.yaw = yaw;
     best.start = start;

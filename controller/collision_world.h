@@ -63,6 +63,10 @@ struct ApproachPlan {
   int free_headings = 0;                            // how many candidates were clear
 };
 
+// Which obstacles a query sees: the structure only (corridors into a crown, sight lines through
+// its gaps), or the foliage as well (flights between faces).
+enum class Obstacles { kStructure, kStructureAndFoliage };
+
 class CollisionWorld {
  public:
   explicit CollisionWorld(const std::vector<StaticObstacle>& obstacles);
@@ -70,7 +74,7 @@ class CollisionWorld {
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
 
-  // First hit of the segment from -> to (m, world).
+  // First hit of the segment from -> to (m, world), of the structure.
   RayHit Ray(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
   // True when nothing lies between the two points, ignoring hits within `ignore_near_target` (m)
   // of `to` (the fruit's own surroundings).
@@ -80,13 +84,15 @@ class CollisionWorld {
   // Sweeps a box (half extents, m) or a capsule (radius, from a to b in its own frame along z) from
   // pose `from` to pose `to`; also reports a hit when the shape already overlaps at either end.
   SweepHit SweepBox(const Eigen::Vector3d& half_extents, const Eigen::Isometry3d& from,
-                    const Eigen::Isometry3d& to) const;
+                    const Eigen::Isometry3d& to, Obstacles against = Obstacles::kStructure) const;
   SweepHit SweepCapsule(double radius, double half_length, const Eigen::Isometry3d& from,
-                        const Eigen::Isometry3d& to) const;
+                        const Eigen::Isometry3d& to,
+                        Obstacles against = Obstacles::kStructure) const;
   // Sweeps the vehicle's body box and arm capsule together along a straight flight at fixed
   // heading; `fruit_in_body` sets the arm's direction and length.
   SweepHit SweepVehicle(const VehicleEnvelope& envelope, const ApproachQuery& query, double yaw,
-                        const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+                        const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                        Obstacles against = Obstacles::kStructure) const;
 
   // A collision-free approach corridor with a line of sight, the nearest to the preferred heading.
   ApproachPlan ChooseApproach(const ApproachQuery& query, const VehicleEnvelope& envelope) const;

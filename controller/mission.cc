@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -63,6 +64,20 @@ void Mission::Enter(MissionPhase phase, double t) {
 }
 
 void Mission::FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in) {
+  route_.clear();
+  StartSegment(p, yaw, in);
+}
+
+void Mission::FlyRoute(const Eigen::Vector3d& p, double yaw, const MissionInput& in) {
+  const FlatSetpoint from = Output(in).setpoint;
+  route_ = ChooseRoute(from.position, from.yaw, p, yaw);
+  route_yaw_ = yaw;
+  const Eigen::Vector3d first = route_.front();
+  route_.erase(route_.begin());
+  StartSegment(first, yaw, in);
+}
+
+void Mission::StartSegment(const Eigen::Vector3d& p, double yaw, const MissionInput& in) {
   // From the current set point when there is one (no jump), else from where we are.
   const FlatSetpoint from = Output(in).setpoint;
   const bool have = phase_ != MissionPhase::kIdle;
@@ -77,6 +92,8 @@ bool Mission::SegmentArrived(const MissionInput& in) const {
   return segment_.Done(in.time) &&
          (in.state.position - segment_.goal()).norm() < params_.arrive_tolerance;
 }
+
+bool Mission::Arrived(const MissionInput& in) const { return route_.empty() && SegmentArrived(in); }
 
 ArmAngles Mission::ArmFor(const ArmPose& pose) const {
   const IkResult ik = arm_.Inverse(pose, arm_targets_);
@@ -131,33 +148,72 @@ Eigen::Vector3d Mission::StopFor(const Eigen::Vector3d& fruit) const {
          YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
 }
 
-bool Mission::TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+bool Mission::LegFree(const Eigen::Vector3d& from, double yaw_from, const Eigen::Vector3d& to,
+                      double yaw_to) const {
   if (!world_) return true;
   ApproachQuery query;  // the arm at its grasp pose, the held fruit at its end
   query.fruit_in_body = {params_.grasp_pose.x, 0, params_.grasp_pose.z};
   query.shoulder_in_body = vehicle_.shoulder_position;
   query.arm_clear_of_fruit = -params_.held_fruit_radius;
-  return !world_->SweepVehicle(VehicleEnvelope{}, query, plan_.yaw, from, to).hit;
-}
-
-bool Mission::ChooseDropVia(const Eigen::Vector3d& from, Eigen::Vector3d* via) const {
-  if (TransitFree(from, drop_goal_)) return false;
-  // Back away from the face and up: of the via points whose two legs are free, the shortest path.
-  const Eigen::Vector3d back = -YawRotation(plan_.yaw).col(0), up = Eigen::Vector3d::UnitZ();
-  double best = std::numeric_limits<double>::infinity();
-  for (const double a : {0.0, 0.5, 1.0, 1.5, 2.0}) {
-    for (const double h : {-0.4, 0.0, 0.4, 0.8, 1.2}) {
-      const Eigen::Vector3d p = from + a * back + h * up;
-      const double length = (p - from).norm() + (drop_goal_ - p).norm();
-      if (length >= best || (a == 0 && h == 0)) continue;
-      if (TransitFree(from, p) && TransitFree(p, drop_goal_)) {
-        *via = p;
-        best = length;
-      }
+  // In pieces of at most 22.5 degrees of turn, each swept at the headings of both its ends.
+  const double turn = std::remainder(yaw_to - yaw_from, 2 * M_PI);
+  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / (M_PI / 8))));
+  for (int k = 0; k < pieces; ++k) {
+    const double s0 = static_cast<double>(k) / pieces, s1 = static_cast<double>(k + 1) / pieces;
+    const Eigen::Vector3d a = from + s0 * (to - from), b = from + s1 * (to - from);
+    for (const double s : {s0, s1}) {
+      if (world_
+              ->SweepVehicle(VehicleEnvelope{}, query, yaw_from + s * turn, a, b,
+                             Obstacles::kStructureAndFoliage)
+              .hit)
+        return false;
     }
   }
-  if (best < std::numeric_limits<double>::infinity()) return true;
-  return false;  // none found: straight there, as before
+  return true;
+}
+
+std::vector<Eigen::Vector3d> Mission::ChooseRoute(const Eigen::Vector3d& from, double from_yaw,
+                                                  const Eigen::Vector3d& to, double to_yaw) const {
+  if (LegFree(from, from_yaw, to, to_yaw)) return {to};
+  // Candidates, shortest first: out of the face left or the face ahead, and up or down (one via
+  // point), or both at one height (out, across, in: two; a flight across a row goes over it).
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d back_from = -YawRotation(from_yaw).col(0),
+                        back_to = -YawRotation(to_yaw).col(0);
+  std::vector<std::pair<double, std::vector<Eigen::Vector3d>>> routes;
+  auto add = [&](std::vector<Eigen::Vector3d> points) {
+    double length = 0;
+    Eigen::Vector3d at = from;
+    for (const Eigen::Vector3d& p : points) {
+      if (p.z() < home_.z() + params_.min_via_height) return;
+      length += (p - at).norm();
+      at = p;
+    }
+    points.push_back(to);
+    routes.emplace_back(length + (to - at).norm(), std::move(points));
+  };
+  for (const double a : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    const Eigen::Vector3d out = from + a * back_from, in = to + a * back_to;
+    for (const double h : {-0.4, 0.0, 0.4, 0.8, 1.2, 1.6}) {
+      if (a == 0 && h == 0) continue;
+      add({out + h * up});
+      add({in + h * up});
+    }
+    // Out and in at one height: over a row between the faces.
+    const double top = std::max(from.z(), to.z());
+    for (const double h : {0.0, 0.4, 0.8, 1.2, 1.6, 2.0}) {
+      add({{out.x(), out.y(), top + h}, {in.x(), in.y(), top + h}});
+    }
+  }
+  std::stable_sort(routes.begin(), routes.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [length, points] : routes) {
+    bool free = LegFree(from, from_yaw, points[0], to_yaw);
+    for (size_t i = 1; free && i < points.size(); ++i)
+      free = LegFree(points[i - 1], to_yaw, points[i], to_yaw);
+    if (free) return points;
+  }
+  return {to};  // none found: straight there, as before
 }
 
 void Mission::EndAttempt(Outcome outcome, double t) {
@@ -184,7 +240,12 @@ void Mission::Abort(Outcome outcome, const MissionInput& in) {
   holding_ = false;
   retreat_with_fruit_ = false;
   Enter(MissionPhase::kRetreat, in.time);
-  FlyTo(plan_.start, plan_.yaw, in);
+  // Out of the corridor straight; from a flight between faces (to the bin) by a route.
+  if (servoing_) {
+    FlyTo(plan_.start, plan_.yaw, in);
+  } else {
+    FlyRoute(plan_.start, plan_.yaw, in);
+  }
 }
 
 void Mission::ResumeSearch(const MissionInput& in) {
@@ -192,7 +253,7 @@ void Mission::ResumeSearch(const MissionInput& in) {
   gripper_ = 0;
   Enter(MissionPhase::kSearch, in.time);
   const int i = std::min<int>(next_waypoint_, static_cast<int>(params_.scan.size()) - 1);
-  if (i >= 0) FlyTo(params_.scan[i].position, params_.scan[i].yaw, in);
+  if (i >= 0) FlyRoute(params_.scan[i].position, params_.scan[i].yaw, in);
 }
 
 bool Mission::Pickable(const Track& track, double t) const {
@@ -255,7 +316,7 @@ bool Mission::SelectTarget(const MissionInput& in) {
     attempt_open_ = true;
     attempt_start_ = in.time;
     Enter(MissionPhase::kApproach, in.time);
-    FlyTo(plan_.start, plan_.yaw, in);
+    FlyRoute(plan_.start, plan_.yaw, in);
     arm_targets_ = pre_grasp_angles_;
     return true;
   }
@@ -292,6 +353,11 @@ MissionOutput Mission::Step(const MissionInput& in) {
     return Output(in);
   }
   if (phase_ == MissionPhase::kDone || Aborted(in)) return Output(in);
+  if (!route_.empty() && SegmentArrived(in)) {  // on to the route's next point
+    const Eigen::Vector3d next = route_.front();
+    route_.erase(route_.begin());
+    StartSegment(next, route_yaw_, in);
+  }
   switch (phase_) {
     case MissionPhase::kTakeOff:
       TakeOff(in);
@@ -355,7 +421,7 @@ bool Mission::Aborted(const MissionInput& in) {
 }
 
 void Mission::TakeOff(const MissionInput& in) {
-  if (!SegmentArrived(in)) return;
+  if (!Arrived(in)) return;
   next_waypoint_ = 0;
   if (params_.scan.empty()) {
     attempts_.push_back({-1, in.state.position, in.time, in.time, Outcome::kNoDetection});
@@ -374,10 +440,10 @@ void Mission::Search(const MissionInput& in) {
       }
     }
   }
-  if (!SegmentArrived(in)) return;
+  if (!Arrived(in)) return;
   ++next_waypoint_;
   if (next_waypoint_ < static_cast<int>(params_.scan.size())) {
-    FlyTo(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
+    FlyRoute(params_.scan[next_waypoint_].position, params_.scan[next_waypoint_].yaw, in);
     return;
   }
   if (attempts_.empty() && !skipped_.empty()) {
@@ -393,7 +459,7 @@ void Mission::Approach(const MissionInput& in, double dt) {
   // heading); from the corridor on it must be seen again within the timeout.
   const Track* track = FindTarget(in);
   const bool seen = track && in.time - track->last_seen <= params_.lost_track_timeout;
-  const bool in_transit = !servoing_ && !SegmentArrived(in);
+  const bool in_transit = !servoing_ && !Arrived(in);
   // In the corridor's last stretch the open fingers hide part of the fruit and its boxes are
   // refused (flat, or depths mixed with the fingers'): the target is then kept as last seen.
   const bool hidden_by_gripper =
@@ -408,7 +474,7 @@ void Mission::Approach(const MissionInput& in, double dt) {
       return;
     }
   }
-  if (!servoing_ && SegmentArrived(in)) {
+  if (!servoing_ && Arrived(in)) {
     servo_ = segment_.Sample(in.time);
     servoing_ = true;
   }
@@ -549,7 +615,7 @@ void Mission::Pull(const MissionInput& in, double dt) {
 }
 
 void Mission::Retreat(const MissionInput& in) {
-  if (!SegmentArrived(in)) return;
+  if (!Arrived(in)) return;
   if (retry_pending_) {
     // Again from the corridor's start: the servo takes over from here and follows the fruit as
     // it is re-detected.
@@ -560,28 +626,20 @@ void Mission::Retreat(const MissionInput& in) {
     sideways_trim_.setZero();
     Enter(MissionPhase::kApproach, in.time);
   } else if (retreat_with_fruit_) {
-    // Grasp centre (the fruit) over the bin's opening, by way of a via point when the straight
-    // flight there would sweep through known structure.
+    // Grasp centre (the fruit) over the bin's opening, by a route clear of the known structure
+    // and the foliage.
     const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
     drop_goal_ = above - YawRotation(plan_.yaw) *
                              Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
-    via_pending_ = ChooseDropVia(in.state.position, &drop_via_);
     Enter(MissionPhase::kDrop, in.time);
-    FlyTo(via_pending_ ? drop_via_ : drop_goal_, plan_.yaw, in);
+    FlyRoute(drop_goal_, plan_.yaw, in);
   } else {
     ResumeSearch(in);
   }
 }
 
 void Mission::Drop(const MissionInput& in) {
-  if (via_pending_) {
-    if (SegmentArrived(in)) {
-      via_pending_ = false;
-      FlyTo(drop_goal_, plan_.yaw, in);
-    }
-    return;
-  }
-  if (!released_ && SegmentArrived(in)) {
+  if (!released_ && Arrived(in)) {
     released_ = true;
     gripper_ = 0;
     phase_start_ = in.time;

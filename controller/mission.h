@@ -117,7 +117,8 @@ struct MissionParams {
   double pull_force_time = 0.5;        // s, how long above the limit before aborting
   double pull_timeout = 5.0;           // s
   double release_time = 1.0;           // s, gripper open over the bin
-  double held_fruit_radius = 0.04;     // m, swept with the arm on the flight to the bin
+  double held_fruit_radius = 0.04;     // m, swept with the arm on flights between faces
+  double min_via_height = 0.6;         // m, above the start: route via points no lower
   double fruit_mass = 0.2;             // kg, assumed payload once held
   double attempt_timeout = 60.0;       // s, select to drop
   // A missed grasp, a slip or a reach that did not settle backs off to the corridor's start and
@@ -179,13 +180,19 @@ class Mission {
 
  private:
   void Enter(MissionPhase phase, double t);
+  // Straight to p at heading yaw (the approach corridor, backing out of it).
   void FlyTo(const Eigen::Vector3d& p, double yaw, const MissionInput& in);
+  // To p by the route ChooseRoute picks (flights between faces, to the bin and back), its legs
+  // flown one after the other; Arrived tells when the last has.
+  void FlyRoute(const Eigen::Vector3d& p, double yaw, const MissionInput& in);
+  void StartSegment(const Eigen::Vector3d& p, double yaw, const MissionInput& in);
   void EndAttempt(Outcome outcome, double t);
   // Ends the attempt and retreats empty, or, for a retryable failure with retries left, backs off
   // to the corridor's start to approach the same fruit again.
   void Abort(Outcome outcome, const MissionInput& in);
   void ResumeSearch(const MissionInput& in);
   bool SegmentArrived(const MissionInput& in) const;
+  bool Arrived(const MissionInput& in) const;  // the flight's last leg, route or straight
   ArmAngles ArmFor(const ArmPose& pose) const;
   // The arm's targets holding the grasp centre standoff_ short of the grasp pose.
   ArmAngles PreGraspAngles() const;  // IK, or the last good targets when infeasible
@@ -223,11 +230,17 @@ class Mission {
   void Drop(const MissionInput& in);
   // `*since` is the time `condition` has held since: set at its first tick, cleared when it fails.
   static void UpdateSince(bool condition, double t, std::optional<double>* since);
-  // Whether the vehicle, arm out holding a fruit at plan_.yaw, flies from -> to clear of the known
-  // structure (always, without a collision world).
-  bool TransitFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
-  // A via point for the flight to the bin when the straight one is not free; false: fly straight.
-  bool ChooseDropVia(const Eigen::Vector3d& from, Eigen::Vector3d* via) const;
+  // Whether the vehicle, arm out holding a fruit, flies from -> to while turning from yaw_from to
+  // yaw_to (as a segment does, both by the same fraction) clear of the known structure and the
+  // foliage (always, without a collision world).
+  bool LegFree(const Eigen::Vector3d& from, double yaw_from, const Eigen::Vector3d& to,
+               double yaw_to) const;
+  // The points a flight from -> to passes, ending with `to`: straight when that leg is free, else
+  // the shortest free route by one or two via points, backed away from the faces at either end
+  // (against the headings) and raised; straight as before when none is free. The turn is flown on
+  // the first leg.
+  std::vector<Eigen::Vector3d> ChooseRoute(const Eigen::Vector3d& from, double from_yaw,
+                                           const Eigen::Vector3d& to, double to_yaw) const;
 
   VehicleParams vehicle_;
   MissionParams params_;
@@ -271,8 +284,9 @@ class Mission {
   std::optional<double> touch_since_;      // s, both pads touching since (grasp)
   std::optional<double> untouched_since_;  // s, touch lost since (holding)
   bool retreat_with_fruit_ = false;
-  Eigen::Vector3d drop_goal_ = Eigen::Vector3d::Zero(), drop_via_ = Eigen::Vector3d::Zero();
-  bool via_pending_ = false;  // flying to drop_via_ first
+  Eigen::Vector3d drop_goal_ = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> route_;  // the route's points still to fly to after this segment
+  double route_yaw_ = 0;                // rad, their heading
   bool released_ = false;
 };
 

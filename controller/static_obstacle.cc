@@ -36,6 +36,16 @@ StaticObstacle StaticObstacle::Sphere(const Eigen::Vector3d& centre, double radi
   return o;
 }
 
+StaticObstacle StaticObstacle::Ellipsoid(const Eigen::Vector3d& centre,
+                                         const Eigen::Vector3d& semi_axes, int id) {
+  StaticObstacle o;
+  o.shape = Shape::kEllipsoid;
+  o.pose.translation() = centre;
+  o.size = semi_axes;
+  o.id = id;
+  return o;
+}
+
 StaticObstacle StaticObstacle::Capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                        double radius, int id) {
   return Segment(Shape::kCapsule, a, b, radius, id);

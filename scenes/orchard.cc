@@ -19,6 +19,7 @@ using Eigen::Vector3d;
 
 constexpr int kLeafCells = 8;            // leaf atlas: 8 x 8 leaf colours
 constexpr double kLeavesPerTree = 1500;  // at orchard.leaf_density 1
+constexpr double kOuterLeaves = 1.1;     // x the crown's lobes: the outermost leaves
 
 // Uniform direction on the unit sphere.
 Vector3d RandomDirection(Rng& rng) {
@@ -198,8 +199,14 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
         twigs.AddRod(to, tip, 0.012);
       }
     }
-    // Opaque inner crown.
+    // Opaque inner crown; the crown out to its outer leaves (1.1 x the lobes) for the planner.
     for (size_t k = 0; k < tree.lobes.size(); ++k) {
+      StaticShape crown;
+      crown.role = "canopy";
+      crown.kind = StaticShape::Kind::kEllipsoid;
+      crown.position = tree.lobes[k].center;
+      crown.size = kOuterLeaves * tree.lobes[k].radii;
+      info.foliage.push_back(crown);
       w.world() << "    <geom name=\"canopy_core_" << ti << "_" << k
                 << "\" class=\"decor\" type=\"ellipsoid\" pos=\"" << Vec(tree.lobes[k].center)
                 << "\" size=\"" << Vec(0.84 * tree.lobes[k].radii)
@@ -240,7 +247,7 @@ SceneBundle GenerateOrchard(const SceneSpec& spec, std::uint64_t seed) {
     const int n_leaves = static_cast<int>(std::lround(kLeavesPerTree * o.leaf_density));
     for (int k = 0; k < n_leaves; ++k) {
       Vector3d p, d;
-      if (!OnCrown(tree, leaf_rng, 1.1 - 0.24 * std::pow(leaf_rng.Uniform01(), 2), &p, &d))
+      if (!OnCrown(tree, leaf_rng, kOuterLeaves - 0.24 * std::pow(leaf_rng.Uniform01(), 2), &p, &d))
         continue;
       if (!clear_of_fruit(p, 0.03)) continue;
       const Vector3d normal =

@@ -66,6 +66,10 @@ struct SceneInfo {
   std::uint64_t seed = 0;
   std::vector<FruitInfo> fruit;
   std::vector<StaticShape> structure;
+  // Leafy volumes (a tree's crown out to its outer leaves), as ellipsoids with role "canopy" and no
+  // geom of their own: leaves do not collide, but a planner keeps flights between faces out of
+  // them.
+  std::vector<StaticShape> foliage;
   std::vector<BinInfo> bins;
   std::vector<SpawnPose> spawn;
   std::vector<WorkFace> faces;

@@ -32,6 +32,37 @@ const scenes::WorkFace* FaceOf(const scenes::SceneInfo& info, const scenes::Spaw
   return best;
 }
 
+StaticObstacle ObstacleFrom(const StaticShape& s, int id) {
+  StaticObstacle o;
+  o.id = id;
+  o.pose.translation() = s.position;
+  o.pose.linear() = s.orientation.normalized().toRotationMatrix();
+  o.size = s.size;
+  switch (s.kind) {
+    case StaticShape::Kind::kBox:
+      o.shape = StaticObstacle::Shape::kBox;
+      break;
+    case StaticShape::Kind::kCapsule:
+      o.shape = StaticObstacle::Shape::kCapsule;
+      break;
+    case StaticShape::Kind::kCylinder:
+      o.shape = StaticObstacle::Shape::kCylinder;
+      break;
+    case StaticShape::Kind::kSphere:
+      o.shape = StaticObstacle::Shape::kSphere;
+      break;
+    case StaticShape::Kind::kEllipsoid:
+      o.shape = StaticObstacle::Shape::kEllipsoid;
+      break;
+    case StaticShape::Kind::kPlane:  // a 2 cm slab behind the plane's face (local z)
+      o.shape = StaticObstacle::Shape::kBox;
+      o.size = {s.size.x(), s.size.y(), 0.01};
+      o.pose.translation() = s.position - 0.01 * (o.pose.linear() * Eigen::Vector3d::UnitZ());
+      break;
+  }
+  return o;
+}
+
 }  // namespace
 
 std::vector<StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& info) {
@@ -39,35 +70,12 @@ std::vector<StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& in
   for (size_t i = 0; i < info.structure.size(); ++i) {
     const StaticShape& s = info.structure[i];
     if (s.role == "ground" || s.role == "floor") continue;
-    StaticObstacle o;
-    o.id = static_cast<int>(i);
-    o.pose.translation() = s.position;
-    o.pose.linear() = s.orientation.normalized().toRotationMatrix();
-    o.size = s.size;
-    switch (s.kind) {
-      case StaticShape::Kind::kBox:
-        o.shape = StaticObstacle::Shape::kBox;
-        break;
-      case StaticShape::Kind::kCapsule:
-        o.shape = StaticObstacle::Shape::kCapsule;
-        break;
-      case StaticShape::Kind::kCylinder:
-        o.shape = StaticObstacle::Shape::kCylinder;
-        break;
-      case StaticShape::Kind::kSphere:
-        o.shape = StaticObstacle::Shape::kSphere;
-        break;
-      case StaticShape::Kind::kEllipsoid:  // conservative: the sphere of the largest semi-axis
-        o.shape = StaticObstacle::Shape::kSphere;
-        o.size = {s.size.maxCoeff(), 0, 0};
-        break;
-      case StaticShape::Kind::kPlane:  // a 2 cm slab behind the plane's face (local z)
-        o.shape = StaticObstacle::Shape::kBox;
-        o.size = {s.size.x(), s.size.y(), 0.01};
-        o.pose.translation() = s.position - 0.01 * (o.pose.linear() * Eigen::Vector3d::UnitZ());
-        break;
-    }
-    out.push_back(o);
+    out.push_back(ObstacleFrom(s, static_cast<int>(i)));
+  }
+  // Foliage after the structure, its ids continuing the structure's.
+  for (size_t i = 0; i < info.foliage.size(); ++i) {
+    out.push_back(ObstacleFrom(info.foliage[i], static_cast<int>(info.structure.size() + i)));
+    out.back().foliage = true;
   }
   return out;
 }

@@ -17,7 +17,8 @@ namespace ffd::eval {
 
 // SceneInfo's static structure (trunks, branches, racks, shelves, walls, ceiling, pipes, bins,
 // clutter) as planner primitives; planes become thin boxes, the ground and floor are left out
-// (the vehicle never flies at their height). Ids are indices into SceneInfo::structure.
+// (the vehicle never flies at their height). Ids are indices into SceneInfo::structure; then
+// SceneInfo::foliage, marked foliage, with ids structure.size() + its index.
 std::vector<controller::StaticObstacle> StaticObstaclesFromScene(const scenes::SceneInfo& info);
 
 // The scan: from the spawn pose `spawn` along its work face (centre, then either side), looking

@@ -46,6 +46,37 @@ TEST(CollisionWorldTest, SweepFindsTheFirstContactAlongTheMotion) {
   EXPECT_EQ(inside.fraction, 0);
 }
 
+// A crown (foliage) holds a fruit at its surface: flights between faces see the crown, the
+// corridor into it and the camera's sight line do not; its hull holds the whole ellipsoid.
+TEST(CollisionWorldTest, FoliageIsSeenOnlyByTheQueriesThatAskForIt) {
+  StaticObstacle crown = StaticObstacle::Ellipsoid({0, 0, 1.5}, {0.8, 0.8, 0.6}, 5);
+  crown.foliage = true;
+  const CollisionWorld world({crown});
+  EXPECT_FALSE(world.Ray({-2, 0, 1.5}, {2, 0, 1.5}).hit);
+  const Eigen::Vector3d through_from(-2, 0, 1.5), through_to(2, 0, 1.5);
+  EXPECT_FALSE(world.SweepBox({0.1, 0.1, 0.1}, At(through_from), At(through_to)).hit);
+  const SweepHit hit = world.SweepBox({0.1, 0.1, 0.1}, At(through_from), At(through_to),
+                                      Obstacles::kStructureAndFoliage);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_EQ(hit.obstacle_id, 5);
+  // The box's front meets the ellipsoid's x = -0.8 at x = -0.9, or a little before (the hull
+  // lies outside the ellipsoid, by under 4 %).
+  EXPECT_LT(hit.fraction * 4 - 2, -0.9 + 1e-3);
+  EXPECT_GT(hit.fraction * 4 - 2, -0.9 - 0.04);
+  // Just above its top (1.5 + 0.6) and beside its side: clear.
+  for (const Eigen::Vector3d& offset : {Eigen::Vector3d(0, 0, 0.75), Eigen::Vector3d(0, 0.95, 0)}) {
+    EXPECT_FALSE(world
+                     .SweepBox({0.1, 0.1, 0.1}, At(through_from + offset), At(through_to + offset),
+                               Obstacles::kStructureAndFoliage)
+                     .hit)
+        << offset.transpose();
+  }
+  ApproachQuery query;
+  query.fruit = {-0.8, 0, 1.4};
+  query.preferred_yaw = 0;
+  EXPECT_EQ(world.ChooseApproach(query, VehicleEnvelope{}).status, ApproachStatus::kFound);
+}
+
 TEST(CollisionWorldTest, ChoosesTheOpenSideOfATrunk) {
   // The fruit hangs 10 cm in front (-x side) of a trunk, with a hedge row on either side (+-y);
   // preferring to come from +x (yaw pi, flying towards -x) is blocked by the trunk.

@@ -326,6 +326,43 @@ TEST_F(MissionTest, TheFlightToTheBinGoesAroundKnownStructure) {
   EXPECT_GT(inside, 0);
 }
 
+// A crown (foliage) between the corridor's start and the bin, and the fruit on another crown:
+// the corridor goes into the fruit's crown, while the flight to the bin keeps out of the one in
+// the way (orchard flights to the bin and between faces cut through crowns, where branches
+// lie a few centimetres off the line: collisions in transit, issue 17).
+TEST_F(MissionTest, FlightsBetweenFacesKeepOutOfFoliage) {
+  const Eigen::Vector3d crown_centre(-0.6, 0, 1.2), crown_axes(0.18, 1.0, 0.45);
+  StaticObstacle in_the_way = StaticObstacle::Ellipsoid(crown_centre, crown_axes);
+  StaticObstacle holding_the_fruit =
+      StaticObstacle::Ellipsoid(fruit_ + Eigen::Vector3d(0.5, 0, 0), {0.55, 0.55, 0.55});
+  in_the_way.foliage = holding_the_fruit.foliage = true;
+  const CollisionWorld world({in_the_way, holding_the_fruit});
+  Mission mission(vehicle_, params_, &world);
+  const VehicleEnvelope envelope;
+  int transit_ticks = 0, inside = 0;
+  observer_ = [&](const MissionOutput& out) {
+    if (out.phase != MissionPhase::kDrop && out.phase != MissionPhase::kSearch) return;
+    ++transit_ticks;
+    // The body box's centre, grown by its half extents, against the crown (scaled distance).
+    const Eigen::Vector3d c = out.setpoint.position + envelope.body_centre;
+    inside +=
+        ((c - crown_centre).cwiseQuotient(crown_axes + envelope.body_half_extents)).norm() < 1;
+  };
+  Run(&mission, 120, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  EXPECT_GT(transit_ticks, 100);
+  EXPECT_EQ(inside, 0) << "flew through the crown";
+  // Without the world the same flight goes straight through it.
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  transit_ticks = inside = 0;
+  Mission blind(vehicle_, params_);
+  Run(&blind, 90, [&](MissionPhase) { return !blind.attempts().empty(); });
+  EXPECT_GT(inside, 0);
+}
+
 // Of two fruit, the nearer one is caged: it is skipped before committing, and the other picked.
 TEST_F(MissionTest, SkipsAnUnreachableFruitAndPicksAReachableOne) {
   const Eigen::Vector3d caged = {1.2, -0.9, 1.4};

@@ -61,16 +61,23 @@ TEST(FruitAttachmentTest, FailsOnAMocapBody) {
 TEST(EpisodeSetupTest, ObstaclesAreTheStaticStructureWithoutTheGround) {
   const scenes::SceneBundle bundle = SmallOrchard(7);
   const auto obstacles = StaticObstaclesFromScene(bundle.info);
-  int trunks = 0, bins = 0;
+  int trunks = 0, bins = 0, crowns = 0;
   for (const auto& o : obstacles) {
-    const std::string& role = bundle.info.structure.at(o.id).role;
+    const int n = static_cast<int>(bundle.info.structure.size());
+    const std::string& role =
+        o.id < n ? bundle.info.structure.at(o.id).role : bundle.info.foliage.at(o.id - n).role;
+    EXPECT_EQ(o.foliage, o.id >= n);
+    crowns +=
+        o.foliage && role == "canopy" && o.shape == controller::StaticObstacle::Shape::kEllipsoid;
     EXPECT_NE(role, "ground");
     trunks += role == "trunk";
     bins += role == "bin";
   }
   EXPECT_EQ(trunks, 1);
-  EXPECT_EQ(bins, 5);  // the floor and four walls of the collection bin
-  EXPECT_EQ(obstacles.size() + 1, bundle.info.structure.size());  // all but the ground plane
+  EXPECT_EQ(bins, 5);    // the floor and four walls of the collection bin
+  EXPECT_EQ(crowns, 4);  // the one tree's main lobe and three side lobes
+  // All but the ground plane, and the foliage.
+  EXPECT_EQ(obstacles.size() + 1, bundle.info.structure.size() + bundle.info.foliage.size());
 }
 
 TEST(EpisodeSetupTest, ScanLooksAtTheFaceFromTheSpawnPose) {
