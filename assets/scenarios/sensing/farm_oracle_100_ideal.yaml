@@ -9,4 +9,4 @@ vehicle: {spawn: 0}
 detector: {name: oracle}
 sensing: {ideal: true}
 task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 620575, count: 13}
+episodes: {first: 781700, count: 13}

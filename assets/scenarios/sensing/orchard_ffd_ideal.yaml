@@ -9,4 +9,4 @@ vehicle: {spawn: 0}
 detector: {name: ffd, score_threshold: 0.3}
 sensing: {ideal: true}
 task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 915586, count: 12}
+episodes: {first: 650946, count: 14}

@@ -8,4 +8,4 @@ scene:
 vehicle: {spawn: 0}
 detector: {name: ffd, score_threshold: 0.3}
 task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 915586, count: 12}
+episodes: {first: 650946, count: 14}

@@ -9,4 +9,4 @@ scene:
 vehicle: {spawn: 0}
 detector: {name: oracle}
 task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 461179, count: 12}
+episodes: {first: 698193, count: 14}
