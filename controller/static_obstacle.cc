@@ -15,35 +15,30 @@ StaticObstacle Segment(StaticObstacle::Shape shape, const Eigen::Vector3d& a,
   return o;
 }
 
+StaticObstacle Centred(StaticObstacle::Shape shape, const Eigen::Vector3d& centre,
+                       const Eigen::Vector3d& size, int id) {
+  StaticObstacle o;
+  o.shape = shape;
+  o.pose.translation() = centre;
+  o.size = size;
+  o.id = id;
+  return o;
+}
+
 }  // namespace
 
 StaticObstacle StaticObstacle::Box(const Eigen::Vector3d& centre,
                                    const Eigen::Vector3d& half_extents, int id) {
-  StaticObstacle o;
-  o.shape = Shape::kBox;
-  o.pose.translation() = centre;
-  o.size = half_extents;
-  o.id = id;
-  return o;
+  return Centred(Shape::kBox, centre, half_extents, id);
 }
 
 StaticObstacle StaticObstacle::Sphere(const Eigen::Vector3d& centre, double radius, int id) {
-  StaticObstacle o;
-  o.shape = Shape::kSphere;
-  o.pose.translation() = centre;
-  o.size = {radius, 0, 0};
-  o.id = id;
-  return o;
+  return Centred(Shape::kSphere, centre, {radius, 0, 0}, id);
 }
 
 StaticObstacle StaticObstacle::Ellipsoid(const Eigen::Vector3d& centre,
                                          const Eigen::Vector3d& semi_axes, int id) {
-  StaticObstacle o;
-  o.shape = Shape::kEllipsoid;
-  o.pose.translation() = centre;
-  o.size = semi_axes;
-  o.id = id;
-  return o;
+  return Centred(Shape::kEllipsoid, centre, semi_axes, id);
 }
 
 StaticObstacle StaticObstacle::Capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,9 @@ class MissionTest : public ::testing::Test {
       if (until && until(out.phase)) return;
     }
   }
+
+  int TicksInside(const CollisionWorld* world, const std::set<MissionPhase>& phases,
+                  const std::function<bool(const Eigen::Vector3d&)>& inside, int* ticks);
 
   Outcome OnlyOutcome(const Mission& mission) {
     EXPECT_EQ(mission.attempts().size(), 1u);
@@ -294,36 +298,46 @@ TEST_F(MissionTest, UnreachableWhenEveryCorridorIsBlocked) {
   EXPECT_EQ(std::count(phases_.begin(), phases_.end(), "approach"), 0);
 }
 
+// Flies one pick to its end from a fresh take-off, planning against `world` (null: blind), and
+// counts the ticks in `phases` (and all of them in `ticks`) whose set point puts the body box
+// inside an obstacle, as `inside` says from the box's centre.
+int MissionTest::TicksInside(const CollisionWorld* world, const std::set<MissionPhase>& phases,
+                             const std::function<bool(const Eigen::Vector3d&)>& inside,
+                             int* ticks) {
+  tracker_ = TargetTracker();
+  in_ = MissionInput();
+  in_.state.position = {0, 0, 0.5};
+  in_.imu.accel = {0, 0, 9.81};
+  const VehicleEnvelope envelope;
+  int count = 0;
+  *ticks = 0;
+  observer_ = [&](const MissionOutput& out) {
+    if (!phases.count(out.phase)) return;
+    ++*ticks;
+    count += inside(out.setpoint.position + envelope.body_centre);
+  };
+  Mission mission(vehicle_, params_, world);
+  Run(&mission, 120, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  observer_ = nullptr;
+  return count;
+}
+
 // A wall between the face and the bin: the flight to the bin goes over it by a via point rather
 // than straight through it (the unswept drop flight ended orchard attempts in collision).
 TEST_F(MissionTest, TheFlightToTheBinGoesAroundKnownStructure) {
   const Eigen::Vector3d wall_centre(-0.7, 0, 0.95), wall_half(0.05, 1.0, 0.35);
   const CollisionWorld world({StaticObstacle::Box(wall_centre, wall_half)});
-  Mission mission(vehicle_, params_, &world);
-  const VehicleEnvelope envelope;
-  int drop_ticks = 0, inside = 0;
-  observer_ = [&](const MissionOutput& out) {
-    if (out.phase != MissionPhase::kDrop) return;
-    ++drop_ticks;
-    // The body box (with its margin) against the wall.
-    const Eigen::Vector3d c = out.setpoint.position + envelope.body_centre;
-    const Eigen::Vector3d gap =
-        (c - wall_centre).cwiseAbs() - wall_half - envelope.body_half_extents;
-    inside += (gap.array() < 0).all();
+  const Eigen::Vector3d body_half = VehicleEnvelope().body_half_extents;
+  auto in_wall = [&](const Eigen::Vector3d& c) {
+    return (((c - wall_centre).cwiseAbs() - wall_half - body_half).array() < 0).all();
   };
-  Run(&mission, 90, [&](MissionPhase) { return !mission.attempts().empty(); });
-  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  int drop_ticks = 0;
+  EXPECT_EQ(TicksInside(&world, {MissionPhase::kDrop}, in_wall, &drop_ticks), 0)
+      << "flew through the wall";
   EXPECT_GT(drop_ticks, 100);
-  EXPECT_EQ(inside, 0) << "flew through the wall";
   // Without the world the same flight goes straight through it.
-  tracker_ = TargetTracker();
-  in_ = MissionInput();
-  in_.state.position = {0, 0, 0.5};
-  in_.imu.accel = {0, 0, 9.81};
-  drop_ticks = inside = 0;
-  Mission blind(vehicle_, params_);
-  Run(&blind, 90, [&](MissionPhase) { return !blind.attempts().empty(); });
-  EXPECT_GT(inside, 0);
+  EXPECT_GT(TicksInside(nullptr, {MissionPhase::kDrop}, in_wall, &drop_ticks), 0);
 }
 
 // A crown (foliage) between the corridor's start and the bin, and the fruit on another crown:
@@ -337,30 +351,15 @@ TEST_F(MissionTest, FlightsBetweenFacesKeepOutOfFoliage) {
       StaticObstacle::Ellipsoid(fruit_ + Eigen::Vector3d(0.5, 0, 0), {0.55, 0.55, 0.55});
   in_the_way.foliage = holding_the_fruit.foliage = true;
   const CollisionWorld world({in_the_way, holding_the_fruit});
-  Mission mission(vehicle_, params_, &world);
-  const VehicleEnvelope envelope;
-  int transit_ticks = 0, inside = 0;
-  observer_ = [&](const MissionOutput& out) {
-    if (out.phase != MissionPhase::kDrop && out.phase != MissionPhase::kSearch) return;
-    ++transit_ticks;
-    // The body box's centre, grown by its half extents, against the crown (scaled distance).
-    const Eigen::Vector3d c = out.setpoint.position + envelope.body_centre;
-    inside +=
-        ((c - crown_centre).cwiseQuotient(crown_axes + envelope.body_half_extents)).norm() < 1;
+  const Eigen::Vector3d grown = crown_axes + VehicleEnvelope().body_half_extents;
+  auto in_crown = [&](const Eigen::Vector3d& c) {
+    return (c - crown_centre).cwiseQuotient(grown).norm() < 1;  // the crown grown by the box
   };
-  Run(&mission, 120, [&](MissionPhase) { return !mission.attempts().empty(); });
-  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSuccess);
+  const std::set<MissionPhase> transit = {MissionPhase::kDrop, MissionPhase::kSearch};
+  int transit_ticks = 0;
+  EXPECT_EQ(TicksInside(&world, transit, in_crown, &transit_ticks), 0) << "flew through the crown";
   EXPECT_GT(transit_ticks, 100);
-  EXPECT_EQ(inside, 0) << "flew through the crown";
-  // Without the world the same flight goes straight through it.
-  tracker_ = TargetTracker();
-  in_ = MissionInput();
-  in_.state.position = {0, 0, 0.5};
-  in_.imu.accel = {0, 0, 9.81};
-  transit_ticks = inside = 0;
-  Mission blind(vehicle_, params_);
-  Run(&blind, 90, [&](MissionPhase) { return !blind.attempts().empty(); });
-  EXPECT_GT(inside, 0);
+  EXPECT_GT(TicksInside(nullptr, transit, in_crown, &transit_ticks), 0);
 }
 
 // Of two fruit, the nearer one is caged: it is skipped before committing, and the other picked.
