@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <optional>
 
 #include "controller/flight_controller.h"
@@ -629,10 +627,11 @@ void Mission::Retreat(const MissionInput& in) {
     // Grasp centre (the fruit) over the bin's opening, by a route clear of the known structure
     // and the foliage.
     const Eigen::Vector3d above = params_.bin + Eigen::Vector3d(0, 0, params_.drop_height);
-    drop_goal_ = above - YawRotation(plan_.yaw) *
-                             Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
+    const Eigen::Vector3d drop_goal =
+        above -
+        YawRotation(plan_.yaw) * Eigen::Vector3d(params_.grasp_pose.x, 0, params_.grasp_pose.z);
     Enter(MissionPhase::kDrop, in.time);
-    FlyRoute(drop_goal_, plan_.yaw, in);
+    FlyRoute(drop_goal, plan_.yaw, in);
   } else {
     ResumeSearch(in);
   }

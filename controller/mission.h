@@ -284,7 +284,6 @@ class Mission {
   std::optional<double> touch_since_;      // s, both pads touching since (grasp)
   std::optional<double> untouched_since_;  // s, touch lost since (holding)
   bool retreat_with_fruit_ = false;
-  Eigen::Vector3d drop_goal_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> route_;  // the route's points still to fly to after this segment
   double route_yaw_ = 0;                // rad, their heading
   bool released_ = false;
