@@ -1,5 +1,6 @@
 #include "controller/target_tracker.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -116,13 +117,20 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
     (*track_used)[i] = bearing_used[j] = true;
     Track& track = tracks_[i];
     const BearingMeasurement& b = bearings[j];
-    // The point of the ray at the track's range, with a covariance flat along the ray (1 km):
-    // the identity measurement model of the 3-D updates, information across the ray alone.
-    const Eigen::Matrix3d along = b.direction * b.direction.transpose();
-    const Eigen::Matrix3d R = s * s * (Eigen::Matrix3d::Identity() - along) + 1e6 * along;
-    const Eigen::Matrix3d K = track.covariance * (track.covariance + R).inverse();
-    track.position += K * (b.origin + range * b.direction - track.position);
-    track.covariance = (Eigen::Matrix3d::Identity() - K) * track.covariance;
+    // A 2-D measurement across the ray: the track's offset from the ray along two unit vectors
+    // normal to it. (A 3-D update with a 1 km variance along the ray, as before, inverted a matrix
+    // of condition 1e10; the covariance lost its definiteness and a track jumped 17 m, orchard
+    // seed 698206.) Joseph form, so the covariance stays symmetric and positive.
+    Eigen::Matrix<double, 2, 3> H;
+    H.row(0) = b.direction.unitOrthogonal().transpose();
+    H.row(1) = b.direction.cross(H.row(0).transpose()).transpose();
+    const Eigen::Matrix2d R = s * s * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix3d& P = track.covariance;
+    const Eigen::Matrix<double, 3, 2> K = P * H.transpose() * (H * P * H.transpose() + R).inverse();
+    track.position += K * (H * (b.origin + range * b.direction - track.position));
+    const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
+    const Eigen::Matrix3d joseph = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+    track.covariance = (joseph + joseph.transpose()) / 2;
     track.misses = 0;
     track.last_seen = t;
     track.score += (b.score - track.score) / std::min(std::max(track.hits, 1), 10);

@@ -1,6 +1,7 @@
 #include "controller/target_tracker.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <random>
 
@@ -113,6 +114,35 @@ TEST(TargetTrackerTest, BearingsKeepATrackSeenAndPullItOntoTheRay) {
   EXPECT_EQ(tracker.UpdateFrame(0.7, {{}, {far}, nullptr}).bearings[0], -1);
   far.range = 2.0;
   EXPECT_EQ(tracker.UpdateFrame(0.733, {{}, {far}, nullptr}).bearings[0], id) << "within 40 %";
+}
+
+// A bearing moves a track across its ray only, by no more than the ray passes from it, from any
+// direction. The old 3-D update, with a 1 km variance along the ray, inverted a matrix of condition
+// 1e9 (its determinant cancelled from products of 1e18) and once moved a track 17 m (orchard seed
+// 698206, 4.27 s).
+TEST(TargetTrackerTest, ABearingMovesATrackOnlyAcrossItsRay) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  const Eigen::Vector3d fruit(-1.53, 1.16, 1.62);
+  for (int k = 0; k < 500; ++k) {
+    TargetTracker tracker;
+    for (int i = 0; i < 6; ++i) tracker.Update(i * 0.033, Noisy({fruit}, &rng));
+    const Eigen::Vector3d start = tracker.tracks()[0].position;
+    const Eigen::Vector3d d = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    BearingMeasurement b;
+    b.origin = start - 0.74 * d + 0.02 * d.unitOrthogonal();  // 2 cm off the track
+    b.direction = d;
+    const std::vector<int> fed = tracker.UpdateFrame(0.2, {{}, {b}, nullptr}).bearings;
+    ASSERT_GE(fed[0], 0) << "ray " << k;
+    const Track& track = tracker.tracks()[0];
+    const Eigen::Vector3d moved = track.position - start;
+    ASSERT_LT(moved.norm(), 0.021) << "ray " << k;
+    ASSERT_LT(std::abs(moved.dot(d)), 1e-4) << "ray " << k << ": the range is kept";
+    ASSERT_GT(
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(track.covariance).eigenvalues().minCoeff(),
+        0)
+        << "ray " << k;
+  }
 }
 
 // Frames in which the fruit could not have been seen (out of view, hidden) are no misses.
