@@ -221,10 +221,13 @@ void Mission::EndAttempt(Outcome outcome, double t) {
 }
 
 void Mission::Abort(Outcome outcome, const MissionInput& in) {
-  // Retried: a grasp that missed, slipped or did not settle (the fruit is still there, the
-  // estimate was off). Not retried: a lost track (nothing to go back for), a collision, a stem
-  // that held, the attempt's own timeout.
-  const bool retryable = outcome == Outcome::kMissedGrasp || outcome == Outcome::kSlipped ||
+  // Retried: a grasp that missed, slipped off a fruit still on its stem, or did not settle (the
+  // fruit is still there, the estimate was off). Not retried: a lost track (nothing to go back
+  // for), a slip after the stem broke (the fruit has fallen: a retry ended as lost_track, orchard
+  // seed 698193), a collision, a stem that held, the attempt's own timeout.
+  const bool fruit_on_stem = !retreat_with_fruit_;
+  const bool retryable = outcome == Outcome::kMissedGrasp ||
+                         (outcome == Outcome::kSlipped && fruit_on_stem) ||
                          (outcome == Outcome::kTimeout && phase_ == MissionPhase::kReach);
   retry_pending_ = attempt_open_ && retryable && retries_ < params_.max_retries;
   if (retry_pending_) {

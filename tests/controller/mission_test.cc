@@ -203,6 +203,19 @@ TEST_F(MissionTest, ASlipIsRetriedAndTheSecondTryCanSucceed) {
   EXPECT_EQ(phases_, expected);
 }
 
+// Once the stem has broken a slip drops the fruit: the attempt ends as slipped, where a retry
+// flew back to an empty stem and ended as lost_track.
+TEST_F(MissionTest, ASlipAfterTheStemBrokeIsNotRetried) {
+  Mission mission(vehicle_, params_);
+  Run(&mission, 60, [&](MissionPhase p) { return p == MissionPhase::kRetreat; });
+  ASSERT_EQ(mission.phase(), MissionPhase::kRetreat);
+  ASSERT_TRUE(mission.attempt_open()) << "retreating with the fruit";
+  slip_ = true;
+  Run(&mission, 2, [&](MissionPhase) { return !mission.attempts().empty(); });
+  EXPECT_EQ(OnlyOutcome(mission), Outcome::kSlipped);
+  EXPECT_TRUE(mission.retried().empty());
+}
+
 // Far views place the fruit 2 cm off; the dwell at the stop lets the close-range detections
 // correct the target before the arm reaches (and the target is frozen).
 // The open fingers stop short of the fruit by its radius and 3 sigma beyond their reach.
