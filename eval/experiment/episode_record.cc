@@ -44,6 +44,9 @@ void ValidateEpisodeRecord(const EpisodeRecord& r) {
   if (r.skipped_unreachable < 0)
     throw std::invalid_argument("episode " + std::to_string(r.seed) +
                                 ": skipped_unreachable must be >= 0");
+  if (r.skipped_pickable < 0 || r.skipped_pickable > r.skipped_unreachable)
+    throw std::invalid_argument("episode " + std::to_string(r.seed) +
+                                ": skipped_pickable must be in [0, skipped_unreachable]");
   if (!(r.sim_time >= 0) || !std::isfinite(r.sim_time))
     throw std::invalid_argument("episode sim_time must be finite and >= 0");
   // JSON has no NaN or infinity (nlohmann writes null, which no resume reads back): a record
@@ -121,6 +124,7 @@ json EpisodeRecordToJson(const EpisodeRecord& r) {
           {"image_height", r.image_height},
           {"attempts", attempts},
           {"skipped_unreachable", r.skipped_unreachable},
+          {"skipped_pickable", r.skipped_pickable},
           {"frames", frames},
           {"detector_latency_ms", r.detector_latency_ms},
           {"stage_seconds", r.stage_seconds}};
@@ -142,6 +146,8 @@ EpisodeRecord EpisodeRecordFromJson(const json& j, const std::string& where) {
                             a.at("picked").get<bool>(), a.at("start_time").get<double>(),
                             a.at("duration").get<double>()});
     r.skipped_unreachable = j.value("skipped_unreachable", int64_t{0});  // absent before 2026-12-18
+    // Absent before the twelfth session: every track passed over is taken as a pickable fruit.
+    r.skipped_pickable = j.value("skipped_pickable", r.skipped_unreachable);
     for (const auto& f : j.at("frames")) {
       FrameRecord frame;
       frame.frame = f.at("frame").get<int64_t>();

@@ -44,6 +44,7 @@ struct EpisodeRecord {
   // Fruit the mission selected but passed over, as out of the arm's reach, before any attempt
   // (issue 17 reports them beside the success rate).
   int64_t skipped_unreachable = 0;
+  int64_t skipped_pickable = 0;  // of them, at a fruit that could be picked (truth)
   std::vector<FrameRecord> frames;
   std::vector<double> detector_latency_ms;      // per detector call
   std::map<std::string, double> stage_seconds;  // wall s per loop stage (step, render, ...)

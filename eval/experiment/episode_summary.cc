@@ -69,6 +69,7 @@ EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes) {
     a.frames += static_cast<int64_t>(r->frames.size());
     a.sim_time += r->sim_time;
     a.skipped_unreachable += r->skipped_unreachable;
+    a.skipped_pickable += r->skipped_pickable;
     for (const AttemptSummary& at : r->attempts) {
       ++a.attempts;
       ++a.outcomes[at.outcome];
@@ -85,8 +86,10 @@ EpisodeAggregate Aggregate(const std::vector<const EpisodeRecord*>& episodes) {
   a.picked_rate = a.target_fruit ? static_cast<double>(picked_capped) / a.target_fruit : 0;
   a.success_ci = WilsonInterval(a.successes, a.attempts);
   a.picked_ci = WilsonInterval(picked_capped, a.target_fruit);
-  if (const int64_t selected = a.attempts + a.skipped_unreachable; selected > 0)
+  if (const int64_t selected = a.attempts + a.skipped_unreachable; selected > 0) {
     a.skipped_share = static_cast<double>(a.skipped_unreachable) / selected;
+    a.skipped_pickable_share = static_cast<double>(a.skipped_pickable) / selected;
+  }
   if (!pick_times.empty()) {
     double sum = 0;
     for (double t : pick_times) sum += t;
@@ -128,6 +131,7 @@ json AggregateToJson(const EpisodeAggregate& a) {
       {"picked_rate", {{"value", a.picked_rate}, {"ci95", {a.picked_ci.lo, a.picked_ci.hi}}}},
       {"time_per_pick_s", a.time_per_pick},
       {"skipped_unreachable", {{"count", a.skipped_unreachable}, {"share", a.skipped_share}}},
+      {"skipped_pickable", {{"count", a.skipped_pickable}, {"share", a.skipped_pickable_share}}},
       {"outcomes", a.outcomes},
       {"ap", {{"paper", ApJson(a.ap_paper)}, {"coco", ApJson(a.ap_coco)}}},
       {"frames", a.frames},
@@ -171,8 +175,11 @@ std::string FormatSummaryTable(const EpisodeAggregate& a) {
   line("picked         %lld / %lld target fruit = %.3f  [%.3f, %.3f]\n",
        static_cast<long long>(std::min(a.picked, a.target_fruit)),
        static_cast<long long>(a.target_fruit), a.picked_rate, a.picked_ci.lo, a.picked_ci.hi);
-  line("unreachable    %lld passed over = %.3f of the fruit selected\n",
-       static_cast<long long>(a.skipped_unreachable), a.skipped_share);
+  line(
+      "unreachable    %lld passed over = %.3f of the fruit selected; %lld at a pickable fruit = "
+      "%.3f\n",
+      static_cast<long long>(a.skipped_unreachable), a.skipped_share,
+      static_cast<long long>(a.skipped_pickable), a.skipped_pickable_share);
   if (a.time_per_pick >= 0) {
     line("time per pick  %.2f s\n", a.time_per_pick);
   } else {

@@ -32,6 +32,10 @@ struct EpisodeAggregate {
   // Fruit passed over as unreachable, and their share of the fruit selected (attempts + them).
   int64_t skipped_unreachable = 0;
   double skipped_share = 0;
+  // Of them, those at a fruit that could have been picked (the rest were at a static fruit or at
+  // none: a false detection's track), and their share of the same selections.
+  int64_t skipped_pickable = 0;
+  double skipped_pickable_share = 0;
   ApValues ap_paper, ap_coco;
   int64_t frames = 0;
   double latency_mean_ms = -1, latency_median_ms = -1, latency_p95_ms = -1;

@@ -157,7 +157,8 @@ std::string SummarySection(const EpisodeAggregate& a) {
   t.rows.push_back({"passed over as unreachable",
                     std::to_string(a.skipped_unreachable) + " = " + Fixed(a.skipped_share) +
                         " of the fruit selected",
-                    ""});
+                    std::to_string(a.skipped_pickable) + " = " + Fixed(a.skipped_pickable_share) +
+                        " at a pickable fruit"});
   t.rows.push_back({"time per pick", a.time_per_pick >= 0 ? Seconds(a.time_per_pick) : "n/a", ""});
   t.rows.push_back({"AP (paper sizes)",
                     Fixed(a.ap_paper.ap) + "  AP50 " + Fixed(a.ap_paper.ap50) + "  AP_S " +

@@ -660,7 +660,17 @@ EpisodeResult Episode::Finish() {
   for (DetectedFrame f; e.delivery.Pop(std::numeric_limits<double>::infinity(), &capture_time, &f);)
     e.Collect(&f);
   result.attempts = e.judge.Judge(e.state, !faulted);
-  result.skipped_unreachable = static_cast<int>(mission.skipped().size());
+  for (const controller::Attempt& s : mission.skipped()) {
+    EpisodeResult::Skipped k;
+    k.track_id = s.track_id;
+    k.time = s.start_time;
+    k.target = s.target;
+    k.fruit = e.judge.FruitAt(s.target);
+    k.fruit_pickable = e.judge.Pickable(k.fruit);
+    result.skipped_pickable += k.fruit_pickable;
+    result.skipped.push_back(k);
+  }
+  result.skipped_unreachable = static_cast<int>(result.skipped.size());
   for (const controller::Attempt& a : mission.retried()) ++result.retried_outcomes[a.outcome];
   result.end = e.end;
   result.health = e.state.health();

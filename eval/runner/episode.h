@@ -182,8 +182,18 @@ struct EpisodeResult {
   int successes = 0;  // judged from truth
   int picked = 0;
   OutcomeCounts outcome_counts;  // attempts by the mission's outcome
-  // Fruit the mission passed over before committing (no corridor): not attempts.
-  int skipped_unreachable = 0;
+  // Tracks the mission passed over before committing (no corridor): not attempts. Truth sorts
+  // them: at a pickable fruit, at a static one, or at none (a false detection's track).
+  struct Skipped {
+    int track_id = -1;
+    double time = 0;                                   // s
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, world, the tracked position
+    int fruit = -1;  // SceneInfo::fruit index within 10 cm; -1 none
+    bool fruit_pickable = false;
+  };
+  std::vector<Skipped> skipped;
+  int skipped_unreachable = 0;     // skipped.size()
+  int skipped_pickable = 0;        // of them, at a pickable fruit
   OutcomeCounts retried_outcomes;  // failures retried within an attempt, by outcome
   EpisodeEnd end = EpisodeEnd::kTimeLimit;
   sim::SimHealth health;

@@ -95,22 +95,26 @@ const AttemptRecord& EpisodeJudge::AddAttempt(const controller::Attempt& a) {
     const double first = fruit_[f].first_held;
     if (first >= a.start_time && first <= a.end_time) r.fruit = static_cast<int>(f);
   }
-  if (r.fruit < 0 && a.track_id >= 0) {
-    double best = kTargetMatch;
-    for (size_t f = 0; f < info_.fruit.size(); ++f) {
-      const double e = (info_.fruit[f].position - a.target).norm();
-      if (e < best) {
-        best = e;
-        r.fruit = static_cast<int>(f);
-      }
-    }
-  }
+  if (r.fruit < 0 && a.track_id >= 0) r.fruit = FruitAt(a.target);
   if (r.fruit >= 0) {
     r.target_error = (info_.fruit[r.fruit].position - a.target).norm();
-    r.fruit_pickable = fruit_[r.fruit].weld >= 0;
+    r.fruit_pickable = Pickable(r.fruit);
   }
   records_.push_back(r);
   return records_.back();
+}
+
+int EpisodeJudge::FruitAt(const Eigen::Vector3d& target) const {
+  int fruit = -1;
+  double best = kTargetMatch;
+  for (size_t f = 0; f < info_.fruit.size(); ++f) {
+    const double e = (info_.fruit[f].position - target).norm();
+    if (e < best) {
+      best = e;
+      fruit = static_cast<int>(f);
+    }
+  }
+  return fruit;
 }
 
 bool EpisodeJudge::InBin(const sim::WorldState& state, int f) const {

@@ -25,6 +25,10 @@ class EpisodeJudge {
   // the fruit nearest the tracked target (within 10 cm).
   const AttemptRecord& AddAttempt(const controller::Attempt& attempt);
   int num_attempts() const { return static_cast<int>(records_.size()); }
+  // The fruit nearest a tracked target, within 10 cm (SceneInfo::fruit index; -1: none), and
+  // whether it can be picked (a free body on a stem; static fruit cannot).
+  int FruitAt(const Eigen::Vector3d& target) const;
+  bool Pickable(int fruit) const { return fruit >= 0 && fruit_[fruit].weld >= 0; }
 
   // The records judged on the final state: stem released, picked, at rest in a bin, success.
   // A fruit in the bin credits only the last attempt on it. After a simulation fault MuJoCo has

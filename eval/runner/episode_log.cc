@@ -59,6 +59,14 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
   }
   nlohmann::json attempts = nlohmann::json::array();
   for (const AttemptRecord& a : r.attempts) attempts.push_back(AttemptToJson(a));
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const EpisodeResult::Skipped& k : r.skipped)
+    skipped.push_back(
+        {{"track_id", k.track_id},
+         {"time", Rounded(k.time)},
+         {"target", {Rounded(k.target.x()), Rounded(k.target.y()), Rounded(k.target.z())}},
+         {"fruit", k.fruit},
+         {"fruit_pickable", k.fruit_pickable}});
   return {{"scene", r.scene},
           {"seed", r.seed},
           {"spawn", c.spawn},
@@ -77,6 +85,8 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
           {"picked", r.picked},
           {"outcome_counts", OutcomeCountsToJson(r.outcome_counts)},
           {"skipped_unreachable", r.skipped_unreachable},
+          {"skipped_pickable", r.skipped_pickable},
+          {"skipped", skipped},
           {"retried_outcomes", OutcomeCountsToJson(r.retried_outcomes)},
           {"attachment_violations", r.attachment_violations},
           {"health",

@@ -80,6 +80,7 @@ EpisodeRecord RecordFor(const EpisodeResult& result, const EpisodeConfig& config
     record.attempts.push_back(s);
   }
   record.skipped_unreachable = result.skipped_unreachable;
+  record.skipped_pickable = result.skipped_pickable;
   record.frames = result.evaluated_frames;
   if (result.frames > 0)
     record.detector_latency_ms.assign(static_cast<size_t>(result.frames),

@@ -341,5 +341,35 @@ TEST(EpisodeSummaryTest, CountsFruitPassedOverAsUnreachableBesideTheAttempts) {
   EXPECT_THROW(EpisodeRecordFromJson(j, "t"), std::invalid_argument);
 }
 
+// A track passed over may be of no fruit at all (a false detection's) or of a static one: the
+// judge counts apart those at a fruit that could have been picked. Records from before the field
+// count every track passed over as one.
+TEST(EpisodeSummaryTest, CountsApartTheTracksPassedOverThatWereAtAPickableFruit) {
+  EpisodeRecord a, b;
+  a.seed = 1;
+  a.attempts = {{"success", true, true, 0, 10}, {"lost_track", false, false, 12, 3}};
+  a.skipped_unreachable = 1;
+  b.seed = 2;
+  b.attempts = {{"success", true, true, 0, 10}};
+  b.skipped_unreachable = 2;
+  b.skipped_pickable = 1;
+  const EpisodeAggregate agg = Aggregate(std::vector<EpisodeRecord>{a, b});
+  EXPECT_EQ(agg.skipped_unreachable, 3);
+  EXPECT_EQ(agg.skipped_pickable, 1);
+  EXPECT_DOUBLE_EQ(agg.skipped_share, 0.5);
+  EXPECT_DOUBLE_EQ(agg.skipped_pickable_share, 1.0 / 6);
+  EXPECT_NE(FormatSummaryTable(agg).find("3 passed over = 0.500 of the fruit selected; 1 at a "
+                                         "pickable fruit = 0.167"),
+            std::string::npos);
+  EXPECT_EQ(AggregateToJson(agg)["skipped_pickable"]["count"], 1);
+
+  nlohmann::json j = EpisodeRecordToJson(b);
+  EXPECT_EQ(EpisodeRecordFromJson(j, "t").skipped_pickable, 1);
+  j.erase("skipped_pickable");
+  EXPECT_EQ(EpisodeRecordFromJson(j, "t").skipped_pickable, 2);
+  j["skipped_pickable"] = 3;
+  EXPECT_THROW(EpisodeRecordFromJson(j, "t"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ffd::eval
