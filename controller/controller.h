@@ -32,11 +32,12 @@ struct ControllerConfig {
   // and is dropped before localisation (DuplicateBoxes); 0 keeps every box.
   double duplicate_iou = 0.5;
   // Boxes refused for their depth still update the tracks as bearings (target_tracker.h), and a
-  // track is missed only in frames where its fruit should have been seen (ShouldSee). Off: on 48
-  // fresh-seed farm attempts they did not pay (44 of 48 with them, 47 of 48 without;
-  // docs/sensing.md).
-  bool bearing_updates = false;
-  bool visibility_aware_misses = false;
+  // track is missed only in frames where its fruit should have been seen (ShouldSee). On since
+  // the bearing update became a 2-D one (a 3-D update had sent tracks metres away): on the
+  // eleventh session's 27 oracle seeds they turned 90 of 108 attempts into 100 of 108
+  // (docs/sensing.md).
+  bool bearing_updates = true;
+  bool visibility_aware_misses = true;
 };
 
 class Controller {

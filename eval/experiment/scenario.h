@@ -60,13 +60,13 @@ struct SensingSection {
 
 // The few controller::MissionParams a scenario may change.
 struct ControllerSection {
-  double approach_speed = 0.25;    // m/s, servo_speed
-  double max_pull_force = 18.0;    // N, grasp/pull force limit
-  double pull_timeout = 5.0;       // s
-  double attempt_timeout = 60.0;   // s
-  double min_track_score = 0.5;    // tracks below this mean score are not picked
-  bool bearing_updates = false;    // boxes refused for their depth feed tracks as bearings
-  bool visibility_misses = false;  // a track is missed only in frames where it should be seen
+  double approach_speed = 0.25;   // m/s, servo_speed
+  double max_pull_force = 18.0;   // N, grasp/pull force limit
+  double pull_timeout = 5.0;      // s
+  double attempt_timeout = 60.0;  // s
+  double min_track_score = 0.5;   // tracks below this mean score are not picked
+  bool bearing_updates = true;    // boxes refused for their depth feed tracks as bearings
+  bool visibility_misses = true;  // a track is missed only in frames where it should be seen
 };
 
 struct TaskSection {
