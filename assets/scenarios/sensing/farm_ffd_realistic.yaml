@@ -7,5 +7,6 @@ scene:
   overrides: ["farm.tiers=3"]
 vehicle: {spawn: 0}
 detector: {name: ffd, score_threshold: 0.3}
-task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 504156, count: 13}
+# 180 s: routed attempts take 20-25 s, and at 120 s fourth attempts were cut off (timeouts).
+task: {target_fruit: 4, time_limit: 180}
+episodes: {first: 886188, count: 13}

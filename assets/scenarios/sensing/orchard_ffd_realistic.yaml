@@ -7,5 +7,6 @@ scene:
   overrides: ["fruit.max_pickable=40"]
 vehicle: {spawn: 0}
 detector: {name: ffd, score_threshold: 0.3}
-task: {target_fruit: 4, time_limit: 120}
-episodes: {first: 650946, count: 14}
+# 180 s: routed attempts take 20-25 s, and at 120 s fourth attempts were cut off (timeouts).
+task: {target_fruit: 4, time_limit: 180}
+episodes: {first: 617023, count: 14}
