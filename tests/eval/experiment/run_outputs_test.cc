@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 
 #include "common/file_io.h"
 #include "eval/experiment/episode_summary.h"
@@ -319,13 +320,19 @@ TEST(EpisodeSummaryTest, AnEmptyGroupHasUndefinedMetricsNotAnError) {
 
 // Issue 17 reports the fruit passed over as unreachable beside the rate, as a share of the fruit
 // selected (attempted or passed over); records from before the field read as none passed over.
-TEST(EpisodeSummaryTest, CountsFruitPassedOverAsUnreachableBesideTheAttempts) {
+// Two episodes with three attempts in all; the first passed one track over.
+std::pair<EpisodeRecord, EpisodeRecord> TwoEpisodesOneTrackPassedOver() {
   EpisodeRecord a, b;
   a.seed = 1;
   a.attempts = {{"success", true, true, 0, 10}, {"lost_track", false, false, 12, 3}};
   a.skipped_unreachable = 1;
   b.seed = 2;
   b.attempts = {{"success", true, true, 0, 10}};
+  return {a, b};
+}
+
+TEST(EpisodeSummaryTest, CountsFruitPassedOverAsUnreachableBesideTheAttempts) {
+  const auto [a, b] = TwoEpisodesOneTrackPassedOver();
   const EpisodeAggregate agg = Aggregate(std::vector<EpisodeRecord>{a, b});
   EXPECT_EQ(agg.skipped_unreachable, 1);
   EXPECT_DOUBLE_EQ(agg.skipped_share, 0.25);
@@ -345,12 +352,7 @@ TEST(EpisodeSummaryTest, CountsFruitPassedOverAsUnreachableBesideTheAttempts) {
 // judge counts apart those at a fruit that could have been picked. Records from before the field
 // count every track passed over as one.
 TEST(EpisodeSummaryTest, CountsApartTheTracksPassedOverThatWereAtAPickableFruit) {
-  EpisodeRecord a, b;
-  a.seed = 1;
-  a.attempts = {{"success", true, true, 0, 10}, {"lost_track", false, false, 12, 3}};
-  a.skipped_unreachable = 1;
-  b.seed = 2;
-  b.attempts = {{"success", true, true, 0, 10}};
+  auto [a, b] = TwoEpisodesOneTrackPassedOver();
   b.skipped_unreachable = 2;
   b.skipped_pickable = 1;
   const EpisodeAggregate agg = Aggregate(std::vector<EpisodeRecord>{a, b});
