@@ -119,8 +119,9 @@ void TargetTracker::UpdateWithBearings(double t, const std::vector<BearingMeasur
     const BearingMeasurement& b = bearings[j];
     // A 2-D measurement across the ray: the track's offset from the ray along two unit vectors
     // normal to it. (A 3-D update with a 1 km variance along the ray, as before, inverted a matrix
-    // of condition 1e10; the covariance lost its definiteness and a track jumped 17 m, orchard
-    // seed 698206.) Joseph form, so the covariance stays symmetric and positive.
+    // of condition 1e9 whose determinant cancels from products of 1e18: its gain came out near
+    // 1000 and a track jumped 17 m, orchard seed 698206.) Joseph form, so the covariance stays
+    // symmetric and positive.
     Eigen::Matrix<double, 2, 3> H;
     H.row(0) = b.direction.unitOrthogonal().transpose();
     H.row(1) = b.direction.cross(H.row(0).transpose()).transpose();

@@ -19,6 +19,9 @@ std::ofstream OpenTruncated(const fs::path& path) {
 }
 
 nlohmann::json Rounded(double x, double scale = 1000) { return std::round(x * scale) / scale; }
+nlohmann::json Rounded(const Eigen::Vector3d& p) {
+  return {Rounded(p.x()), Rounded(p.y()), Rounded(p.z())};
+}
 
 }  // namespace
 
@@ -32,23 +35,22 @@ nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts) {
 }
 
 nlohmann::json AttemptToJson(const AttemptRecord& a) {
-  return {
-      {"index", a.index},
-      {"outcome", controller::OutcomeName(a.outcome)},
-      {"track_id", a.track_id},
-      {"target", {Rounded(a.target.x()), Rounded(a.target.y()), Rounded(a.target.z())}},
-      {"start_time", Rounded(a.start_time)},
-      {"end_time", Rounded(a.end_time)},
-      {"fruit", a.fruit},
-      {"target_error", Rounded(a.target_error, 1e4)},
-      {"fruit_pickable", a.fruit_pickable},
-      {"stem_released", a.stem_released},
-      {"held", a.held},
-      {"knocked_off", a.knocked_off},
-      {"picked", a.picked},
-      {"in_bin", a.in_bin},
-      {"fruit_end", {Rounded(a.fruit_end.x()), Rounded(a.fruit_end.y()), Rounded(a.fruit_end.z())}},
-      {"success", a.success}};
+  return {{"index", a.index},
+          {"outcome", controller::OutcomeName(a.outcome)},
+          {"track_id", a.track_id},
+          {"target", Rounded(a.target)},
+          {"start_time", Rounded(a.start_time)},
+          {"end_time", Rounded(a.end_time)},
+          {"fruit", a.fruit},
+          {"target_error", Rounded(a.target_error, 1e4)},
+          {"fruit_pickable", a.fruit_pickable},
+          {"stem_released", a.stem_released},
+          {"held", a.held},
+          {"knocked_off", a.knocked_off},
+          {"picked", a.picked},
+          {"in_bin", a.in_bin},
+          {"fruit_end", Rounded(a.fruit_end)},
+          {"success", a.success}};
 }
 
 nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& c) {
@@ -61,12 +63,11 @@ nlohmann::json EpisodeResultToJson(const EpisodeResult& r, const EpisodeConfig& 
   for (const AttemptRecord& a : r.attempts) attempts.push_back(AttemptToJson(a));
   nlohmann::json skipped = nlohmann::json::array();
   for (const EpisodeResult::Skipped& k : r.skipped)
-    skipped.push_back(
-        {{"track_id", k.track_id},
-         {"time", Rounded(k.time)},
-         {"target", {Rounded(k.target.x()), Rounded(k.target.y()), Rounded(k.target.z())}},
-         {"fruit", k.fruit},
-         {"fruit_pickable", k.fruit_pickable}});
+    skipped.push_back({{"track_id", k.track_id},
+                       {"time", Rounded(k.time)},
+                       {"target", Rounded(k.target)},
+                       {"fruit", k.fruit},
+                       {"fruit_pickable", k.fruit_pickable}});
   return {{"scene", r.scene},
           {"seed", r.seed},
           {"spawn", c.spawn},
