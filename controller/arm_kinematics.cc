@@ -142,10 +142,11 @@ ArmAngles ArmKinematics::SagCompensated(const ArmAngles& q, double payload_mass)
 }
 
 GraspPoses PlanGraspPoses(const Eigen::Vector2d& fruit, double approach_pitch, double standoff,
-                          double retract_distance) {
+                          double retract_distance, double grasp_short) {
   const Eigen::Vector2d dir = Direction(approach_pitch);
   GraspPoses poses;
-  poses.grasp = {fruit.x(), fruit.y(), approach_pitch};
+  const Eigen::Vector2d grasp = fruit - grasp_short * dir;
+  poses.grasp = {grasp.x(), grasp.y(), approach_pitch};
   const Eigen::Vector2d pre = fruit - standoff * dir;
   poses.pre_grasp = {pre.x(), pre.y(), approach_pitch};
   const Eigen::Vector2d back = fruit - retract_distance * dir + Eigen::Vector2d(0, 0.05);

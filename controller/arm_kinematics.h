@@ -66,10 +66,10 @@ class ArmKinematics {
 // plane, body frame, (x, z)) at a fruit centred at `fruit` (body frame, (x, z)).
 struct GraspPoses {
   ArmPose pre_grasp;  // `standoff` short of the fruit along the approach
-  ArmPose grasp;      // grasp centre on the fruit centre
+  ArmPose grasp;      // grasp centre `grasp_short` short of the fruit centre along the approach
   ArmPose retract;    // pulled back along the approach and lifted
 };
 GraspPoses PlanGraspPoses(const Eigen::Vector2d& fruit, double approach_pitch, double standoff,
-                          double retract_distance);
+                          double retract_distance, double grasp_short = 0);
 
 }  // namespace ffd::controller

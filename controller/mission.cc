@@ -114,15 +114,16 @@ const Track* Mission::FindTarget(const MissionInput& in) {
   return best;
 }
 
-bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body) {
+bool Mission::ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* aim) {
   // The target stays where the approach last saw it: from here on the gripper hides the fruit
   // from the camera, and boxes of a half-hidden fruit moved the estimate by 2-5 cm (MuJoCo
   // episodes). The arm still follows the vehicle's own motion through the odometry.
   // In the heading frame (yaw only), not the body frame: an arm that chased the body's pitch
   // would push the body further with its reaction torque (a loop that oscillates at ~3 Hz).
   const Eigen::Vector3d p = TargetInHeadingFrame(in);
-  if (fruit_body) *fruit_body = p;
-  const GraspPoses poses = PlanGraspPoses({p.x(), p.z()}, params_.grasp_pose.pitch, standoff_, 0);
+  const GraspPoses poses = PlanGraspPoses({p.x(), p.z()}, params_.grasp_pose.pitch, standoff_, 0,
+                                          params_.grasp_depth_offset);
+  if (aim) *aim = {poses.grasp.x, p.y(), poses.grasp.z};
   ArmPose pose = poses.pre_grasp;
   pose.x += s * (poses.grasp.x - pose.x);
   pose.z += s * (poses.grasp.z - pose.z);
@@ -529,17 +530,16 @@ void Mission::Reach(const MissionInput& in, double dt) {
     reach_progress_ = std::min(1.0, reach_progress_ + dt / params_.reach_time);
   const double u = reach_progress_;
   const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk: no servo kick
-  Eigen::Vector3d fruit_body;
-  if (!ServoArmOntoFruit(in, s, &fruit_body)) {
+  Eigen::Vector3d aim;
+  if (!ServoArmOntoFruit(in, s, &aim)) {
     Abort(Outcome::kUnreachable, in);
     return;
   }
-  // Settled: the arm at its targets and the grasp centre (by the encoders) on the fruit.
+  // Settled: the arm at its targets and the grasp centre (by the encoders) at its grasp point.
   const ArmPose reached = arm_.Forward(in.arm);
   bool settled = s >= 1 && Tilt(in.state) < params_.level_tolerance &&
-                 std::hypot(reached.x - fruit_body.x(), reached.z - fruit_body.z()) <
-                     params_.grasp_tolerance &&
-                 std::abs(fruit_body.y()) < params_.grasp_tolerance;
+                 std::hypot(reached.x - aim.x(), reached.z - aim.z()) < params_.grasp_tolerance &&
+                 std::abs(aim.y()) < params_.grasp_tolerance;
   for (int i = 0; i < kNumArmJoints; ++i) {
     settled = settled && std::abs(in.arm[i] - arm_targets_[i]) < params_.arm_tolerance;
   }

@@ -92,6 +92,14 @@ struct MissionParams {
   // (the judge's err_mm; controller/README.md, "Partly hidden fruit and the grasp stop").
   double target_sigma = 0.012;
   double reach_time = 1.0;  // s, arm from pre-grasp to grasp
+  // m, the grasp centre stops this far short of the target along the approach. The palm sits
+  // 4.4 cm behind the grasp centre and the pads reach 4.6 cm past it, so a 3.7 cm fruit centred
+  // there clears the palm by 7 mm: a target 1.8 cm too deep pushed the palm into the fruit, the
+  // stem pushed the vehicle back, and the pitch that caught it dropped the hand 4 cm, so the
+  // pads closed under the fruit, which fell out when the stem broke (orchard seed 590100).
+  // Short by this, the fruit clears the palm at errors up to 2.2 cm and still meets the pads'
+  // middle at errors up to 2.5 cm the other way.
+  double grasp_depth_offset = 0.015;
   // m, the reach advances only while the fruit's sideways offset from the grasp centre is under
   // this: the open pads clear an average fruit by 1.3 cm a side, and a vehicle drifted sideways
   // at the stop made a pad push the fruit off its stem (issue 17's knock-offs).
@@ -206,10 +214,10 @@ class Mission {
   // The pre-grasp standoff for a target tracked as `track`, approached at heading `yaw`.
   double StandoffFor(const Track& track, double yaw) const;
   Eigen::Vector3d GraspCentreWorld(const MissionInput& in) const;  // m, from odometry + encoders
-  // Arm targets putting the grasp centre a fraction `s` of the way from pre-grasp onto the
-  // target as last seen on approach (in the body frame now, returned in `fruit_body`); false when
-  // IK fails.
-  bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* fruit_body);
+  // Arm targets putting the grasp centre a fraction `s` of the way from pre-grasp onto its grasp
+  // point, grasp_depth_offset short of the target as last seen on approach (that point, in the
+  // heading frame now, returned in `aim`); false when IK fails.
+  bool ServoArmOntoFruit(const MissionInput& in, double s, Eigen::Vector3d* aim);
   // The target as last seen on approach, from the body origin, in the heading frame (yaw only).
   Eigen::Vector3d TargetInHeadingFrame(const MissionInput& in) const;
   MissionOutput Output(const MissionInput& in) const;

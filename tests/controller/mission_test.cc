@@ -111,6 +111,24 @@ TEST_F(MissionTest, ApproachStopsWithTheFruitAtTheGraspCentre) {
   EXPECT_NEAR(in_body.z(), params_.grasp_pose.z, 0.02);
 }
 
+// The fingers close with the grasp centre grasp_depth_offset short of the fruit along the
+// approach, so that the palm clears a fruit whose target came out too deep.
+TEST_F(MissionTest, TheFingersCloseWithTheGraspCentreShortOfTheFruit) {
+  for (const double offset : {0.0, 0.015}) {
+    MissionParams params = params_;
+    params.grasp_depth_offset = offset;
+    Mission mission(vehicle_, params);
+    Run(&mission, 60, [](MissionPhase p) { return p == MissionPhase::kGrasp; });
+    ASSERT_EQ(mission.phase(), MissionPhase::kGrasp) << "offset " << offset;
+    const ArmPose hand = ArmKinematics(vehicle_).Forward(in_.arm);
+    const Eigen::Matrix3d r = in_.state.orientation.toRotationMatrix();
+    const Eigen::Vector3d to_fruit =
+        fruit_ - (in_.state.position + r * Eigen::Vector3d(hand.x, 0, hand.z));
+    EXPECT_NEAR(to_fruit.dot(r.col(0)), offset, 0.004) << "offset " << offset;
+    EXPECT_NEAR(to_fruit.z(), 0, 0.004) << "offset " << offset;
+  }
+}
+
 TEST_F(MissionTest, NoDetectionWhenTheScanFindsNothing) {
   fruit_visible_ = false;
   Mission mission(vehicle_, params_);
