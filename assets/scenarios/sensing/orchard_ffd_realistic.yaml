@@ -9,4 +9,4 @@ vehicle: {spawn: 0}
 detector: {name: ffd, score_threshold: 0.3}
 # 180 s: routed attempts take 20-25 s, and at 120 s fourth attempts were cut off (timeouts).
 task: {target_fruit: 4, time_limit: 180}
-episodes: {first: 617023, count: 14}
+episodes: {first: 177016, count: 14}

@@ -10,4 +10,4 @@ vehicle: {spawn: 0}
 detector: {name: oracle}
 # 180 s: routed attempts take 20-25 s, and at 120 s fourth attempts were cut off (timeouts).
 task: {target_fruit: 4, time_limit: 180}
-episodes: {first: 590092, count: 14}
+episodes: {first: 421853, count: 14}
