@@ -111,9 +111,9 @@ TEST(ArmKinematicsTest, AGraspShortOfTheFruitStopsOnTheApproachLineAndKeepsThePr
   // 1.5 cm back towards the pre-grasp pose, along the approach, at the same pitch.
   EXPECT_NEAR(std::hypot(short_of.grasp.x - centred.grasp.x, short_of.grasp.z - centred.grasp.z),
               0.015, 1e-12);
-  EXPECT_NEAR(std::hypot(short_of.grasp.x - centred.pre_grasp.x,
-                         short_of.grasp.z - centred.pre_grasp.z),
-              0.085, 1e-12);
+  EXPECT_NEAR(
+      std::hypot(short_of.grasp.x - centred.pre_grasp.x, short_of.grasp.z - centred.pre_grasp.z),
+      0.085, 1e-12);
   EXPECT_DOUBLE_EQ(short_of.grasp.pitch, centred.grasp.pitch);
   EXPECT_DOUBLE_EQ(short_of.pre_grasp.x, centred.pre_grasp.x);
   EXPECT_DOUBLE_EQ(short_of.pre_grasp.z, centred.pre_grasp.z);
