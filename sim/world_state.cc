@@ -158,4 +158,10 @@ Twist CameraVelocity(const WorldState& state, int camera) {
   return twist;
 }
 
+double ContactNormalForce(const WorldState& state, int k) {
+  mjtNum f[6];  // normal, then the two tangential and three torsional / rolling components
+  mj_contactForce(state.mj_model(), state.mj_data(), k, f);
+  return f[0];
+}
+
 }  // namespace ffd::sim

@@ -93,4 +93,7 @@ struct Twist {
 // The velocity of model camera `camera` (its id) at the camera's position.
 Twist CameraVelocity(const WorldState& state, int camera);
 
+// The normal force (N) of the current step's contact `k` (index into mjData::contact).
+double ContactNormalForce(const WorldState& state, int k);
+
 }  // namespace ffd::sim

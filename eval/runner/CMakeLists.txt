@@ -15,6 +15,7 @@ if(TARGET ffd_scenes AND TARGET ffd_detector AND TARGET ffd_eval_effects)
     episode_log.cc
     episode_setup.cc
     episode_video.cc
+    grasp_trace.cc
     h264_writer.cc
     label_boxes.cc
   )

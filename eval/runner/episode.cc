@@ -22,6 +22,7 @@
 #include "eval/runner/episode_log.h"
 #include "eval/runner/episode_setup.h"
 #include "eval/runner/episode_video.h"
+#include "eval/runner/grasp_trace.h"
 #include "eval/runner/label_boxes.h"
 #include "eval/runner/vehicle_io.h"
 #include "scenes/label.h"
@@ -69,6 +70,9 @@ void Validate(const EpisodeConfig& c) {
     bad("ground_truth_every", c.ground_truth_every, ">= 0 (0: no in-loop ground truth)");
   if (c.video && c.out_dir.empty())
     throw std::invalid_argument("video: needs out_dir (the folder the MP4 is written to)");
+  if (c.grasp_trace && c.out_dir.empty())
+    throw std::invalid_argument(
+        "grasp_trace: needs out_dir (the folder grasp.jsonl is written to)");
   if (c.sample_frames < 0 || c.sample_frames > 100)
     bad("sample_frames", c.sample_frames, "[0, 100]");
   if (c.sample_frames > 0 && c.out_dir.empty())
@@ -285,6 +289,7 @@ struct Episode::Impl {
   EpisodeJudge judge;
   EpisodeLog log;
   std::unique_ptr<EpisodeVideo> video;
+  std::unique_ptr<GraspTrace> grasp_trace;
   ChaseCamera chase_camera;
   std::unique_ptr<FrameSampler> sampler;
 
@@ -355,6 +360,11 @@ Episode::Impl::Impl(const EpisodeConfig& c, const EpisodeCallbacks* cb)
     std::filesystem::create_directories(std::filesystem::path(c.out_dir) / "snapshots");
   }
   if (c.sample_frames > 0) sampler = std::make_unique<FrameSampler>(c.sample_frames);
+  if (c.grasp_trace) {
+    grasp_trace =
+        std::make_unique<GraspTrace>(model, info, vehicle.root_body,
+                                     (std::filesystem::path(c.out_dir) / "grasp.jsonl").string());
+  }
 }
 
 // Odometry, IMU, arm and gripper, every tick.
@@ -556,6 +566,7 @@ void Episode::Impl::Judge() {
     StageTimer timer(&result.stages.judge);
     judge.AfterStep(state);
   }
+  if (grasp_trace) grasp_trace->AfterStep(state, controller.mission().phase());
   // Attempts the mission finished this tick (only the first `targets` count).
   const controller::Mission& mission = controller.mission();
   while (judge.num_attempts() < std::min<int>(config.targets, mission.attempts().size())) {

@@ -118,6 +118,9 @@ struct EpisodeConfig {
   // sample_<frame>.png: this many onboard frames with their boxes, evenly spaced over the
   // episode (eval/runner/episode_video.h, FrameSampler); 0: none.
   int sample_frames = 0;
+  // grasp.jsonl: every 10 ms from the reach to the drop, the fruit in the hand's frame, the pads'
+  // forces and the vehicle's motion (eval/runner/grasp_trace.h).
+  bool grasp_trace = false;
 };
 
 // One grasp attempt: the mission's own verdict and eval's judgement from sim truth.

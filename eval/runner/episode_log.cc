@@ -18,12 +18,12 @@ std::ofstream OpenTruncated(const fs::path& path) {
   return out;
 }
 
-nlohmann::json Rounded(double x, double scale = 1000) { return std::round(x * scale) / scale; }
-nlohmann::json Rounded(const Eigen::Vector3d& p) {
-  return {Rounded(p.x()), Rounded(p.y()), Rounded(p.z())};
-}
-
 }  // namespace
+
+nlohmann::json Rounded(double x, double scale) { return std::round(x * scale) / scale; }
+nlohmann::json Rounded(const Eigen::Vector3d& p, double scale) {
+  return {Rounded(p.x(), scale), Rounded(p.y(), scale), Rounded(p.z(), scale)};
+}
 
 nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts) {
   nlohmann::json j = nlohmann::json::object();  // names sorted, as the map before wrote them

@@ -17,6 +17,9 @@
 
 namespace ffd::eval {
 
+// Rounded to 1 / scale, so that the JSON number prints short.
+nlohmann::json Rounded(double x, double scale = 1000);
+nlohmann::json Rounded(const Eigen::Vector3d& p, double scale = 1000);
 // {"name": count} of the outcomes counted at least once.
 nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts);
 nlohmann::json AttemptToJson(const AttemptRecord& attempt);

@@ -142,6 +142,9 @@ void AddEpisodeCommand(CLI::App& app) {
   cmd->add_option("--backend", c.backend, "Renderer backend: osmesa (CPU) or egl")
       ->capture_default_str();
   cmd->add_flag("--video", c.video, "Write OUT/episode.mp4 (chase camera | onboard with boxes)");
+  cmd->add_flag("--grasp-trace", c.grasp_trace,
+                "Write OUT/grasp.jsonl: every 10 ms from the reach to the drop, the fruit in the "
+                "hand's frame, the pads' forces and the vehicle's motion");
   cmd->add_option("--sample-frames", c.sample_frames,
                   "Write this many onboard frames with boxes, evenly spaced, as "
                   "OUT/sample_<frame>.png")

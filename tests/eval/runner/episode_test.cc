@@ -2,7 +2,9 @@
 // vehicle in MuJoCo by its rotor thrusts only, the camera at 30 Hz through OSMesa. Each case runs
 // in its own process (the renderer's GL context is per process).
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -50,6 +52,7 @@ int CountLines(const std::string& path) {
 TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   EpisodeConfig c = SmallOrchardEpisode(kPickSeed);
   c.out_dir = TempDir("pick");
+  c.grasp_trace = true;
   const EpisodeResult r = RunEpisode(c);
   for (const AttemptRecord& a : r.attempts) {
     std::cout << "attempt " << a.index << ": " << a.outcome << ", fruit " << a.fruit
@@ -89,6 +92,23 @@ TEST(EpisodeTest, PicksOneFruitWithTheOracleAndDropsItInTheBin) {
   }
   EXPECT_EQ(CountLines(c.out_dir + "/attempts.jsonl"), 1);
   EXPECT_TRUE(std::filesystem::exists(c.out_dir + "/episode.json"));
+  {
+    // grasp.jsonl: through the pull both pads press on the judged fruit, held between them.
+    std::ifstream in(c.out_dir + "/grasp.jsonl");
+    int pulling = 0, held = 0;
+    for (std::string text; std::getline(in, text);) {
+      const nlohmann::json line = nlohmann::json::parse(text);
+      if (line.at("phase") != "pull") continue;
+      ++pulling;
+      const nlohmann::json& f = line.at("pad_force");
+      held += line.at("fruit") == a.fruit && f[0].get<double>() > 0.3 && f[1].get<double>() > 0.3 &&
+              Eigen::Vector3d(line["fruit_in_hand"][0], line["fruit_in_hand"][1],
+                              line["fruit_in_hand"][2])
+                      .norm() < 0.03;
+    }
+    EXPECT_GT(pulling, 10) << "a line every 10 ms of the pull";
+    EXPECT_EQ(held, pulling);
+  }
   std::filesystem::remove_all(c.out_dir);
 }
 
