@@ -45,7 +45,7 @@ void GraspTrace::AfterStep(const sim::WorldState& state, controller::MissionPhas
   if (step_++ % every_ != 0) return;
   const mjData* d = state.mj_data();
   const Eigen::Map<const Eigen::Vector3d> grasp(d->site_xpos + 3 * grasp_site_);
-  // Row-major in MuJoCo: the columns of the transpose are the hand's axes in the world.
+  // The hand's rotation (row-major in MuJoCo): its columns are the hand's axes in the world.
   const Eigen::Matrix3d hand = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
       d->site_xmat + 9 * grasp_site_);
 
