@@ -33,7 +33,7 @@ std::string ErrorOf(const std::string& yaml) {
 
 TEST(ScenarioTest, ShippedScenariosLoad) {
   int n = 0;
-  for (const auto& dir : {kAssets, kAssets + "/ci"})
+  for (const auto& dir : {kAssets, kAssets + "/ci", kAssets + "/sensing", kAssets + "/bench"})
     for (const auto& entry : fs::directory_iterator(dir)) {
       if (entry.path().extension() != ".yaml") continue;
       SCOPED_TRACE(entry.path().string());

@@ -1,0 +1,12 @@
+# Issue 18's two-at-a-time figure: `ffdtb run assets/scenarios/bench/farm_j2.yaml -j 2`, each episode's
+# real-time factor from episodes.jsonl's sim_time and stage_seconds (docs/benchmarks.md, "Re-measured
+# on the idle machine"). Seeds drawn with Python's secrets on 2026-12-18.
+version: 1
+name: farm_j2
+scene:
+  type: farm
+  overrides: ["farm.tiers=3"]
+vehicle: {spawn: 0}
+detector: {name: ffd, score_threshold: 0.3}
+task: {target_fruit: 4, time_limit: 120}
+episodes: {first: 461218, count: 4}
